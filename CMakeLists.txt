@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.20)
+project(dmhs VERSION 0.1.0 DESCRIPTION "Discrete multi-physics solver for flexible biological valves" LANGUAGES CXX)
+
+# Release with -O3 by default; warnings on everywhere, errors in CI (DMHS_WERROR=ON).
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(DMHS_WERROR "Treat warnings in dmhs code as errors" OFF)
+option(DMHS_BUILD_TESTS "Build the GoogleTest and ctest suite" ON)
+option(DMHS_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+add_library(dmhs_warnings INTERFACE)
+target_compile_options(dmhs_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(DMHS_WERROR)
+  target_compile_options(dmhs_warnings INTERFACE -Werror)
+endif()
+
+find_package(OpenMP REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+
+add_subdirectory(dmhs)
+
+if(DMHS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(DMHS_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,12 @@
+# The particle solver library and the `dmhs` command-line tool.
+file(GLOB_RECURSE DMHS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(dmhs_core STATIC ${DMHS_SOURCES})
+target_include_directories(dmhs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+find_package(Eigen3 REQUIRED NO_MODULE)
+target_link_libraries(dmhs_core
+  PUBLIC OpenMP::OpenMP_CXX fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+  PRIVATE dmhs_warnings Eigen3::Eigen ${VTK_LIBRARIES})
+
+add_executable(dmhs app/main.cpp)
+target_link_libraries(dmhs PRIVATE dmhs_core dmhs_warnings CLI11::CLI11)
+vtk_module_autoinit(TARGETS dmhs_core MODULES ${VTK_LIBRARIES})

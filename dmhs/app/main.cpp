@@ -1,0 +1,111 @@
+// dmhs command line: run and check scenes.
+//   dmhs run SCENE.toml --out DIR [--set section.key=value ...]
+//   dmhs check SCENE.toml [--set ...]
+// Exit codes: 0 success, 1 bad scene or input, 2 bad command line,
+// 3 simulation stopped by the stability guard, 4 output error.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fmt/format.h>
+
+#include "core/version.hpp"
+#include "physics/physics_term.hpp"
+#include "run/run_scene.hpp"
+#include "scene/resolved_scene.hpp"
+#include "scene/scene_error.hpp"
+#include "scene/scene_reader.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
+  const dmhs::ResolvedScene rs = dmhs::resolve(dmhs::read_scene_file(scene, sets));
+  fmt::print("{}", dmhs::describe(rs));
+  fmt::print("  physics terms   {}\n", fmt::join(dmhs::terms_for(rs), ", "));
+  return 0;
+}
+
+int cmd_run(const std::string& scene, const std::vector<std::string>& sets, const fs::path& out, int threads,
+            bool quiet, bool resume, bool overwrite) {
+  // Everything that can be wrong with the input is found before anything is written.
+  const dmhs::ResolvedScene rs = dmhs::resolve(dmhs::read_scene_file(scene, sets));
+  if (!resume && fs::exists(out / "metrics.json") && !overwrite)
+    throw dmhs::SceneError(fmt::format("--out {}: holds the results of an earlier run; pass --overwrite to replace "
+                                       "them or --resume to continue from its checkpoint",
+                                       out.string()));
+  if (resume && !fs::exists(out / "checkpoint.bin"))
+    throw dmhs::SceneError(fmt::format("--resume: {} has no checkpoint.bin (set run.checkpoint_interval > 0)",
+                                       out.string()));
+  if (!resume && overwrite && fs::exists(out)) {
+    fs::remove_all(out / "snapshots");
+    for (const char* f : {"metrics.json", "probes.csv", "profiles.csv", "particles.pvd", "failure.txt",
+                          "last_valid.vtp", "checkpoint.bin", "scene.resolved.toml"})
+      fs::remove(out / f);
+  }
+  if (!quiet) fmt::print("{}", dmhs::describe(rs));
+  dmhs::RunOptions opt;
+  opt.out_dir = out;
+  opt.quiet = quiet;
+  opt.resume = resume;
+  opt.threads = threads;
+  const dmhs::RunResult r = dmhs::run_scene(rs, opt);
+  if (!r.ok) {
+    fmt::print(stderr, "dmhs: {}\n  last valid state written to {}\n", r.failure->message(),
+               (out / "last_valid.vtp").string());
+    return 3;
+  }
+  const auto& m = r.metrics;
+  fmt::print("dmhs: finished {} steps in {:.3g} s ({:.3g} particle-steps/s, {} threads); results in {}\n",
+             m["steps"].get<long long>(), m["wall_time_s"].get<double>(), m["particle_steps_per_second"].get<double>(),
+             m["threads"].get<int>(), out.string());
+  if (m.contains("reference")) {
+    const auto& ref = m["reference"];
+    fmt::print("  exact reference {}: max profile relative L2 error {:.3e}\n", ref["solution"].get<std::string>(),
+               ref["max_profile_rel_l2"].get<double>());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"dmhs: discrete multi-physics solver for blood flow through flexible valves"};
+  app.set_version_flag("--version", std::string("dmhs ") + dmhs::kVersion);
+  app.require_subcommand(1);
+
+  std::string scene;
+  std::vector<std::string> sets;
+  fs::path out;
+  int threads = 0;
+  bool quiet = false, resume = false, overwrite = false;
+
+  auto* run = app.add_subcommand("run", "Run a scene and write snapshots, probes and metrics into --out");
+  run->add_option("scene", scene, "Scene file (TOML)")->required();
+  run->add_option("--out", out, "Output directory")->required();
+  run->add_option("--set", sets, "Override a scene value: section.key=value (repeatable)");
+  run->add_option("--threads", threads, "OpenMP threads (default: run.threads, then all cores)")->check(CLI::Range(0, 1024));
+  run->add_flag("--quiet", quiet, "No progress output");
+  run->add_flag("--resume", resume, "Continue from DIR/checkpoint.bin");
+  run->add_flag("--overwrite", overwrite, "Replace the results of an earlier run in --out");
+
+  auto* check = app.add_subcommand("check", "Validate a scene and print its derived numerical parameters");
+  check->add_option("scene", scene, "Scene file (TOML)")->required();
+  check->add_option("--set", sets, "Override a scene value: section.key=value (repeatable)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    if (*check) return cmd_check(scene, sets);
+    if (*run) return cmd_run(scene, sets, out, threads, quiet, resume, overwrite);
+  } catch (const dmhs::SceneError& e) {
+    fmt::print(stderr, "dmhs: scene error: {}\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "dmhs: error: {}\n", e.what());
+    return 4;
+  }
+  return 0;
+}

@@ -1,0 +1,94 @@
+#include "integrator/simulation.hpp"
+
+#include "core/deterministic_reduce.hpp"
+#include "particles/channel_lattice.hpp"
+
+namespace dmhs {
+
+Simulation::Simulation(const ResolvedScene& rs, const std::function<double(double)>& initial_u)
+    : rs_(rs),
+      geom_{rs.scene.channel.half_width, rs.derived.length},
+      ps_(make_channel_lattice(rs, initial_u)),
+      nl_(rs.derived.length, -rs.scene.channel.half_width - (rs.derived.wall_layers + 1) * rs.derived.dx,
+          rs.scene.channel.half_width + (rs.derived.wall_layers + 1) * rs.derived.dx, rs.derived.support,
+          rs.derived.skin),
+      forcing_(rs),
+      continuity_(rs.scene.numerics.density == DensityMethod::continuity) {
+  const TermRegistry registry = builtin_terms();
+  for (const auto& name : terms_for(rs_)) terms_.push_back(registry.create(name, rs_));
+  update_neighbors(true);
+  compute_forces(rs_.derived.dt);
+}
+
+std::vector<std::string> Simulation::term_names() const {
+  std::vector<std::string> n;
+  for (const auto& t : terms_) n.push_back(t->name());
+  return n;
+}
+
+void Simulation::update_neighbors(bool force) {
+  if (!force && !nl_.needs_rebuild(ps_)) return;
+  ps_.permute(nl_.cell_order(ps_));
+  nl_.build(ps_);
+}
+
+void Simulation::compute_forces(double dt) {
+  const std::size_t n = ps_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    ps_.ax[i] = ps_.ay[i] = ps_.drho[i] = 0.0;
+  }
+  gx_ = forcing_.gx(t_);
+  const StepContext ctx{t_, dt, gx_, 0.0, nl_};
+  for (auto& term : terms_) term->apply(ps_, ctx);
+}
+
+void Simulation::step(double dt) {
+  const std::size_t n = ps_.size();
+  const double half = 0.5 * dt;
+  const double L = geom_.length;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ps_.phase[i] != Phase::fluid) continue;
+    ps_.vx[i] += half * ps_.ax[i];
+    ps_.vy[i] += half * ps_.ay[i];
+    if (continuity_) ps_.rho[i] += half * ps_.drho[i];
+    double x = ps_.x[i] + dt * ps_.vx[i];
+    if (x >= L) x -= L;
+    else if (x < 0.0) x += L;
+    ps_.x[i] = x;
+    ps_.y[i] += dt * ps_.vy[i];
+    // Predicted end-of-step velocity for the velocity-dependent terms.
+    ps_.ux[i] = ps_.wx[i] = ps_.vx[i] + half * ps_.ax[i];
+    ps_.uy[i] = ps_.wy[i] = ps_.vy[i] + half * ps_.ay[i];
+  }
+  t_ += dt;
+  ++step_;
+  update_neighbors(false);
+  compute_forces(dt);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ps_.phase[i] != Phase::fluid) continue;
+    ps_.vx[i] += half * ps_.ax[i];
+    ps_.vy[i] += half * ps_.ay[i];
+    if (continuity_) ps_.rho[i] += half * ps_.drho[i];
+  }
+  forcing_.observe(dt, bulk_velocity());
+}
+
+double Simulation::bulk_velocity() const {
+  const std::size_t n = ps_.size();
+  const double mv = deterministic_sum(n, [&](std::size_t i) { return ps_.phase[i] == Phase::fluid ? ps_.m[i] * ps_.vx[i] : 0.0; });
+  const double m = deterministic_sum(n, [&](std::size_t i) { return ps_.phase[i] == Phase::fluid ? ps_.m[i] : 0.0; });
+  return mv / m;
+}
+
+void Simulation::restore(ParticleSet ps, double t, long long step) {
+  ps_ = std::move(ps);
+  t_ = t;
+  step_ = step;
+  update_neighbors(true);
+  compute_forces(rs_.derived.dt);
+}
+
+}  // namespace dmhs

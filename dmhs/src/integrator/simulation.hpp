@@ -1,0 +1,59 @@
+#pragma once
+// The particle system advanced in time with kick-drift-kick (velocity Verlet):
+//   v^{n+1/2} = v^n + dt/2 a^n,          rho^{n+1/2} = rho^n + dt/2 drho^n
+//   x^{n+1}   = x^n + dt v^{n+1/2}
+//   forces at x^{n+1} with the predicted velocity v* = v^{n+1/2} + dt/2 a^n
+//   v^{n+1}   = v^{n+1/2} + dt/2 a^{n+1}, rho^{n+1} = rho^{n+1/2} + dt/2 drho^{n+1}
+// Physics terms are applied in order each step; the neighbour list is rebuilt
+// (after re-sorting particles by cell) when a particle has moved half the skin.
+#include <memory>
+#include <vector>
+
+#include "forcing/body_force_schedule.hpp"
+#include "geometry/channel_geometry.hpp"
+#include "neighbors/neighbor_list.hpp"
+#include "particles/particle_set.hpp"
+#include "physics/physics_term.hpp"
+#include "scene/resolved_scene.hpp"
+
+namespace dmhs {
+
+class Simulation {
+ public:
+  /// Builds the lattice with the given initial velocity profile u(y) and evaluates the
+  /// forces at t = 0.
+  Simulation(const ResolvedScene& rs, const std::function<double(double)>& initial_u);
+
+  void step(double dt);
+
+  const ResolvedScene& scene() const { return rs_; }
+  const ParticleSet& particles() const { return ps_; }
+  ParticleSet& particles() { return ps_; }
+  const NeighborList& neighbors() const { return nl_; }
+  const ChannelGeometry& geometry() const { return geom_; }
+  BodyForceSchedule& forcing() { return forcing_; }
+  double time() const { return t_; }
+  long long steps() const { return step_; }
+  double current_gx() const { return gx_; }
+  double bulk_velocity() const;  // mass-weighted mean fluid x-velocity [m/s]
+  std::vector<std::string> term_names() const;
+
+  /// Restore a state (from a checkpoint): particles, time, step count.
+  void restore(ParticleSet ps, double t, long long step);
+
+ private:
+  void update_neighbors(bool force);
+  void compute_forces(double dt);
+
+  ResolvedScene rs_;
+  ChannelGeometry geom_;
+  ParticleSet ps_;
+  NeighborList nl_;
+  std::vector<std::unique_ptr<PhysicsTerm>> terms_;
+  BodyForceSchedule forcing_;
+  bool continuity_;
+  double t_ = 0, gx_ = 0;
+  long long step_ = 0;
+};
+
+}  // namespace dmhs

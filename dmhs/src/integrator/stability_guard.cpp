@@ -1,0 +1,77 @@
+#include "integrator/stability_guard.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace dmhs {
+
+std::string Diagnosis::message() const {
+  return fmt::format("simulation unstable: {}\n  where: {}\n  when:  {}\n  likely cause: {}", what, where, when, cause);
+}
+
+StabilityGuard::StabilityGuard(const ResolvedScene& rs, ChannelGeometry g)
+    : rho0_(rs.scene.fluid.density),
+      limit_(rs.scene.numerics.max_density_deviation),
+      c0_(rs.derived.sound_speed),
+      dt_(rs.derived.dt),
+      dt_limit_(rs.derived.dt_limit),
+      mach_design_(rs.derived.u_max / rs.derived.sound_speed),
+      geom_(g) {}
+
+std::string StabilityGuard::likely_cause(const ParticleSet& ps, const std::string& kind) const {
+  double vmax = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.phase[i] == Phase::fluid && std::isfinite(ps.vx[i]) && std::isfinite(ps.vy[i]))
+      vmax = std::max(vmax, std::hypot(ps.vx[i], ps.vy[i]));
+  const double mach = vmax / c0_;
+  if (mach > 0.2 || mach_design_ > 0.2)
+    return fmt::format("sound speed too low for the observed velocity: max |v| = {:.4g} m/s gives Mach {:.3g} "
+                       "with c0 = {:.4g} m/s (design Mach {:.3g}); weak compressibility needs Mach <= 0.1 -- raise "
+                       "numerics.sound_speed or leave it to be derived",
+                       vmax, mach, c0_, mach_design_);
+  if (dt_ > dt_limit_ * 1.0000001)
+    return fmt::format("time step {:.4g} s above the stability limit {:.4g} s", dt_, dt_limit_);
+  if (kind == "wall")
+    return "wall penetration: the wall pressure could not stop the particle -- check the wall thickness "
+           "(numerics.wall_layers) and lower numerics.dt_factor";
+  if (kind == "nan")
+    return "numerical blow-up with Mach and time step inside their limits -- lower numerics.dt_factor and check "
+           "the forcing for impulsive changes";
+  return "density drift with Mach and time step inside their limits: tensile instability or under-resolved "
+         "flow -- add numerics.background_pressure, refine the resolution or lower numerics.dt_factor";
+}
+
+std::optional<Diagnosis> StabilityGuard::check(const ParticleSet& ps, double t, long long step) const {
+  const std::string when = fmt::format("step {}, t = {:.6g} s", step, t);
+  std::size_t worst = ps.size();
+  double worst_dev = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.phase[i] != Phase::fluid) continue;
+    const bool finite = std::isfinite(ps.x[i]) && std::isfinite(ps.y[i]) && std::isfinite(ps.vx[i]) &&
+                        std::isfinite(ps.vy[i]) && std::isfinite(ps.rho[i]) && std::isfinite(ps.p[i]);
+    if (!finite)
+      return Diagnosis{"non-finite value (NaN or inf) in position, velocity, density or pressure",
+                       fmt::format("fluid particle id {}", ps.id[i]), when, likely_cause(ps, "nan")};
+    if (!geom_.in_fluid(ps.x[i], ps.y[i]))
+      return Diagnosis{"fluid particle left the fluid domain through a wall",
+                       fmt::format("fluid particle id {} at (x, y) = ({:.6g}, {:.6g}) m, {:.3g} m inside the wall",
+                                   ps.id[i], ps.x[i], ps.y[i], -geom_.signed_distance(ps.x[i], ps.y[i])),
+                       when, likely_cause(ps, "wall")};
+    const double dev = std::abs(ps.rho[i] / rho0_ - 1.0);
+    if (dev > worst_dev) {
+      worst_dev = dev;
+      worst = i;
+    }
+  }
+  if (worst_dev > limit_)
+    return Diagnosis{fmt::format("density deviation {:.3g} % above the {:.3g} % limit "
+                                 "(numerics.max_density_deviation)",
+                                 100 * worst_dev, 100 * limit_),
+                     fmt::format("fluid particle id {} at (x, y) = ({:.6g}, {:.6g}) m", ps.id[worst], ps.x[worst],
+                                 ps.y[worst]),
+                     when, likely_cause(ps, "density")};
+  return std::nullopt;
+}
+
+}  // namespace dmhs

@@ -1,0 +1,33 @@
+#pragma once
+// Stability guard: every few steps, look for NaN, density deviation above the
+// limit, and fluid particles that left the fluid domain through a wall. On a
+// violation it returns a diagnosis: what, where, when and the likely cause.
+#include <optional>
+#include <string>
+
+#include "geometry/channel_geometry.hpp"
+#include "particles/particle_set.hpp"
+#include "scene/resolved_scene.hpp"
+
+namespace dmhs {
+
+struct Diagnosis {
+  std::string what;   // e.g. "density deviation 4.1 % above the 3 % limit"
+  std::string where;  // particle id and position
+  std::string when;   // step and simulated time
+  std::string cause;  // likely cause and remedy
+  std::string message() const;
+};
+
+class StabilityGuard {
+ public:
+  StabilityGuard(const ResolvedScene& rs, ChannelGeometry g);
+  std::optional<Diagnosis> check(const ParticleSet& ps, double t, long long step) const;
+
+ private:
+  std::string likely_cause(const ParticleSet& ps, const std::string& kind) const;
+  double rho0_, limit_, c0_, dt_, dt_limit_, mach_design_;
+  ChannelGeometry geom_;
+};
+
+}  // namespace dmhs

@@ -1,0 +1,133 @@
+#include "io/vtk_snapshot.hpp"
+
+#include <fmt/format.h>
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <stdexcept>
+
+#include "io/atomic_file.hpp"
+
+namespace dmhs {
+
+namespace {
+vtkNew<vtkDoubleArray> scalar(const char* name, const std::vector<double>& v) {
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfTuples(static_cast<vtkIdType>(v.size()));
+  for (std::size_t i = 0; i < v.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), v[i]);
+  return a;
+}
+}  // namespace
+
+void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& ps, double time) {
+  const auto n = static_cast<vtkIdType>(ps.size());
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  pts->SetNumberOfPoints(n);
+  vtkNew<vtkCellArray> verts;
+  for (vtkIdType i = 0; i < n; ++i) {
+    pts->SetPoint(i, ps.x[static_cast<std::size_t>(i)], ps.y[static_cast<std::size_t>(i)], 0.0);
+    verts->InsertNextCell(1, &i);
+  }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(pts);
+  poly->SetVerts(verts);
+  vtkNew<vtkDoubleArray> vel;
+  vel->SetName("velocity");
+  vel->SetNumberOfComponents(3);
+  vel->SetNumberOfTuples(n);
+  for (vtkIdType i = 0; i < n; ++i)
+    vel->SetTuple3(i, ps.vx[static_cast<std::size_t>(i)], ps.vy[static_cast<std::size_t>(i)], 0.0);
+  auto* pd = poly->GetPointData();
+  pd->AddArray(vel);
+  pd->AddArray(scalar("density", ps.rho));
+  pd->AddArray(scalar("pressure", ps.p));
+  pd->AddArray(scalar("shear_stress", ps.tau));
+  pd->AddArray(scalar("mass", ps.m));
+  vtkNew<vtkUnsignedCharArray> phase;
+  phase->SetName("phase");
+  phase->SetNumberOfTuples(n);
+  vtkNew<vtkIntArray> id;
+  id->SetName("id");
+  id->SetNumberOfTuples(n);
+  for (vtkIdType i = 0; i < n; ++i) {
+    phase->SetValue(i, static_cast<unsigned char>(ps.phase[static_cast<std::size_t>(i)]));
+    id->SetValue(i, ps.id[static_cast<std::size_t>(i)]);
+  }
+  pd->AddArray(phase);
+  pd->AddArray(id);
+  vtkNew<vtkDoubleArray> t;
+  t->SetName("TimeValue");
+  t->InsertNextValue(time);
+  poly->GetFieldData()->AddArray(t);
+
+  const auto tmp = temporary_path_for(path);
+  vtkNew<vtkXMLPolyDataWriter> w;
+  w->SetFileName(tmp.string().c_str());
+  w->SetInputData(poly);
+  w->SetDataModeToAppended();
+  w->SetCompressorTypeToZLib();
+  if (w->Write() != 1) {
+    std::filesystem::remove(tmp);
+    throw std::runtime_error(fmt::format("VTK writer failed on {}", path.string()));
+  }
+  commit_file(tmp, path);
+}
+
+ParticleSet read_particles_vtp(const std::filesystem::path& path) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error(fmt::format("{}: no such file", path.string()));
+  vtkNew<vtkXMLPolyDataReader> r;
+  r->SetFileName(path.string().c_str());
+  r->Update();
+  vtkPolyData* poly = r->GetOutput();
+  if (!poly || !poly->GetPoints()) throw std::runtime_error(fmt::format("{}: not a particle snapshot", path.string()));
+  const auto n = static_cast<std::size_t>(poly->GetNumberOfPoints());
+  ParticleSet ps;
+  ps.resize(n);
+  auto* pd = poly->GetPointData();
+  auto need = [&](const char* name) {
+    auto* a = pd->GetArray(name);
+    if (!a) throw std::runtime_error(fmt::format("{}: missing point array '{}'", path.string(), name));
+    return a;
+  };
+  auto *vel = need("velocity"), *rho = need("density"), *p = need("pressure"), *ph = need("phase"), *id = need("id");
+  for (std::size_t i = 0; i < n; ++i) {
+    double xyz[3];
+    poly->GetPoint(static_cast<vtkIdType>(i), xyz);
+    const auto k = static_cast<vtkIdType>(i);
+    ps.x[i] = xyz[0];
+    ps.y[i] = xyz[1];
+    ps.vx[i] = vel->GetComponent(k, 0);
+    ps.vy[i] = vel->GetComponent(k, 1);
+    ps.rho[i] = rho->GetComponent(k, 0);
+    ps.p[i] = p->GetComponent(k, 0);
+    ps.phase[i] = static_cast<Phase>(static_cast<int>(ph->GetComponent(k, 0)));
+    ps.id[i] = static_cast<std::int32_t>(id->GetComponent(k, 0));
+  }
+  return ps;
+}
+
+void PvdSeries::add(double time, const std::string& relative_file) {
+  entries_.emplace_back(time, relative_file);
+  write();
+}
+
+void PvdSeries::write() const {
+  std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n";
+  for (const auto& [t, f] : entries_)
+    s += fmt::format("    <DataSet timestep=\"{:.17g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, f);
+  s += "  </Collection>\n</VTKFile>\n";
+  write_text_atomic(path_, s);
+}
+
+}  // namespace dmhs

@@ -1,0 +1,34 @@
+#pragma once
+// Particle snapshots as VTK XML PolyData (.vtp, through VTK's writer) and the
+// ParaView .pvd collection that lists them with their times.
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "particles/particle_set.hpp"
+
+namespace dmhs {
+
+/// Write all particles (fluid and walls) with velocity, density, pressure, shear
+/// stress, mass, phase and id as point data; atomic.
+void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& ps, double time);
+
+/// Read a .vtp particle snapshot back (positions, velocity, density, pressure, phase, id).
+ParticleSet read_particles_vtp(const std::filesystem::path& path);
+
+class PvdSeries {
+ public:
+  explicit PvdSeries(std::filesystem::path pvd_path) : path_(std::move(pvd_path)) {}
+  /// Record a snapshot file (relative to the .pvd) and rewrite the .pvd atomically.
+  void add(double time, const std::string& relative_file);
+  const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
+  void set_entries(std::vector<std::pair<double, std::string>> e) { entries_ = std::move(e); }
+  void write() const;
+
+ private:
+  std::filesystem::path path_;
+  std::vector<std::pair<double, std::string>> entries_;
+};
+
+}  // namespace dmhs

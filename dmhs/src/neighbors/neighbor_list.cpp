@@ -1,0 +1,106 @@
+#include "neighbors/neighbor_list.hpp"
+
+#include <numeric>
+
+namespace dmhs {
+
+NeighborList::NeighborList(double length, double y_min, double y_max, double radius, double skin)
+    : grid_(length, y_min, y_max, radius + skin), search_radius_(radius + skin), skin_(skin) {}
+
+std::vector<std::uint32_t> NeighborList::cell_order(const ParticleSet& ps) const {
+  const std::size_t n = ps.size();
+  std::vector<std::uint32_t> cell(n), count(grid_.cells() + 1, 0), order(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell[i] = grid_.cell(ps.x[i], ps.y[i]);
+    ++count[cell[i] + 1];
+  }
+  std::partial_sum(count.begin(), count.end(), count.begin());
+  for (std::size_t i = 0; i < n; ++i) order[count[cell[i]]++] = static_cast<std::uint32_t>(i);
+  return order;
+}
+
+void NeighborList::build(const ParticleSet& ps) {
+  const std::size_t n = ps.size();
+  const std::uint32_t nc = grid_.cells();
+  // Bin particles into cells (counting sort).
+  cell_start_.assign(nc + 1, 0);
+  std::vector<std::uint32_t> cell(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cell[i] = grid_.cell(ps.x[i], ps.y[i]);
+    ++cell_start_[cell[i] + 1];
+  }
+  std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
+  cell_items_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  const double r2max = search_radius_ * search_radius_;
+  const double L = grid_.length, halfL = 0.5 * L;
+  const int ncx = grid_.ncx, ncy = grid_.ncy;
+
+  // Visit the 3x3 block of cells around particle i, x periodic; call f(j) for each
+  // candidate within the search radius.
+  auto visit = [&](std::size_t i, auto&& f) {
+    const int cxi = grid_.cx(ps.x[i]), cyi = grid_.cy(ps.y[i]);
+    const bool wall_i = ps.phase[i] == Phase::wall;
+    const int nx = ncx >= 3 ? 3 : ncx;
+    for (int oy = -1; oy <= 1; ++oy) {
+      const int cyj = cyi + oy;
+      if (cyj < 0 || cyj >= ncy) continue;
+      for (int k = 0; k < nx; ++k) {
+        const int ox = ncx >= 3 ? k - 1 : k - cxi;
+        const int cxj = ((cxi + ox) % ncx + ncx) % ncx;
+        const std::uint32_t c = static_cast<std::uint32_t>(cyj * ncx + cxj);
+        for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
+          const std::uint32_t j = cell_items_[s];
+          if (j == i) continue;
+          if (wall_i && ps.phase[j] == Phase::wall) continue;
+          double dx = ps.x[i] - ps.x[j];
+          if (dx > halfL) dx -= L;
+          else if (dx < -halfL) dx += L;
+          const double dy = ps.y[i] - ps.y[j];
+          if (dx * dx + dy * dy < r2max) f(j);
+        }
+      }
+    }
+  };
+
+  counts_.assign(n, 0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t c = 0;
+    visit(i, [&c](std::uint32_t) { ++c; });
+    counts_[i] = c;
+  }
+  offsets_.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + counts_[i];
+  nbr_.resize(offsets_[n]);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t k = offsets_[i];
+    visit(i, [&](std::uint32_t j) { nbr_[k++] = j; });
+  }
+  x0_ = ps.x;
+  y0_ = ps.y;
+  ++builds_;
+}
+
+bool NeighborList::needs_rebuild(const ParticleSet& ps) const {
+  if (x0_.size() != ps.size()) return true;
+  const double lim2 = 0.25 * skin_ * skin_;
+  const double L = grid_.length, halfL = 0.5 * L;
+  const std::size_t n = ps.size();
+  int moved = 0;
+#pragma omp parallel for schedule(static) reduction(| : moved)
+  for (std::size_t i = 0; i < n; ++i) {
+    double dx = ps.x[i] - x0_[i];
+    if (dx > halfL) dx -= L;
+    else if (dx < -halfL) dx += L;
+    const double dy = ps.y[i] - y0_[i];
+    moved |= (dx * dx + dy * dy > lim2) ? 1 : 0;
+  }
+  return moved != 0;
+}
+
+}  // namespace dmhs

@@ -1,0 +1,42 @@
+#pragma once
+// Verlet neighbour list in compressed-row form, built from a periodic cell grid,
+// with a skin so it can be reused for many steps. Fluid particles list every
+// neighbour (fluid and wall); wall particles list only fluid neighbours (all the
+// wall condition needs). Lists are full (each pair appears from both sides) so
+// that each particle accumulates only its own sums: no races, and results that
+// do not depend on the number of threads.
+#include <cstdint>
+#include <vector>
+
+#include "neighbors/cell_grid.hpp"
+#include "particles/particle_set.hpp"
+
+namespace dmhs {
+
+class NeighborList {
+ public:
+  NeighborList(double length, double y_min, double y_max, double radius, double skin);
+
+  /// Permutation that sorts particles by cell (stable, so deterministic).
+  std::vector<std::uint32_t> cell_order(const ParticleSet& ps) const;
+  /// Build the list for the current positions and remember them for the skin test.
+  void build(const ParticleSet& ps);
+  /// True once some fluid particle moved more than half the skin since the last build.
+  bool needs_rebuild(const ParticleSet& ps) const;
+
+  std::uint32_t begin(std::size_t i) const { return offsets_[i]; }
+  std::uint32_t end(std::size_t i) const { return offsets_[i + 1]; }
+  const std::vector<std::uint32_t>& neighbors() const { return nbr_; }
+  std::size_t pairs() const { return nbr_.size(); }
+  long long builds() const { return builds_; }
+  double length() const { return grid_.length; }
+
+ private:
+  CellGrid grid_;
+  double search_radius_, skin_;
+  std::vector<std::uint32_t> offsets_, nbr_, cell_start_, cell_items_, counts_;
+  std::vector<double> x0_, y0_;
+  long long builds_ = 0;
+};
+
+}  // namespace dmhs

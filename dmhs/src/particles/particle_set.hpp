@@ -1,0 +1,37 @@
+#pragma once
+// Structure-of-arrays particle storage shared by every physics term.
+// Fluid and wall particles live in one set (distinguished by `phase`) so that a
+// single neighbour list and cell sort serve both.
+#include <cstdint>
+#include <vector>
+
+namespace dmhs {
+
+enum class Phase : std::uint8_t { fluid = 0, wall = 1 };
+
+struct ParticleSet {
+  // Kinematics [m], [m/s], [m/s^2]
+  std::vector<double> x, y, vx, vy, ax, ay;
+  // Velocity seen by the viscous term: fluid -> predicted v(t+dt); wall -> ghost
+  // velocity of the generalized wall condition (2 v_wall - extrapolated fluid v).
+  std::vector<double> ux, uy;
+  // Velocity seen by the continuity equation: fluid -> predicted v; wall -> its own velocity.
+  std::vector<double> wx, wy;
+  // Density [kg/m^3], its rate [kg/m^3/s], pressure [Pa], mass per unit depth [kg/m]
+  std::vector<double> rho, drho, p, m;
+  // Shear stress magnitude tau = mu sqrt(2 S:S) [Pa] (filled at output times)
+  std::vector<double> tau;
+  // Isotropic second moment of the kernel gradient, C_i = -(1/2) sum_j V_j r_ij^2 F_ij
+  // (1 for a complete, continuous support); normalises the SPH operators.
+  std::vector<double> moment;
+  std::vector<Phase> phase;
+  std::vector<std::int32_t> id;  // stable identity across re-sorting
+
+  std::size_t size() const { return x.size(); }
+  void resize(std::size_t n);
+  /// Reorder every array: new[i] = old[order[i]].
+  void permute(const std::vector<std::uint32_t>& order);
+  std::size_t count(Phase ph) const;
+};
+
+}  // namespace dmhs

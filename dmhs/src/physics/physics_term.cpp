@@ -1,0 +1,40 @@
+#include "physics/physics_term.hpp"
+
+#include <fmt/format.h>
+
+#include "scene/scene_error.hpp"
+#include "sph/terms.hpp"
+
+namespace dmhs {
+
+std::unique_ptr<PhysicsTerm> TermRegistry::create(const std::string& name, const ResolvedScene& rs) const {
+  auto it = factories_.find(name);
+  if (it == factories_.end())
+    throw SceneError(fmt::format("physics term '{}' is not registered; known terms: {}", name, fmt::join(names(), ", ")));
+  return it->second(rs);
+}
+
+std::vector<std::string> TermRegistry::names() const {
+  std::vector<std::string> n;
+  for (const auto& [k, v] : factories_) n.push_back(k);
+  return n;
+}
+
+TermRegistry builtin_terms() {
+  TermRegistry r;
+  r.add("summation_density", make_summation_density);
+  r.add("tait_eos", make_tait_eos);
+  r.add("generalized_wall", make_generalized_wall);
+  r.add("sph_fluid", make_sph_fluid);
+  r.add("body_force", make_body_force);
+  return r;
+}
+
+std::vector<std::string> terms_for(const ResolvedScene& rs) {
+  std::vector<std::string> t;
+  if (rs.scene.numerics.density == DensityMethod::summation) t.push_back("summation_density");
+  t.insert(t.end(), {"tait_eos", "generalized_wall", "sph_fluid", "body_force"});
+  return t;
+}
+
+}  // namespace dmhs

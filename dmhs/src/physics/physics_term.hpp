@@ -1,0 +1,51 @@
+#pragma once
+// A physics term acts on the whole particle set once per step (LAMMPS "style"):
+// dispatch is once per term per step; the pair loops inside are concrete, inlined
+// code with no virtual calls.
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "neighbors/neighbor_list.hpp"
+#include "particles/particle_set.hpp"
+#include "scene/resolved_scene.hpp"
+
+namespace dmhs {
+
+struct StepContext {
+  double time;        // time at which forces are evaluated [s]
+  double dt;          // current step [s]
+  double gx, gy;      // body acceleration at `time` [m/s^2]
+  const NeighborList& neighbors;
+};
+
+class PhysicsTerm {
+ public:
+  virtual ~PhysicsTerm() = default;
+  virtual std::string name() const = 0;
+  /// Accumulate into ax, ay, drho (zeroed by the integrator before the first term)
+  /// or set auxiliary fields (pressure, wall state) that later terms read.
+  virtual void apply(ParticleSet& ps, const StepContext& ctx) = 0;
+};
+
+/// Terms registered by name; a scene switches terms on by name.
+class TermRegistry {
+ public:
+  using Factory = std::function<std::unique_ptr<PhysicsTerm>(const ResolvedScene&)>;
+  void add(const std::string& name, Factory f) { factories_[name] = std::move(f); }
+  std::unique_ptr<PhysicsTerm> create(const std::string& name, const ResolvedScene& rs) const;
+  std::vector<std::string> names() const;
+
+ private:
+  std::map<std::string, Factory> factories_;
+};
+
+/// Registry holding every built-in term.
+TermRegistry builtin_terms();
+
+/// Term names a scene needs, in execution order.
+std::vector<std::string> terms_for(const ResolvedScene& rs);
+
+}  // namespace dmhs

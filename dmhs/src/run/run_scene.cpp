@@ -1,0 +1,330 @@
+#include "run/run_scene.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+#include "analysis/channel_reference.hpp"
+#include "analysis/flow_measures.hpp"
+#include "analysis/harmonic_fit.hpp"
+#include "analysis/shear_stress.hpp"
+#include "analysis/wall_traction.hpp"
+#include "core/version.hpp"
+#include "integrator/simulation.hpp"
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
+#include "io/vtk_snapshot.hpp"
+#include "run/progress.hpp"
+
+namespace dmhs {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+/// Relative L2 error of the fluid x-velocity against u_exact(y) at one time:
+///   e = ||u - u_ex|| / ||u_ex||  over all fluid particles,
+/// and the same difference normalised by the peak exact speed (meaningful near flow reversal).
+json profile_error(const ParticleSet& ps, const ChannelReference& ref, double t) {
+  double num = 0, den = 0, peak = 0, linf = 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.phase[i] != Phase::fluid) continue;
+    const double ue = ref.velocity(ps.y[i], t);
+    const double d = ps.vx[i] - ue;
+    num += d * d;
+    den += ue * ue;
+    peak = std::max(peak, std::abs(ue));
+    linf = std::max(linf, std::abs(d));
+    ++n;
+  }
+  json j;
+  j["time_s"] = t;
+  j["rel_l2"] = den > 0 ? std::sqrt(num / den) : 0.0;
+  j["rms_over_peak"] = peak > 0 ? std::sqrt(num / static_cast<double>(n)) / peak : 0.0;
+  j["max_abs_error_m_per_s"] = linf;
+  j["exact_peak_m_per_s"] = peak;
+  return j;
+}
+
+/// Mean velocity of each fluid particle row (bins of width dx across the channel).
+std::vector<std::pair<double, double>> row_profile(const ParticleSet& ps, double Z, double dx, int rows) {
+  std::vector<double> sy(rows, 0), su(rows, 0);
+  std::vector<int> c(rows, 0);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.phase[i] != Phase::fluid) continue;
+    const int r = std::clamp(static_cast<int>((ps.y[i] + Z) / dx), 0, rows - 1);
+    sy[r] += ps.y[i];
+    su[r] += ps.vx[i];
+    ++c[r];
+  }
+  std::vector<std::pair<double, double>> p;
+  for (int r = 0; r < rows; ++r)
+    if (c[r]) p.emplace_back(sy[r] / c[r], su[r] / c[r]);
+  return p;
+}
+
+std::string fingerprint(const ResolvedScene& rs) {
+  return fmt::format("{:x}", std::hash<std::string>{}(resolved_scene_toml(rs)));
+}
+
+}  // namespace
+
+RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
+  const int threads = opt.threads > 0 ? opt.threads : rs.scene.run.threads;
+  if (threads > 0) omp_set_num_threads(threads);
+  const auto& d = rs.derived;
+  const auto& s = rs.scene;
+  const double Z = s.channel.half_width;
+  const bool write = !opt.out_dir.empty();
+  const fs::path out = opt.out_dir;
+  const auto reference = s.reference.exact ? channel_reference(rs) : std::nullopt;
+
+  Simulation sim(rs, initial_profile(rs));
+  StabilityGuard guard(rs, sim.geometry());
+
+  RunResult result;
+  ProbeTable& probes = result.probes;
+  probes.columns = {"time_s", "step", "g_x_m_per_s2", "bulk_velocity_m_per_s", "centreline_velocity_m_per_s",
+                    "wall_shear_lower_pa", "wall_shear_upper_pa", "max_density_deviation", "kinetic_energy_j_per_m",
+                    "max_speed_m_per_s"};
+  if (reference) probes.columns.insert(probes.columns.end(), {"centreline_exact_m_per_s", "wall_shear_exact_pa"});
+  json records = json::array();  // per reference time
+  std::string profiles_csv = "time_s,y_m,u_particles_m_per_s,u_exact_m_per_s\n";
+  PvdSeries pvd(out / "particles.pvd");
+
+  long long next_snapshot = 0, next_reference = 0;
+  double next_probe = 0, next_checkpoint = s.run.checkpoint_interval > 0 ? s.run.checkpoint_interval : 1e300;
+  const double t_end = s.run.end_time;
+  auto snapshot_time = [&](long long k) { return s.output.snapshots > 0 ? t_end * static_cast<double>(k) / s.output.snapshots : 1e300; };
+  auto reference_time = [&](long long k) {
+    return k < static_cast<long long>(s.reference.times.size()) ? s.reference.times[k] : 1e300;
+  };
+
+  if (write) {
+    fs::create_directories(out / "snapshots");
+    write_text_atomic(out / "scene.resolved.toml", resolved_scene_toml(rs));
+  }
+  const FlowMeasures initial = measure_flow(sim.particles(), s.fluid.density, d.dx);
+
+  if (opt.resume) {
+    CheckpointData c = read_checkpoint(out / "checkpoint.bin");
+    if (c.scene_fingerprint != fingerprint(rs))
+      throw std::runtime_error("checkpoint.bin belongs to a different resolved scene; cannot resume");
+    sim.restore(std::move(c.particles), c.time, c.step);
+    sim.forcing().set_state(c.forcing_state);
+    next_snapshot = c.next_snapshot;
+    next_reference = c.next_reference;
+    next_probe = c.next_probe_time;
+    next_checkpoint = c.next_checkpoint_time;
+    probes.rows = std::move(c.probe_rows);
+    pvd.set_entries(std::move(c.pvd_entries));
+    json saved = json::parse(c.records_json);
+    records = saved["records"];
+    profiles_csv = saved["profiles_csv"].get<std::string>();
+  }
+
+  auto record_probe = [&]() {
+    const ParticleSet& ps = sim.particles();
+    const FlowMeasures f = measure_flow(ps, s.fluid.density, d.dx);
+    const WallTraction wt = wall_traction(rs, ps, sim.neighbors());
+    std::vector<double> row = {sim.time(),      static_cast<double>(sim.steps()), sim.current_gx(),
+                               f.bulk_velocity, f.centreline_velocity,            wt.lower,
+                               wt.upper,        f.max_density_deviation,          f.kinetic_energy,
+                               f.max_speed};
+    if (reference) {
+      const double t = sim.time();
+      row.push_back(centreline_mean(ps, d.dx, [&](double y) { return reference->velocity(y, t); }));
+      row.push_back(s.fluid.viscosity * reference->wall_shear_rate(t));
+    }
+    probes.add(std::move(row));
+  };
+  auto write_snapshot = [&](const ParticleSet& ps, double t, const std::string& name) {
+    write_particles_vtp(out / "snapshots" / name, ps, t);
+  };
+  auto take_snapshot = [&]() {
+    compute_shear_stress(rs, sim.particles(), sim.neighbors());
+    if (write) {
+      const std::string name = fmt::format("particles_{:05d}.vtp", next_snapshot);
+      write_snapshot(sim.particles(), sim.time(), name);
+      pvd.add(sim.time(), "snapshots/" + name);
+    }
+  };
+  auto take_reference_sample = [&]() {
+    const double t = sim.time();
+    json j = profile_error(sim.particles(), *reference, t);
+    const WallTraction wt = wall_traction(rs, sim.particles(), sim.neighbors());
+    const double wss_exact = s.fluid.viscosity * reference->wall_shear_rate(t);
+    j["wall_shear_pa"] = wt.mean();
+    j["wall_shear_exact_pa"] = wss_exact;
+    j["wall_shear_rel_error"] = wss_exact != 0 ? wt.mean() / wss_exact - 1.0 : 0.0;
+    records.push_back(j);
+    for (const auto& [y, u] : row_profile(sim.particles(), Z, d.dx, d.particles_across))
+      profiles_csv += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g}\n", t, y, u, reference->velocity(y, t));
+  };
+  auto save_checkpoint = [&]() {
+    CheckpointData c;
+    c.scene_fingerprint = fingerprint(rs);
+    c.time = sim.time();
+    c.step = sim.steps();
+    c.forcing_state = sim.forcing().state();
+    c.next_snapshot = next_snapshot;
+    c.next_reference = next_reference;
+    c.next_probe_time = next_probe;
+    c.next_checkpoint_time = next_checkpoint;
+    c.probe_columns = probes.columns;
+    c.probe_rows = probes.rows;
+    c.pvd_entries = pvd.entries();
+    c.records_json = json{{"records", records}, {"profiles_csv", profiles_csv}}.dump();
+    c.particles = sim.particles();
+    write_checkpoint(out / "checkpoint.bin", c);
+  };
+  // Events due at the current time.
+  const double eps = 1e-9 * d.dt;
+  auto handle_events = [&]() {
+    if (sim.time() >= next_probe - eps) {
+      record_probe();
+      next_probe += d.probe_interval;
+    }
+    while (next_snapshot <= s.output.snapshots && sim.time() >= snapshot_time(next_snapshot) - eps) {
+      take_snapshot();
+      ++next_snapshot;
+    }
+    while (reference && sim.time() >= reference_time(next_reference) - eps) {
+      take_reference_sample();
+      ++next_reference;
+    }
+  };
+
+  Progress progress(opt.quiet ? Progress::Mode::quiet : Progress::detect(false), t_end);
+  const auto wall_start = std::chrono::steady_clock::now();
+  if (!opt.resume) handle_events();
+  ParticleSet last_valid = sim.particles();
+  double last_valid_time = sim.time();
+  const long long steps_at_start = sim.steps();
+  const double time_at_start = sim.time();
+
+  while (sim.time() < t_end - eps) {
+    const double t_event = std::min({snapshot_time(next_snapshot), reference ? reference_time(next_reference) : 1e300, t_end});
+    const double h = std::min(d.dt, t_event - sim.time());
+    sim.step(h);
+    const bool at_event = sim.time() >= t_event - eps;
+    if (sim.steps() % s.numerics.guard_interval == 0 || at_event) {
+      if (auto diag = guard.check(sim.particles(), sim.time(), sim.steps())) {
+        result.ok = false;
+        result.failure = diag;
+        break;
+      }
+      last_valid = sim.particles();
+      last_valid_time = sim.time();
+    }
+    handle_events();
+    if (write && sim.time() >= next_checkpoint - eps) {
+      save_checkpoint();
+      next_checkpoint += s.run.checkpoint_interval;
+    }
+    progress.update(sim.steps(), sim.time());
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  progress.finish(sim.steps(), sim.time());
+
+  // ---- metrics ----
+  json& m = result.metrics;
+  const FlowMeasures final_state = measure_flow(sim.particles(), s.fluid.density, d.dx);
+  const long long steps_run = sim.steps() - steps_at_start;
+  const double particle_steps = static_cast<double>(steps_run) * static_cast<double>(rs.n_particles());
+  m["scene"] = s.name;
+  m["dmhs_version"] = kVersion;
+  m["status"] = result.ok ? "ok" : "failed";
+  m["wall_time_s"] = wall;
+  m["steps"] = sim.steps();
+  m["steps_this_run"] = steps_run;
+  m["simulated_time_s"] = sim.time();
+  m["threads"] = omp_get_max_threads();
+  m["particles"] = {{"fluid", d.n_fluid}, {"wall", d.n_wall}, {"total", rs.n_particles()}};
+  m["particle_steps"] = particle_steps;
+  m["particle_steps_per_second"] = wall > 0 ? particle_steps / wall : 0.0;
+  m["simulated_seconds_per_wall_second"] = wall > 0 ? (sim.time() - time_at_start) / wall : 0.0;
+  m["dt_s"] = d.dt;
+  m["dt_limited_by"] = d.dt_limited_by;
+  m["neighbor_list_builds"] = sim.neighbors().builds();
+  m["mean_neighbors_in_list"] = static_cast<double>(sim.neighbors().pairs()) / static_cast<double>(rs.n_particles());
+  m["physics_terms"] = sim.term_names();
+  m["mass"] = {{"initial_kg_per_m", initial.mass},
+               {"final_kg_per_m", final_state.mass},
+               {"fluid_particles_initial", initial.fluid_particles},
+               {"fluid_particles_final", final_state.fluid_particles},
+               {"relative_change", (final_state.mass - initial.mass) / initial.mass}};
+  m["max_density_deviation_final"] = final_state.max_density_deviation;
+  if (result.failure) {
+    m["failure"] = {{"what", result.failure->what},
+                    {"where", result.failure->where},
+                    {"when", result.failure->when},
+                    {"likely_cause", result.failure->cause},
+                    {"last_valid_time_s", last_valid_time}};
+  }
+  if (reference) {
+    json r;
+    r["solution"] = reference->name;
+    r["profiles"] = records;
+    double worst = 0;
+    for (const auto& j : records) worst = std::max(worst, j["rel_l2"].get<double>());
+    r["max_profile_rel_l2"] = worst;
+    if (result.ok && s.forcing.kind == ForcingKind::constant) {
+      // Friction balance: total wall force against the total body force M g.
+      const WallTraction wt = wall_traction(rs, sim.particles(), sim.neighbors());
+      const double body = final_state.mass * d.g0;
+      r["friction_balance"] = {{"wall_force_n_per_m", wt.total_force},
+                               {"body_force_n_per_m", body},
+                               {"relative_imbalance", wt.total_force / body - 1.0}};
+    }
+    if (result.ok && s.forcing.kind == ForcingKind::sinusoidal && probes.rows.size() > 8) {
+      const double period = 2 * std::numbers::pi / d.omega;
+      const double window = s.reference.fit_window > 0 ? s.reference.fit_window : period;
+      std::vector<double> tt, uc, ue, wc, we;
+      const auto T = probes.series("time_s"), U = probes.series("centreline_velocity_m_per_s"),
+                 UE = probes.series("centreline_exact_m_per_s"), WL = probes.series("wall_shear_lower_pa"),
+                 WU = probes.series("wall_shear_upper_pa"), WE = probes.series("wall_shear_exact_pa");
+      for (std::size_t k = 0; k < T.size(); ++k)
+        if (T[k] >= sim.time() - window - eps) {
+          tt.push_back(T[k]);
+          uc.push_back(U[k]);
+          ue.push_back(UE[k]);
+          wc.push_back(0.5 * (WL[k] + WU[k]));
+          we.push_back(WE[k]);
+        }
+      auto compare = [&](const std::vector<double>& a, const std::vector<double>& b) {
+        const HarmonicFit fa = fit_harmonic(tt, a, d.omega), fb = fit_harmonic(tt, b, d.omega);
+        return json{{"amplitude", fa.amplitude},
+                    {"amplitude_exact", fb.amplitude},
+                    {"amplitude_rel_error", fa.amplitude / fb.amplitude - 1.0},
+                    {"phase_rad", fa.phase},
+                    {"phase_exact_rad", fb.phase},
+                    {"phase_error_deg", phase_difference(fa.phase, fb.phase) * 180.0 / std::numbers::pi},
+                    {"fit_window_s", window},
+                    {"samples", tt.size()}};
+      };
+      r["centreline"] = compare(uc, ue);
+      r["wall_shear"] = compare(wc, we);
+    }
+    m["reference"] = r;
+  }
+
+  if (write) {
+    probes.write_csv(out / "probes.csv");
+    if (reference) write_text_atomic(out / "profiles.csv", profiles_csv);
+    if (result.failure) {
+      write_particles_vtp(out / "last_valid.vtp", last_valid, last_valid_time);
+      write_text_atomic(out / "failure.txt", result.failure->message() + "\n");
+    }
+    write_text_atomic(out / "metrics.json", m.dump(2) + "\n");
+  }
+  return result;
+}
+
+}  // namespace dmhs

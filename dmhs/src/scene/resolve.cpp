@@ -1,0 +1,186 @@
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "exact/channel_exact.hpp"
+#include "scene/resolved_scene.hpp"
+#include "scene/scene_error.hpp"
+#include "sph/lattice_moment.hpp"
+#include "sph/with_kernel.hpp"
+
+namespace dmhs {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Particles across 2Z. Level 1 puts 40 across the channel; for oscillatory forcing it
+/// also puts at least 4 particles in the Stokes layer delta = sqrt(2 nu/omega).
+/// Each level doubles (level 0 halves) the count.
+int default_particles_across(const Scene& s, double stokes_layer) {
+  const double Z = s.channel.half_width;
+  double n = 40.0;
+  if (stokes_layer > 0) n = std::max(n, 8.0 * Z / stokes_layer);
+  n *= std::pow(2.0, s.resolution.level - 1);
+  int ni = static_cast<int>(std::ceil(n - 1e-9));
+  if (ni % 2) ++ni;  // even: rows symmetric about the centreline
+  return std::max(ni, 10);
+}
+
+/// Expected max |u| over the run, from the exact channel solution of the forcing.
+double expected_max_velocity(const Scene& s, const DerivedParameters& d, std::string& source) {
+  const double Z = s.channel.half_width;
+  const exact::ChannelFluid cf{Z, d.nu};
+  switch (s.forcing.kind) {
+    case ForcingKind::constant:
+      source = "steady Poiseuille centreline |g| Z^2 / (2 nu)";
+      return std::abs(d.g0) * Z * Z / (2.0 * d.nu);
+    case ForcingKind::flux_controlled:
+      source = "Poiseuille peak 1.5 |U_mean|";
+      return 1.5 * std::abs(s.forcing.mean_velocity);
+    case ForcingKind::sinusoidal: {
+      double umax = 0;
+      if (s.initial.velocity == InitialVelocity::developed) {
+        const exact::WomersleyPeriodic w(cf, d.g0, d.omega, s.forcing.phase);
+        for (int j = 0; j <= 200; ++j) umax = std::max(umax, std::abs(w.complex_amplitude(-Z + Z * j / 200.0)));
+        source = "max over y of the periodic Womersley amplitude";
+      } else {
+        const exact::WomersleyStartup w(cf, d.g0, d.omega, s.forcing.phase, 400);
+        const double period = 2 * std::numbers::pi / d.omega;
+        const double t_end = std::min(s.run.end_time, 20 * period);
+        const int nt = std::min(2000, std::max(64, static_cast<int>(64 * t_end / period)));
+        for (int i = 1; i <= nt; ++i)
+          for (int j = 0; j <= 20; ++j)
+            umax = std::max(umax, std::abs(w.velocity(-Z + Z * j / 20.0, t_end * i / nt)));
+        source = "max over y and t of the start-up-from-rest series";
+      }
+      return umax;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+ResolvedScene resolve(const Scene& scene) {
+  ResolvedScene rs{scene, {}};
+  const Scene& s = rs.scene;
+  DerivedParameters& d = rs.derived;
+  const double Z = s.channel.half_width;
+  const auto& num = s.numerics;
+
+  d.nu = s.fluid.viscosity / s.fluid.density;
+  d.viscous_time = 4.0 * Z * Z / d.nu;
+
+  // Forcing amplitude; for sinusoidal forcing the target velocity sets g0 when given:
+  // the periodic centreline amplitude is |g0/(i w)| |1 - 1/cosh(k Z)|.
+  switch (s.forcing.kind) {
+    case ForcingKind::constant: d.g0 = s.forcing.acceleration; break;
+    case ForcingKind::sinusoidal: {
+      d.omega = 2.0 * std::numbers::pi * s.forcing.frequency;
+      d.stokes_layer = std::sqrt(2.0 * d.nu / d.omega);
+      d.womersley = Z * std::sqrt(d.omega / d.nu);
+      if (s.forcing.amplitude) {
+        d.g0 = *s.forcing.amplitude;
+      } else {
+        const exact::WomersleyPeriodic unit({Z, d.nu}, 1.0, d.omega);
+        d.g0 = *s.forcing.peak_velocity / std::abs(unit.complex_amplitude(0.0));
+      }
+      break;
+    }
+    case ForcingKind::flux_controlled: {
+      const double U = std::abs(s.forcing.mean_velocity);
+      d.flux_response_time = s.forcing.response_time.value_or(
+          U > 0 ? std::min(Z / U, 0.1 * Z * Z / d.nu) : 0.1 * Z * Z / d.nu);
+      // Steady friction 3 nu U / Z^2 plus the controller's push 2 U / tau.
+      d.g0 = 3.0 * d.nu * s.forcing.mean_velocity / (Z * Z);
+      break;
+    }
+  }
+  d.max_acceleration = std::abs(d.g0);
+  if (s.forcing.kind == ForcingKind::flux_controlled)
+    d.max_acceleration += 2.0 * std::abs(s.forcing.mean_velocity) / d.flux_response_time;
+
+  // Lattice.
+  if (s.resolution.particles_across) {
+    d.particles_across = *s.resolution.particles_across;
+  } else if (s.resolution.dx) {
+    d.particles_across = static_cast<int>(std::lround(2.0 * Z / *s.resolution.dx));
+  } else {
+    d.particles_across = default_particles_across(s, d.stokes_layer);
+  }
+  if (d.particles_across < 10)
+    throw SceneError(fmt::format("resolution: {} particles across the channel is too few; allowed at least 10 "
+                                 "(resolution.dx <= {:g} m)",
+                                 d.particles_across, 2.0 * Z / 10));
+  d.dx = 2.0 * Z / d.particles_across;
+  d.support = num.support_factor * d.dx;
+  d.h = 0.5 * d.support;
+  d.skin = num.skin_factor * d.support;
+  d.cell_size = d.support + d.skin;
+  d.wall_layers = num.wall_layers.value_or(static_cast<int>(std::ceil(num.support_factor - 1e-9)));
+  if (d.wall_layers * d.dx < d.support - 0.5 * d.dx - 1e-12)
+    throw SceneError(fmt::format("numerics.wall_layers = {}: walls thinner than the kernel support; allowed [{}, 10]",
+                                 d.wall_layers, static_cast<int>(std::ceil(num.support_factor - 0.5 - 1e-9))));
+  d.columns = static_cast<int>(std::lround(s.channel.length / d.dx));
+  d.length = d.columns * d.dx;
+  if (d.length < 3.0 * d.cell_size - 1e-12)
+    throw SceneError(fmt::format("geometry.length = {:g} m is shorter than three neighbour cells; allowed "
+                                 "[{:g}, 1000] m at this resolution",
+                                 s.channel.length, 3.0 * d.cell_size));
+  d.particle_mass = s.fluid.density * d.dx * d.dx;
+  d.lattice_moment = with_kernel(num.kernel, d.support, [&](auto k) { return lattice_moment(k, d.dx); });
+  d.n_fluid = static_cast<long long>(d.particles_across) * d.columns;
+  d.n_wall = 2LL * d.wall_layers * d.columns;
+
+  // Velocity scale and sound speed: c0 >= u_max / Mach (weak compressibility) and the
+  // viscous criterion c0^2 >= nu u_max / (Z delta) of Morris et al. (1997) with the
+  // density variation delta = Mach^2.
+  if (num.max_velocity) {
+    d.u_max = *num.max_velocity;
+    d.u_max_source = "given (numerics.max_velocity)";
+  } else {
+    d.u_max = expected_max_velocity(s, d, d.u_max_source);
+  }
+  if (!(d.u_max > 0))
+    throw SceneError("forcing: the forcing drives no flow (expected max velocity 0); set a non-zero forcing or "
+                     "numerics.max_velocity > 0");
+  d.reynolds = d.u_max * Z / d.nu;
+  if (num.sound_speed) {
+    d.sound_speed = *num.sound_speed;
+    d.sound_speed_source = "given (numerics.sound_speed)";
+  } else {
+    const double c_mach = d.u_max / num.mach;
+    const double c_visc = std::sqrt(d.nu * d.u_max / (Z * num.mach * num.mach));
+    d.sound_speed = std::max(c_mach, c_visc);
+    d.sound_speed_source = c_mach >= c_visc ? fmt::format("u_max / Mach, Mach = {:g}", num.mach)
+                                            : "viscous limit sqrt(nu u_max / (Z Mach^2))";
+  }
+  d.eos_B = s.fluid.density * d.sound_speed * d.sound_speed / num.eos_exponent;
+
+  // Time step limits (Morris, Fox & Zhu 1997).
+  d.dt_acoustic = num.cfl_acoustic * d.h / (d.sound_speed + d.u_max);
+  d.dt_viscous = num.cfl_viscous * d.h * d.h / d.nu;
+  d.dt_force = d.max_acceleration > 0 ? num.cfl_force * std::sqrt(d.h / d.max_acceleration) : kInf;
+  d.dt_limit = std::min({d.dt_acoustic, d.dt_viscous, d.dt_force});
+  d.dt_limited_by = d.dt_limit == d.dt_acoustic ? "acoustic" : d.dt_limit == d.dt_viscous ? "viscous" : "force";
+  if (num.dt) {
+    if (*num.dt > d.dt_limit * (1.0 + 1e-12))
+      throw SceneError(fmt::format("numerics.dt = {:g} s exceeds the stability limit {:g} s set by the {} "
+                                   "criterion; allowed (0, {:g}] s",
+                                   *num.dt, d.dt_limit, d.dt_limited_by, d.dt_limit));
+    d.dt = *num.dt;
+  } else {
+    d.dt = num.dt_factor * d.dt_limit;
+  }
+  d.steps = static_cast<long long>(std::ceil(s.run.end_time / d.dt - 1e-9));
+  d.cost_particle_steps = static_cast<double>(d.steps) * static_cast<double>(d.n_fluid + d.n_wall);
+  d.probe_interval = s.output.probe_interval > 0 ? s.output.probe_interval : s.run.end_time / 1000.0;
+  d.probe_interval = std::max(d.probe_interval, d.dt);
+  return rs;
+}
+
+}  // namespace dmhs

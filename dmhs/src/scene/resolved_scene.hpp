@@ -1,0 +1,72 @@
+#pragma once
+// The resolved scene: the user's scene plus every derived numerical parameter
+// (particle spacing, smoothing length, sound speed, time step and its limiting
+// criterion, particle counts, cost). Everything downstream reads only this.
+#include <string>
+
+#include "scene/scene.hpp"
+
+namespace dmhs {
+
+struct DerivedParameters {
+  // Lattice and kernel
+  double dx = 0;             // particle spacing [m]
+  int particles_across = 0;  // fluid particles across 2Z
+  int columns = 0;           // particle columns along the periodic length
+  double length = 0;         // periodic length actually used = columns * dx [m]
+  int wall_layers = 0;       // wall particle layers on each side
+  double support = 0;        // kernel support radius r_c [m]
+  double h = 0;              // smoothing length r_c / 2 [m] (used in the time-step limits)
+  double skin = 0;           // Verlet skin [m]
+  double cell_size = 0;      // neighbour cell edge r_c + skin [m]
+  double particle_mass = 0;  // rho0 dx^2 [kg/m] per unit depth
+  double lattice_moment = 1; // kernel second moment C0 on the square lattice (1 = continuous limit)
+
+  // Fluid and flow estimates
+  double nu = 0;                 // kinematic viscosity [m^2/s]
+  double g0 = 0;                 // constant g, or sinusoidal amplitude g0 [m/s^2]
+  double omega = 0;              // 2 pi f [rad/s] (sinusoidal)
+  double flux_response_time = 0; // flux controller time constant [s]
+  double max_acceleration = 0;   // |g| max expected [m/s^2]
+  double u_max = 0;              // expected max |u| [m/s]
+  std::string u_max_source;
+  double reynolds = 0;           // u_max Z / nu
+  double womersley = 0;          // Z sqrt(omega / nu) (sinusoidal)
+  double stokes_layer = 0;       // sqrt(2 nu / omega) [m] (sinusoidal)
+  double viscous_time = 0;       // (2Z)^2 / nu [m] -- D^2/nu, the start-up time scale
+
+  // Equation of state
+  double sound_speed = 0;        // c0 [m/s]
+  std::string sound_speed_source;
+  double eos_B = 0;              // Tait B = rho0 c0^2 / gamma [Pa]
+
+  // Time step
+  double dt_acoustic = 0, dt_viscous = 0, dt_force = 0;  // [s]
+  double dt_limit = 0;           // min of the three [s]
+  std::string dt_limited_by;     // "acoustic", "viscous" or "force"
+  double dt = 0;                 // time step used [s]
+  long long steps = 0;
+  long long n_fluid = 0, n_wall = 0;
+  double cost_particle_steps = 0;
+  double probe_interval = 0;     // [s]
+};
+
+struct ResolvedScene {
+  Scene scene;
+  DerivedParameters derived;
+  long long n_particles() const { return derived.n_fluid + derived.n_wall; }
+};
+
+/// Derive every numerical parameter from the physics and the resolution input.
+/// Throws SceneError for settings that cannot work (explicit dt above the stability
+/// limit, a periodic length too short for the neighbour search, ...).
+ResolvedScene resolve(const Scene& scene);
+
+/// The resolved scene as TOML: the inputs with every derived value made explicit
+/// (re-running it reproduces the run), plus a [derived] table for the record.
+std::string resolved_scene_toml(const ResolvedScene& rs);
+
+/// Human-readable summary printed by `dmhs check`.
+std::string describe(const ResolvedScene& rs);
+
+}  // namespace dmhs

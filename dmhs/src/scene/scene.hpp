@@ -1,0 +1,107 @@
+#pragma once
+// The scene as written by the user (after --set overrides), validated but with
+// no derived numbers filled in. SI units throughout.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dmhs {
+
+struct FluidSpec {
+  double density = 0;    // rho0 [kg/m^3]
+  double viscosity = 0;  // dynamic viscosity mu [Pa s]
+};
+
+struct ChannelSpec {
+  double half_width = 0;  // Z [m]: walls at y = -Z and y = +Z
+  double length = 0;      // periodic length along x [m] (rounded to whole particle columns)
+};
+
+enum class ForcingKind { constant, sinusoidal, flux_controlled };
+
+struct ForcingSpec {
+  ForcingKind kind = ForcingKind::constant;
+  double acceleration = 0;                 // constant: g [m/s^2]
+  std::optional<double> amplitude;         // sinusoidal: g0 [m/s^2]
+  std::optional<double> peak_velocity;     // sinusoidal: periodic-state centreline amplitude [m/s] (sets g0)
+  double frequency = 0;                    // sinusoidal: f [Hz]
+  double phase = 0;                        // sinusoidal: phase [rad]
+  double mean_velocity = 0;                // flux_controlled: target bulk velocity [m/s]
+  std::optional<double> response_time;     // flux_controlled: controller time constant [s]
+};
+
+enum class InitialVelocity { rest, developed };
+
+struct InitialSpec {
+  InitialVelocity velocity = InitialVelocity::rest;
+};
+
+struct ResolutionSpec {
+  std::optional<int> particles_across;  // across the full channel width 2Z
+  std::optional<double> dx;             // particle spacing [m]
+  int level = 1;                        // used when neither of the above is given
+};
+
+enum class KernelKind { wendland_c2, lucy };
+enum class DensityMethod { continuity, summation };
+
+struct NumericsSpec {
+  KernelKind kernel = KernelKind::wendland_c2;
+  double support_factor = 2.6;           // kernel support radius / dx
+  bool gradient_normalization = true;    // normalise operators by the local kernel second moment
+  DensityMethod density = DensityMethod::continuity;
+  std::optional<double> sound_speed;     // c0 [m/s]; derived when absent
+  std::optional<double> max_velocity;    // expected |u|max [m/s]; derived when absent
+  double mach = 0.1;                     // target Mach number u_max / c0
+  std::optional<double> dt;              // explicit time step [s]; must not exceed the stability limit
+  double dt_factor = 1.0;                // multiplies the stability-limited time step
+  double cfl_acoustic = 0.25;            // dt <= cfl_acoustic h / (c0 + u_max)
+  double cfl_viscous = 0.125;            // dt <= cfl_viscous h^2 / nu
+  double cfl_force = 0.25;               // dt <= cfl_force sqrt(h / |g|max)
+  double background_pressure = 0;       // p_b [Pa] added to the Tait equation
+  double eos_exponent = 7;               // Tait gamma
+  std::optional<int> wall_layers;        // layers of wall particles; derived (support) when absent
+  double skin_factor = 0.15;             // Verlet skin / support radius
+  double max_density_deviation = 0.03;   // stability guard limit on |rho/rho0 - 1|
+  int guard_interval = 10;               // steps between stability checks
+};
+
+struct RunSpec {
+  double end_time = 0;              // [s]
+  std::uint64_t seed = 1;           // for every random choice
+  int threads = 0;                  // 0: OpenMP default
+  double checkpoint_interval = 0;   // [s] of simulated time; 0 = no checkpoints
+};
+
+struct OutputSpec {
+  int snapshots = 10;              // number of particle snapshots after t = 0
+  double probe_interval = 0;       // [s]; 0: derived (about 1000 samples per run)
+};
+
+struct ReferenceSpec {
+  bool exact = false;              // compare with the exact channel solution
+  std::vector<double> times;       // [s] sample times for profile errors
+  double fit_window = 0;           // [s] window at the end of the run for amplitude/phase fits (0: one period)
+};
+
+struct Scene {
+  std::string name;
+  std::string description;
+  FluidSpec fluid;
+  ChannelSpec channel;
+  ForcingSpec forcing;
+  InitialSpec initial;
+  ResolutionSpec resolution;
+  NumericsSpec numerics;
+  RunSpec run;
+  OutputSpec output;
+  ReferenceSpec reference;
+};
+
+std::string to_string(ForcingKind k);
+std::string to_string(InitialVelocity v);
+std::string to_string(KernelKind k);
+std::string to_string(DensityMethod d);
+
+}  // namespace dmhs

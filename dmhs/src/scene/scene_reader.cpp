@@ -1,0 +1,234 @@
+#include "scene/scene_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "scene/scene_error.hpp"
+#include "scene/toml_section.hpp"
+
+namespace dmhs {
+
+std::string to_string(ForcingKind k) {
+  switch (k) {
+    case ForcingKind::constant: return "constant";
+    case ForcingKind::sinusoidal: return "sinusoidal";
+    case ForcingKind::flux_controlled: return "flux_controlled";
+  }
+  return "?";
+}
+std::string to_string(InitialVelocity v) { return v == InitialVelocity::rest ? "rest" : "developed"; }
+std::string to_string(KernelKind k) { return k == KernelKind::wendland_c2 ? "wendland_c2" : "lucy"; }
+std::string to_string(DensityMethod d) { return d == DensityMethod::continuity ? "continuity" : "summation"; }
+
+namespace {
+
+const toml::table* subtable(const toml::table& root, std::string_view name) {
+  const toml::node* n = root.get(name);
+  if (!n) return nullptr;
+  if (!n->is_table()) throw SceneError(fmt::format("[{}]: expected a table (section)", name));
+  return n->as_table();
+}
+
+TomlSection section(const toml::table& root, std::string_view name, bool required) {
+  const toml::table* t = subtable(root, name);
+  if (!t && required) throw SceneError(fmt::format("[{}]: missing required section", name));
+  return TomlSection(t, std::string(name));
+}
+
+void read_fluid(const toml::table& root, Scene& s) {
+  auto sec = section(root, "fluid", true);
+  s.fluid.density = sec.number("density", Range::positive(), "kg/m^3");
+  s.fluid.viscosity = sec.number("viscosity", Range::positive(), "Pa s");
+  sec.finish();
+}
+
+void read_geometry(const toml::table& root, Scene& s) {
+  auto sec = section(root, "geometry", true);
+  sec.choice("type", {"channel"}, "channel");
+  s.channel.half_width = sec.number("half_width", Range::open_closed(0, 10), "m");
+  s.channel.length = sec.number("length", Range::open_closed(0, 1000), "m");
+  sec.finish();
+}
+
+void read_forcing(const toml::table& root, Scene& s) {
+  auto sec = section(root, "forcing", true);
+  const std::string type = sec.choice("type", {"constant", "sinusoidal", "flux_controlled"}, "");
+  auto& f = s.forcing;
+  if (type == "constant") {
+    f.kind = ForcingKind::constant;
+    f.acceleration = sec.number("acceleration", Range::any(), "m/s^2");
+  } else if (type == "sinusoidal") {
+    f.kind = ForcingKind::sinusoidal;
+    f.frequency = sec.number("frequency", Range::positive(), "Hz");
+    f.phase = sec.number("phase", Range::closed(-6.3, 6.3), "rad", 0.0);
+    f.amplitude = sec.optional_number("amplitude", Range::any(), "m/s^2");
+    f.peak_velocity = sec.optional_number("peak_velocity", Range::positive(), "m/s");
+    if (f.amplitude.has_value() == f.peak_velocity.has_value())
+      throw SceneError("forcing: give exactly one of forcing.amplitude (g0, m/s^2) or forcing.peak_velocity "
+                       "(periodic-state centreline amplitude, m/s) for sinusoidal forcing");
+  } else if (type == "flux_controlled") {
+    f.kind = ForcingKind::flux_controlled;
+    f.mean_velocity = sec.number("mean_velocity", Range::any(), "m/s");
+    f.response_time = sec.optional_number("response_time", Range::positive(), "s");
+  } else {
+    throw SceneError("forcing.type: missing required key; choose one of: constant, sinusoidal, flux_controlled");
+  }
+  sec.finish();
+}
+
+void read_initial(const toml::table& root, Scene& s) {
+  auto sec = section(root, "initial", false);
+  const std::string v = sec.choice("velocity", {"rest", "developed"}, "rest");
+  s.initial.velocity = v == "rest" ? InitialVelocity::rest : InitialVelocity::developed;
+  sec.finish();
+}
+
+void read_resolution(const toml::table& root, Scene& s) {
+  auto sec = section(root, "resolution", false);
+  auto& r = s.resolution;
+  if (auto n = sec.optional_integer("particles_across", 10, 100000)) r.particles_across = static_cast<int>(*n);
+  r.dx = sec.optional_number("dx", Range::positive(), "m");
+  r.level = static_cast<int>(sec.integer("level", 0, 5, 1));
+  if (r.particles_across && r.dx)
+    throw SceneError("resolution: give at most one of resolution.particles_across and resolution.dx");
+  sec.finish();
+}
+
+void read_numerics(const toml::table& root, Scene& s) {
+  auto sec = section(root, "numerics", false);
+  auto& n = s.numerics;
+  n.kernel = sec.choice("kernel", {"wendland_c2", "lucy"}, "wendland_c2") == "lucy" ? KernelKind::lucy
+                                                                                    : KernelKind::wendland_c2;
+  n.support_factor = sec.number("support_factor", Range::closed(1.5, 4.0), "(support radius / dx)", 2.6);
+  n.gradient_normalization = sec.boolean("gradient_normalization", true);
+  n.density = sec.choice("density", {"continuity", "summation"}, "continuity") == "summation"
+                  ? DensityMethod::summation
+                  : DensityMethod::continuity;
+  n.sound_speed = sec.optional_number("sound_speed", Range::positive(), "m/s");
+  n.max_velocity = sec.optional_number("max_velocity", Range::positive(), "m/s");
+  n.mach = sec.number("mach", Range::open_closed(0, 0.3), "", 0.1);
+  n.dt = sec.optional_number("dt", Range::positive(), "s");
+  n.dt_factor = sec.number("dt_factor", Range::open_closed(0, 1), "", 1.0);
+  n.cfl_acoustic = sec.number("cfl_acoustic", Range::open_closed(0, 0.4), "", 0.25);
+  n.cfl_viscous = sec.number("cfl_viscous", Range::open_closed(0, 0.125), "", 0.125);
+  n.cfl_force = sec.number("cfl_force", Range::open_closed(0, 0.25), "", 0.25);
+  n.background_pressure = sec.number("background_pressure", Range::non_negative(), "Pa", 0.0);
+  n.eos_exponent = sec.number("eos_exponent", Range::closed(1, 7), "", 7.0);
+  if (auto w = sec.optional_integer("wall_layers", 1, 10)) n.wall_layers = static_cast<int>(*w);
+  n.skin_factor = sec.number("skin_factor", Range::closed(0, 0.5), "(skin / support radius)", 0.15);
+  n.max_density_deviation = sec.number("max_density_deviation", Range::open_closed(0, 0.5), "", 0.03);
+  n.guard_interval = static_cast<int>(sec.integer("guard_interval", 1, 10000, 10));
+  sec.finish();
+}
+
+void read_run(const toml::table& root, Scene& s) {
+  auto sec = section(root, "run", true);
+  s.run.end_time = sec.number("end_time", Range::positive(), "s");
+  s.run.seed = static_cast<std::uint64_t>(sec.integer("seed", 0, 1LL << 62, 1));
+  s.run.threads = static_cast<int>(sec.integer("threads", 0, 1024, 0));
+  s.run.checkpoint_interval = sec.number("checkpoint_interval", Range::non_negative(), "s", 0.0);
+  sec.finish();
+}
+
+void read_output(const toml::table& root, Scene& s) {
+  auto sec = section(root, "output", false);
+  s.output.snapshots = static_cast<int>(sec.integer("snapshots", 0, 100000, 10));
+  s.output.probe_interval = sec.number("probe_interval", Range::non_negative(), "s", 0.0);
+  sec.finish();
+}
+
+void read_reference(const toml::table& root, Scene& s) {
+  auto sec = section(root, "reference", false);
+  s.reference.exact = sec.boolean("exact", false);
+  s.reference.times = sec.number_array("times", Range::non_negative(), "s");
+  s.reference.fit_window = sec.number("fit_window", Range::non_negative(), "s", 0.0);
+  sec.finish();
+  for (double t : s.reference.times)
+    if (t > s.run.end_time)
+      throw SceneError(fmt::format("reference.times: entry {:g} s is after run.end_time = {:g} s; allowed [0, {:g}] s",
+                                   t, s.run.end_time, s.run.end_time));
+  if (s.reference.exact && s.forcing.kind == ForcingKind::flux_controlled)
+    throw SceneError("reference.exact: no exact solution for flux_controlled forcing; allowed with constant or "
+                     "sinusoidal forcing");
+}
+
+Scene build_scene(const toml::table& root) {
+  static const std::vector<std::string> sections = {"scene",      "fluid",    "geometry", "forcing", "initial",
+                                                    "resolution", "numerics", "run",      "output",  "reference",
+                                                    "derived"};
+  for (const auto& [k, v] : root) {
+    bool ok = false;
+    for (const auto& s : sections) ok = ok || s == k.str();
+    if (!ok)
+      throw SceneError(fmt::format("[{}]: unknown section; allowed sections: {}", k.str(), fmt::join(sections, ", ")));
+  }
+  Scene s;
+  {
+    auto sec = section(root, "scene", false);
+    s.name = sec.string("name", "scene");
+    s.description = sec.string("description", "");
+    sec.finish();
+  }
+  read_fluid(root, s);
+  read_geometry(root, s);
+  read_forcing(root, s);
+  read_initial(root, s);
+  read_resolution(root, s);
+  read_numerics(root, s);
+  read_run(root, s);
+  read_output(root, s);
+  read_reference(root, s);
+  // [derived] is written by `dmhs run` into scene.resolved.toml for the record; it is
+  // recomputed from the inputs above on every read and never trusted.
+  return s;
+}
+
+toml::table parse_toml(const std::string& text, const std::string& source_name) {
+  try {
+    return toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw SceneError(fmt::format("{}:{}:{}: malformed TOML: {}", source_name, b.line, b.column, e.description()));
+  }
+}
+
+}  // namespace
+
+void apply_override(toml::table& root, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const std::string path = eq == std::string::npos ? "" : assignment.substr(0, eq);
+  const auto dot = path.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot == 0 || dot + 1 == path.size())
+    throw SceneError(fmt::format("--set {}: expected section.key=value", assignment));
+  const std::string sec = path.substr(0, dot), key = path.substr(dot + 1);
+  const std::string value = assignment.substr(eq + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", value}};  // bare word: take it as a string
+  }
+  if (!root.get(sec)) root.insert_or_assign(sec, toml::table{});
+  toml::table* t = root.get(sec)->as_table();
+  if (!t) throw SceneError(fmt::format("--set {}: [{}] is not a table", assignment, sec));
+  t->insert_or_assign(key, *parsed.get("v"));
+}
+
+Scene read_scene_string(const std::string& text, const std::vector<std::string>& overrides,
+                        const std::string& source_name) {
+  toml::table root = parse_toml(text, source_name);
+  for (const auto& o : overrides) apply_override(root, o);
+  return build_scene(root);
+}
+
+Scene read_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw SceneError(fmt::format("{}: cannot open scene file (missing or unreadable)", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return read_scene_string(ss.str(), overrides, path);
+}
+
+}  // namespace dmhs

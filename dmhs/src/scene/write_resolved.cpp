@@ -1,0 +1,145 @@
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <sstream>
+
+#include "scene/resolved_scene.hpp"
+
+namespace dmhs {
+
+std::string resolved_scene_toml(const ResolvedScene& rs) {
+  const Scene& s = rs.scene;
+  const DerivedParameters& d = rs.derived;
+  toml::table root;
+  root.insert("scene", toml::table{{"name", s.name}, {"description", s.description}});
+  root.insert("fluid", toml::table{{"density", s.fluid.density}, {"viscosity", s.fluid.viscosity}});
+  root.insert("geometry", toml::table{{"type", "channel"}, {"half_width", s.channel.half_width}, {"length", d.length}});
+  toml::table forcing{{"type", to_string(s.forcing.kind)}};
+  switch (s.forcing.kind) {
+    case ForcingKind::constant: forcing.insert("acceleration", d.g0); break;
+    case ForcingKind::sinusoidal:
+      forcing.insert("amplitude", d.g0);
+      forcing.insert("frequency", s.forcing.frequency);
+      forcing.insert("phase", s.forcing.phase);
+      break;
+    case ForcingKind::flux_controlled:
+      forcing.insert("mean_velocity", s.forcing.mean_velocity);
+      forcing.insert("response_time", d.flux_response_time);
+      break;
+  }
+  root.insert("forcing", forcing);
+  root.insert("initial", toml::table{{"velocity", to_string(s.initial.velocity)}});
+  root.insert("resolution", toml::table{{"particles_across", d.particles_across}});
+  const auto& n = s.numerics;
+  root.insert("numerics", toml::table{{"kernel", to_string(n.kernel)},
+                                      {"support_factor", n.support_factor},
+                                      {"gradient_normalization", n.gradient_normalization},
+                                      {"density", to_string(n.density)},
+                                      {"sound_speed", d.sound_speed},
+                                      {"max_velocity", d.u_max},
+                                      {"mach", n.mach},
+                                      {"dt", d.dt},
+                                      {"cfl_acoustic", n.cfl_acoustic},
+                                      {"cfl_viscous", n.cfl_viscous},
+                                      {"cfl_force", n.cfl_force},
+                                      {"background_pressure", n.background_pressure},
+                                      {"eos_exponent", n.eos_exponent},
+                                      {"wall_layers", d.wall_layers},
+                                      {"skin_factor", n.skin_factor},
+                                      {"max_density_deviation", n.max_density_deviation},
+                                      {"guard_interval", n.guard_interval}});
+  root.insert("run", toml::table{{"end_time", s.run.end_time},
+                                 {"seed", static_cast<int64_t>(s.run.seed)},
+                                 {"threads", s.run.threads},
+                                 {"checkpoint_interval", s.run.checkpoint_interval}});
+  root.insert("output", toml::table{{"snapshots", s.output.snapshots}, {"probe_interval", d.probe_interval}});
+  toml::array times;
+  for (double t : s.reference.times) times.push_back(t);
+  root.insert("reference", toml::table{{"exact", s.reference.exact}, {"times", times}, {"fit_window", s.reference.fit_window}});
+  root.insert("derived", toml::table{{"dx", d.dx},
+                                     {"length", d.length},
+                                     {"columns", d.columns},
+                                     {"support_radius", d.support},
+                                     {"smoothing_length", d.h},
+                                     {"skin", d.skin},
+                                     {"cell_size", d.cell_size},
+                                     {"particle_mass", d.particle_mass},
+                                     {"lattice_moment", d.lattice_moment},
+                                     {"kinematic_viscosity", d.nu},
+                                     {"g0", d.g0},
+                                     {"omega", d.omega},
+                                     {"max_acceleration", d.max_acceleration},
+                                     {"u_max", d.u_max},
+                                     {"u_max_source", d.u_max_source},
+                                     {"reynolds_half_width", d.reynolds},
+                                     {"womersley_number", d.womersley},
+                                     {"stokes_layer", d.stokes_layer},
+                                     {"viscous_time_D2_over_nu", d.viscous_time},
+                                     {"sound_speed_source", d.sound_speed_source},
+                                     {"eos_B", d.eos_B},
+                                     {"dt_acoustic", d.dt_acoustic},
+                                     {"dt_viscous", d.dt_viscous},
+                                     {"dt_force", std::isinf(d.dt_force) ? -1.0 : d.dt_force},
+                                     {"dt_limit", d.dt_limit},
+                                     {"dt_limited_by", d.dt_limited_by},
+                                     {"steps", d.steps},
+                                     {"n_fluid", d.n_fluid},
+                                     {"n_wall", d.n_wall},
+                                     {"cost_particle_steps", d.cost_particle_steps}});
+  std::ostringstream os;
+  os << "# Resolved by dmhs: every derived parameter made explicit. [derived] is informational.\n";
+  os << root << "\n";
+  return os.str();
+}
+
+std::string describe(const ResolvedScene& rs) {
+  const Scene& s = rs.scene;
+  const DerivedParameters& d = rs.derived;
+  std::string o;
+  auto line = [&o](const std::string& l) { o += l + "\n"; };
+  line(fmt::format("scene '{}': {}", s.name, s.description));
+  line(fmt::format("  fluid           rho0 = {:g} kg/m^3, mu = {:g} Pa s, nu = {:.4g} m^2/s", s.fluid.density,
+                   s.fluid.viscosity, d.nu));
+  line(fmt::format("  channel         Z = {:g} m, periodic length = {:.6g} m ({} columns)", s.channel.half_width,
+                   d.length, d.columns));
+  switch (s.forcing.kind) {
+    case ForcingKind::constant: line(fmt::format("  forcing         constant g = {:g} m/s^2", d.g0)); break;
+    case ForcingKind::sinusoidal:
+      line(fmt::format("  forcing         g0 sin(2 pi f t + phi): g0 = {:.6g} m/s^2, f = {:g} Hz, phi = {:g} rad", d.g0,
+                       s.forcing.frequency, s.forcing.phase));
+      line(fmt::format("                  Womersley number {:.3g}, Stokes layer {:.4g} m", d.womersley,
+                       d.stokes_layer));
+      break;
+    case ForcingKind::flux_controlled:
+      line(fmt::format("  forcing         flux-controlled, mean velocity {:g} m/s, response time {:.4g} s",
+                       s.forcing.mean_velocity, d.flux_response_time));
+      break;
+  }
+  line(fmt::format("  initial         {}", to_string(s.initial.velocity)));
+  line(fmt::format("  resolution      dx = {:.6g} m, {} particles across 2Z", d.dx, d.particles_across));
+  line(fmt::format("  kernel          {}, support r_c = {:.4g} m ({:g} dx), h = r_c/2 = {:.4g} m, skin {:.3g} m",
+                   to_string(s.numerics.kernel), d.support, s.numerics.support_factor, d.h, d.skin));
+  line(fmt::format("  operators       {}", s.numerics.gradient_normalization
+                                           ? fmt::format("normalised by the local kernel second moment C_i "
+                                                         "(lattice value C0 = {:.5f})", d.lattice_moment)
+                                           : fmt::format("plain (LAMMPS-style); lattice moment C0 = {:.5f}",
+                                                         d.lattice_moment)));
+  line(fmt::format("  density         {}; Tait gamma = {:g}, B = {:.6g} Pa, background p = {:g} Pa",
+                   to_string(s.numerics.density), s.numerics.eos_exponent, d.eos_B, s.numerics.background_pressure));
+  line(fmt::format("  velocity scale  u_max = {:.6g} m/s ({}), Re(Z) = {:.4g}", d.u_max, d.u_max_source, d.reynolds));
+  line(fmt::format("  sound speed     c0 = {:.6g} m/s ({}), Mach = {:.3g}", d.sound_speed, d.sound_speed_source,
+                   d.u_max / d.sound_speed));
+  line(fmt::format("  time step       dt = {:.6g} s, limited by the {} criterion", d.dt, d.dt_limited_by));
+  line(fmt::format("                  acoustic {:.4g} s, viscous {:.4g} s, force {} s", d.dt_acoustic, d.dt_viscous,
+                   std::isinf(d.dt_force) ? std::string("inf") : fmt::format("{:.4g}", d.dt_force)));
+  line(fmt::format("  particles       {} fluid + {} wall ({} layers) = {}", d.n_fluid, d.n_wall, d.wall_layers,
+                   d.n_fluid + d.n_wall));
+  line(fmt::format("  run             end time {:g} s = {:.3g} D^2/nu, {} steps, cost {:.4g} particle-steps",
+                   s.run.end_time, s.run.end_time / d.viscous_time, d.steps, d.cost_particle_steps));
+  if (d.u_max / d.sound_speed > 0.1 + 1e-9)
+    line(fmt::format("  WARNING         Mach {:.3g} > 0.1: compressibility errors and instability are likely",
+                     d.u_max / d.sound_speed));
+  return o;
+}
+
+}  // namespace dmhs

@@ -1,0 +1,22 @@
+#pragma once
+// The SPH momentum exchange of one pair, shared by the fluid term and by the wall
+// traction measurement so that both use exactly the same discrete operator.
+
+namespace dmhs {
+
+/// Acceleration of particle i due to particle j, with F = W'(r)/r and r_ij = r_i - r_j:
+///   pressure (symmetric form):  a_i += -m_j (p_i/rho_i^2 + p_j/rho_j^2) F r_ij
+///   Morris et al. (1997) viscosity:  a_i += 2 mu m_j / (rho_i rho_j) F (u_i - u_j)
+/// (2 sum_j V_j (u_i - u_j) F approximates the Laplacian of u; F < 0 makes it dissipative).
+struct PairMomentum {
+  double ax, ay;
+};
+
+inline PairMomentum pair_momentum(double F, double dx, double dy, double p_rho2_i, double p_rho2_j, double mj,
+                                  double rhoi, double rhoj, double dux, double duy, double mu) {
+  const double fp = -mj * (p_rho2_i + p_rho2_j) * F;
+  const double fv = 2.0 * mu * mj / (rhoi * rhoj) * F;
+  return {fp * dx + fv * dux, fp * dy + fv * duy};
+}
+
+}  // namespace dmhs

@@ -1,0 +1,18 @@
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+namespace dmhs {
+
+/// Tait equation of state  p = B [(rho/rho0)^gamma - 1] + p_b,  B = rho0 c0^2 / gamma.
+struct TaitEos {
+  double rho0, B, gamma, p_background;
+  double pressure(double rho) const { return B * (std::pow(rho / rho0, gamma) - 1.0) + p_background; }
+  /// Inverse, used for wall particles whose pressure is extrapolated.
+  double density(double p) const {
+    const double r = std::max((p - p_background) / B + 1.0, 1e-6);
+    return rho0 * std::pow(r, 1.0 / gamma);
+  }
+};
+
+}  // namespace dmhs
