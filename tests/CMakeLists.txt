@@ -1,1 +1,31 @@
-# tests
+# GoogleTest unit tests (label "unit"), solver-accuracy tests through the library
+# (label "physics"), and command-line integration tests (label "cli").
+include(GoogleTest)
+
+set(DMHS_SCENES ${PROJECT_SOURCE_DIR}/reference_cases)
+set(DMHS_TEST_SCENES ${CMAKE_CURRENT_SOURCE_DIR}/integration/scenes)
+
+function(dmhs_gtest name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE dmhs_core dmhs_warnings GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE DMHS_SCENES="${DMHS_SCENES}" DMHS_TEST_SCENES="${DMHS_TEST_SCENES}")
+endfunction()
+
+dmhs_gtest(dmhs_unit_tests
+  unit/test_scene_reader.cpp
+  unit/test_exact_solutions.cpp
+  unit/test_kernels.cpp
+  unit/test_neighbor_list.cpp
+  unit/test_harmonic_fit.cpp)
+gtest_discover_tests(dmhs_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+
+dmhs_gtest(dmhs_physics_tests
+  physics/test_poiseuille.cpp
+  physics/test_womersley.cpp
+  physics/test_stability_guard.cpp
+  physics/test_checkpoint.cpp)
+gtest_discover_tests(dmhs_physics_tests PROPERTIES LABELS physics TIMEOUT 900 DISCOVERY_TIMEOUT 60)
+
+
+add_subdirectory(integration)

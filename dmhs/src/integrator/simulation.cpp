@@ -17,7 +17,8 @@ Simulation::Simulation(const ResolvedScene& rs, const std::function<double(doubl
   const TermRegistry registry = builtin_terms();
   for (const auto& name : terms_for(rs_)) terms_.push_back(registry.create(name, rs_));
   update_neighbors(true);
-  compute_forces(rs_.derived.dt);
+  density_stage(rs_.derived.dt, false);
+  force_stage(rs_.derived.dt);
 }
 
 std::vector<std::string> Simulation::term_names() const {
@@ -32,15 +33,28 @@ void Simulation::update_neighbors(bool force) {
   nl_.build(ps_);
 }
 
-void Simulation::compute_forces(double dt) {
+void Simulation::density_stage(double dt, bool integrate) {
   const std::size_t n = ps_.size();
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    ps_.ax[i] = ps_.ay[i] = ps_.drho[i] = 0.0;
+  for (std::size_t i = 0; i < n; ++i) ps_.drho[i] = 0.0;
+  const StepContext ctx{t_, dt, forcing_.gx(t_), 0.0, nl_};
+  for (auto& term : terms_)
+    if (term->stage() == Stage::density) term->apply(ps_, ctx);
+  if (integrate && continuity_) {
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      if (ps_.phase[i] == Phase::fluid) ps_.rho[i] += dt * ps_.drho[i];
   }
+}
+
+void Simulation::force_stage(double dt) {
+  const std::size_t n = ps_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) ps_.ax[i] = ps_.ay[i] = 0.0;
   gx_ = forcing_.gx(t_);
   const StepContext ctx{t_, dt, gx_, 0.0, nl_};
-  for (auto& term : terms_) term->apply(ps_, ctx);
+  for (auto& term : terms_)
+    if (term->stage() == Stage::force) term->apply(ps_, ctx);
 }
 
 void Simulation::step(double dt) {
@@ -52,26 +66,27 @@ void Simulation::step(double dt) {
     if (ps_.phase[i] != Phase::fluid) continue;
     ps_.vx[i] += half * ps_.ax[i];
     ps_.vy[i] += half * ps_.ay[i];
-    if (continuity_) ps_.rho[i] += half * ps_.drho[i];
     double x = ps_.x[i] + dt * ps_.vx[i];
     if (x >= L) x -= L;
     else if (x < 0.0) x += L;
     ps_.x[i] = x;
     ps_.y[i] += dt * ps_.vy[i];
-    // Predicted end-of-step velocity for the velocity-dependent terms.
-    ps_.ux[i] = ps_.wx[i] = ps_.vx[i] + half * ps_.ax[i];
-    ps_.uy[i] = ps_.wy[i] = ps_.vy[i] + half * ps_.ay[i];
+    // Continuity sees v^{n+1/2}; viscosity the predicted end-of-step velocity.
+    ps_.wx[i] = ps_.vx[i];
+    ps_.wy[i] = ps_.vy[i];
+    ps_.ux[i] = ps_.vx[i] + half * ps_.ax[i];
+    ps_.uy[i] = ps_.vy[i] + half * ps_.ay[i];
   }
   t_ += dt;
   ++step_;
   update_neighbors(false);
-  compute_forces(dt);
+  density_stage(dt, true);
+  force_stage(dt);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (ps_.phase[i] != Phase::fluid) continue;
     ps_.vx[i] += half * ps_.ax[i];
     ps_.vy[i] += half * ps_.ay[i];
-    if (continuity_) ps_.rho[i] += half * ps_.drho[i];
   }
   forcing_.observe(dt, bulk_velocity());
 }
@@ -88,7 +103,8 @@ void Simulation::restore(ParticleSet ps, double t, long long step) {
   t_ = t;
   step_ = step;
   update_neighbors(true);
-  compute_forces(rs_.derived.dt);
+  density_stage(rs_.derived.dt, false);
+  force_stage(rs_.derived.dt);
 }
 
 }  // namespace dmhs

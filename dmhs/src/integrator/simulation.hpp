@@ -1,11 +1,17 @@
 #pragma once
-// The particle system advanced in time with kick-drift-kick (velocity Verlet):
-//   v^{n+1/2} = v^n + dt/2 a^n,          rho^{n+1/2} = rho^n + dt/2 drho^n
+// The particle system advanced in time with kick-drift-kick (velocity Verlet),
+// density treated like a position:
+//   v^{n+1/2} = v^n + dt/2 a^n
 //   x^{n+1}   = x^n + dt v^{n+1/2}
-//   forces at x^{n+1} with the predicted velocity v* = v^{n+1/2} + dt/2 a^n
-//   v^{n+1}   = v^{n+1/2} + dt/2 a^{n+1}, rho^{n+1} = rho^{n+1/2} + dt/2 drho^{n+1}
-// Physics terms are applied in order each step; the neighbour list is rebuilt
-// (after re-sorting particles by cell) when a particle has moved half the skin.
+//   density stage at (x^{n+1}, v^{n+1/2}):  rho^{n+1} = rho^n + dt drho   (or summation)
+//   force stage at (x^{n+1}, rho^{n+1}), viscosity with v* = v^{n+1/2} + dt/2 a^n
+//   v^{n+1}   = v^{n+1/2} + dt/2 a^{n+1}
+// This ordering keeps acoustic modes neutrally stable (|amplification| = 1 for
+// omega dt < 2); evaluating the pressure from a half-kicked or predicted density in
+// one fused pass (as LAMMPS' fix sph does) amplifies them and needs physical or
+// artificial viscosity to survive. Terms run in order within their stage; the
+// neighbour list is rebuilt (after re-sorting particles by cell) when a particle
+// has moved half the skin.
 #include <memory>
 #include <vector>
 
@@ -43,7 +49,8 @@ class Simulation {
 
  private:
   void update_neighbors(bool force);
-  void compute_forces(double dt);
+  void density_stage(double dt, bool integrate);
+  void force_stage(double dt);
 
   ResolvedScene rs_;
   ChannelGeometry geom_;

@@ -22,6 +22,7 @@ std::vector<std::string> TermRegistry::names() const {
 
 TermRegistry builtin_terms() {
   TermRegistry r;
+  r.add("continuity", make_continuity);
   r.add("summation_density", make_summation_density);
   r.add("tait_eos", make_tait_eos);
   r.add("generalized_wall", make_generalized_wall);
@@ -32,7 +33,7 @@ TermRegistry builtin_terms() {
 
 std::vector<std::string> terms_for(const ResolvedScene& rs) {
   std::vector<std::string> t;
-  if (rs.scene.numerics.density == DensityMethod::summation) t.push_back("summation_density");
+  t.push_back(rs.scene.numerics.density == DensityMethod::summation ? "summation_density" : "continuity");
   t.insert(t.end(), {"tait_eos", "generalized_wall", "sph_fluid", "body_force"});
   return t;
 }

@@ -21,10 +21,15 @@ struct StepContext {
   const NeighborList& neighbors;
 };
 
+/// When a term runs inside a step: the density stage (continuity or summation)
+/// follows the drift, the force stage follows the density update.
+enum class Stage { density, force };
+
 class PhysicsTerm {
  public:
   virtual ~PhysicsTerm() = default;
   virtual std::string name() const = 0;
+  virtual Stage stage() const { return Stage::force; }
   /// Accumulate into ax, ay, drho (zeroed by the integrator before the first term)
   /// or set auxiliary fields (pressure, wall state) that later terms read.
   virtual void apply(ParticleSet& ps, const StepContext& ctx) = 0;

@@ -209,8 +209,9 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   const long long steps_at_start = sim.steps();
   const double time_at_start = sim.time();
 
-  while (sim.time() < t_end - eps) {
-    const double t_event = std::min({snapshot_time(next_snapshot), reference ? reference_time(next_reference) : 1e300, t_end});
+  const double t_stop = std::min(t_end, opt.stop_at);
+  while (sim.time() < t_stop - eps) {
+    const double t_event = std::min({snapshot_time(next_snapshot), reference ? reference_time(next_reference) : 1e300, t_stop});
     const double h = std::min(d.dt, t_event - sim.time());
     sim.step(h);
     const bool at_event = sim.time() >= t_event - eps;
@@ -230,6 +231,8 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
     }
     progress.update(sim.steps(), sim.time());
   }
+  const bool stopped_early = result.ok && sim.time() < t_end - eps;
+  if (stopped_early && write) save_checkpoint();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   progress.finish(sim.steps(), sim.time());
 
@@ -240,7 +243,7 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   const double particle_steps = static_cast<double>(steps_run) * static_cast<double>(rs.n_particles());
   m["scene"] = s.name;
   m["dmhs_version"] = kVersion;
-  m["status"] = result.ok ? "ok" : "failed";
+  m["status"] = !result.ok ? "failed" : stopped_early ? "stopped" : "ok";
   m["wall_time_s"] = wall;
   m["steps"] = sim.steps();
   m["steps_this_run"] = steps_run;

@@ -51,6 +51,7 @@ struct NumericsSpec {
   double support_factor = 2.6;           // kernel support radius / dx
   bool gradient_normalization = true;    // normalise operators by the local kernel second moment
   DensityMethod density = DensityMethod::continuity;
+  double density_diffusion = 0.1;        // delta-SPH coefficient delta (0 = off)
   std::optional<double> sound_speed;     // c0 [m/s]; derived when absent
   std::optional<double> max_velocity;    // expected |u|max [m/s]; derived when absent
   double mach = 0.1;                     // target Mach number u_max / c0

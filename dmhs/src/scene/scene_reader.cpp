@@ -106,6 +106,7 @@ void read_numerics(const toml::table& root, Scene& s) {
   n.density = sec.choice("density", {"continuity", "summation"}, "continuity") == "summation"
                   ? DensityMethod::summation
                   : DensityMethod::continuity;
+  n.density_diffusion = sec.number("density_diffusion", Range::closed(0, 1), "(delta-SPH delta)", 0.1);
   n.sound_speed = sec.optional_number("sound_speed", Range::positive(), "m/s");
   n.max_velocity = sec.optional_number("max_velocity", Range::positive(), "m/s");
   n.mach = sec.number("mach", Range::open_closed(0, 0.3), "", 0.1);

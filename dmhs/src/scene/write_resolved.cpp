@@ -35,6 +35,7 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                       {"support_factor", n.support_factor},
                                       {"gradient_normalization", n.gradient_normalization},
                                       {"density", to_string(n.density)},
+                                      {"density_diffusion", n.density_diffusion},
                                       {"sound_speed", d.sound_speed},
                                       {"max_velocity", d.u_max},
                                       {"mach", n.mach},
@@ -124,8 +125,12 @@ std::string describe(const ResolvedScene& rs) {
                                                          "(lattice value C0 = {:.5f})", d.lattice_moment)
                                            : fmt::format("plain (LAMMPS-style); lattice moment C0 = {:.5f}",
                                                          d.lattice_moment)));
-  line(fmt::format("  density         {}; Tait gamma = {:g}, B = {:.6g} Pa, background p = {:g} Pa",
-                   to_string(s.numerics.density), s.numerics.eos_exponent, d.eos_B, s.numerics.background_pressure));
+  line(fmt::format("  density         {}{}; Tait gamma = {:g}, B = {:.6g} Pa, background p = {:g} Pa",
+                   to_string(s.numerics.density),
+                   s.numerics.density == DensityMethod::continuity && s.numerics.density_diffusion > 0
+                       ? fmt::format(" with delta-SPH diffusion, delta = {:g}", s.numerics.density_diffusion)
+                       : std::string(),
+                   s.numerics.eos_exponent, d.eos_B, s.numerics.background_pressure));
   line(fmt::format("  velocity scale  u_max = {:.6g} m/s ({}), Re(Z) = {:.4g}", d.u_max, d.u_max_source, d.reynolds));
   line(fmt::format("  sound speed     c0 = {:.6g} m/s ({}), Mach = {:.3g}", d.sound_speed, d.sound_speed_source,
                    d.u_max / d.sound_speed));

@@ -1,6 +1,18 @@
-// Density and pressure of the fluid: optional summation density
-//   rho_i = sum_j m_j W_ij  (including the particle itself and wall particles),
-// and the Tait equation of state p_i = p(rho_i).
+// Density stage of a step (after the drift, before the forces), and the equation
+// of state:
+//  * continuity:  drho_i/dt = sum_j m_j (w_i - w_j) . grad_i W_ij
+//                 + delta h c0 2 sum_{j fluid} V_j (rho_i - rho_j) F_ij
+//    (the second term is the delta-SPH density diffusion of Molteni & Colagrossi 2009,
+//    D = delta h c0 times the Morris Laplacian of rho; it damps the high-frequency
+//    acoustic noise that otherwise breaks up the particle rows at cell Reynolds
+//    numbers u dx / nu >> 1), integrated by the
+//    integrator as rho^{n+1} = rho^n + dt drho(x^{n+1}, v^{n+1/2}) -- density treated
+//    like a position in velocity Verlet, which keeps acoustic modes neutrally stable;
+//  * summation:   rho_i = sum_j m_j W_ij  (the particle itself and wall particles included);
+//  * Tait EOS:    p_i = p(rho_i) for the fluid.
+// Both density terms also measure the kernel second moment
+//   C_i = -(1/2) sum_j V_j r_ij^2 F_ij,
+// which the momentum terms use to normalise their operators.
 #include "sph/tait_eos.hpp"
 #include "sph/terms.hpp"
 #include "sph/with_kernel.hpp"
@@ -11,36 +23,102 @@ TaitEos eos_of(const ResolvedScene& rs);
 
 namespace {
 
+/// Visit the in-support neighbours of fluid particle i: f(j, dx, dy, r2).
+template <class F>
+inline void for_each_in_support(const ParticleSet& ps, const NeighborList& nl, std::size_t i, double rc2, F&& f) {
+  const auto& nbr = nl.neighbors();
+  const double L = nl.length(), halfL = 0.5 * L;
+  const double xi = ps.x[i], yi = ps.y[i];
+  for (std::uint32_t k = nl.begin(i); k < nl.end(i); ++k) {
+    const std::uint32_t j = nbr[k];
+    double dx = xi - ps.x[j];
+    if (dx > halfL) dx -= L;
+    else if (dx < -halfL) dx += L;
+    const double dy = yi - ps.y[j];
+    const double r2 = dx * dx + dy * dy;
+    if (r2 < rc2) f(j, dx, dy, r2);
+  }
+}
+
 template <class Kernel>
-class SummationDensity final : public PhysicsTerm {
+class Continuity final : public PhysicsTerm {
  public:
-  explicit SummationDensity(Kernel k) : k_(k) {}
-  std::string name() const override { return "summation_density"; }
+  Continuity(Kernel k, bool normalize, double diffusivity)
+      : k_(k), normalize_(normalize), diffusivity_(diffusivity) {}
+  std::string name() const override { return "continuity"; }
+  Stage stage() const override { return Stage::density; }
   void apply(ParticleSet& ps, const StepContext& ctx) override {
-    const auto& nl = ctx.neighbors;
-    const auto& nbr = nl.neighbors();
-    const double L = nl.length(), halfL = 0.5 * L;
-    const double rc2 = k_.rc * k_.rc, w0 = k_.W(0.0);
+    const double rc2 = k_.rc * k_.rc;
     const std::size_t n = ps.size();
+    next_moment_.resize(n);
+    const double* C = ps.moment.data();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       if (ps.phase[i] != Phase::fluid) continue;
-      double s = ps.m[i] * w0;
-      for (std::uint32_t k = nl.begin(i); k < nl.end(i); ++k) {
-        const std::uint32_t j = nbr[k];
-        double dx = ps.x[i] - ps.x[j];
-        if (dx > halfL) dx -= L;
-        else if (dx < -halfL) dx += L;
-        const double dy = ps.y[i] - ps.y[j];
-        const double r2 = dx * dx + dy * dy;
-        if (r2 < rc2) s += ps.m[j] * k_.W(std::sqrt(r2));
-      }
-      ps.rho[i] = s;
+      double drho = 0, moment = 0, laplace_rho = 0;
+      const double wxi = ps.wx[i], wyi = ps.wy[i], rhoi = ps.rho[i];
+      for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
+        const double F0 = k_.F(std::sqrt(r2));
+        moment += ps.m[j] / ps.rho[j] * r2 * F0;
+        const double F = normalize_ ? 2.0 * F0 / (C[i] + C[j]) : F0;
+        drho += ps.m[j] * F * ((wxi - ps.wx[j]) * dx + (wyi - ps.wy[j]) * dy);
+        const double fluid_j = ps.phase[j] == Phase::fluid ? 1.0 : 0.0;
+        laplace_rho += fluid_j * ps.m[j] / ps.rho[j] * (rhoi - ps.rho[j]) * F;
+      });
+      ps.drho[i] += drho + 2.0 * diffusivity_ * laplace_rho;
+      next_moment_[i] = -0.5 * moment;
     }
+    if (normalize_) commit_moment(ps);
+  }
+
+ private:
+  void commit_moment(ParticleSet& ps) const {
+    const std::size_t n = ps.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      if (ps.phase[i] == Phase::fluid) ps.moment[i] = next_moment_[i];
+  }
+  Kernel k_;
+  bool normalize_;
+  double diffusivity_;               // delta h c0 [m^2/s]
+  std::vector<double> next_moment_;  // double buffer: no read-after-write across threads
+};
+
+template <class Kernel>
+class SummationDensity final : public PhysicsTerm {
+ public:
+  SummationDensity(Kernel k, bool normalize) : k_(k), normalize_(normalize) {}
+  std::string name() const override { return "summation_density"; }
+  Stage stage() const override { return Stage::density; }
+  void apply(ParticleSet& ps, const StepContext& ctx) override {
+    const double rc2 = k_.rc * k_.rc, w0 = k_.W(0.0);
+    const std::size_t n = ps.size();
+    next_rho_.resize(n);
+    next_moment_.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (ps.phase[i] != Phase::fluid) continue;
+      double s = ps.m[i] * w0, moment = 0;
+      for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double, double, double r2) {
+        const double r = std::sqrt(r2);
+        s += ps.m[j] * k_.W(r);
+        moment += ps.m[j] / ps.rho[j] * r2 * k_.F(r);
+      });
+      next_rho_[i] = s;
+      next_moment_[i] = -0.5 * moment;
+    }
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      if (ps.phase[i] == Phase::fluid) {
+        ps.rho[i] = next_rho_[i];
+        if (normalize_) ps.moment[i] = next_moment_[i];
+      }
   }
 
  private:
   Kernel k_;
+  bool normalize_;
+  std::vector<double> next_rho_, next_moment_;
 };
 
 class TaitEosTerm final : public PhysicsTerm {
@@ -74,9 +152,16 @@ class BodyForce final : public PhysicsTerm {
 
 }  // namespace
 
+std::unique_ptr<PhysicsTerm> make_continuity(const ResolvedScene& rs) {
+  return with_kernel(rs.scene.numerics.kernel, rs.derived.support, [&](auto k) -> std::unique_ptr<PhysicsTerm> {
+    return std::make_unique<Continuity<decltype(k)>>(
+        k, rs.scene.numerics.gradient_normalization,
+        rs.scene.numerics.density_diffusion * rs.derived.h * rs.derived.sound_speed);
+  });
+}
 std::unique_ptr<PhysicsTerm> make_summation_density(const ResolvedScene& rs) {
-  return with_kernel(rs.scene.numerics.kernel, rs.derived.support, [](auto k) -> std::unique_ptr<PhysicsTerm> {
-    return std::make_unique<SummationDensity<decltype(k)>>(k);
+  return with_kernel(rs.scene.numerics.kernel, rs.derived.support, [&](auto k) -> std::unique_ptr<PhysicsTerm> {
+    return std::make_unique<SummationDensity<decltype(k)>>(k, rs.scene.numerics.gradient_normalization);
   });
 }
 std::unique_ptr<PhysicsTerm> make_tait_eos(const ResolvedScene& rs) { return std::make_unique<TaitEosTerm>(eos_of(rs)); }

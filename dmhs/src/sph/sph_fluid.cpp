@@ -1,12 +1,10 @@
-// Fluid-fluid and fluid-wall interactions of weakly compressible SPH, fused into
-// one pair loop: pressure gradient, Morris viscosity and the continuity equation
-//   drho_i/dt = sum_j m_j (w_i - w_j) . grad_i W_ij.
+// Momentum exchange of weakly compressible SPH between fluid particles and with
+// wall particles: symmetric pressure gradient and Morris viscosity (pair_momentum).
 // With gradient normalisation every pair term is divided by the pair's mean kernel
-// second moment (C_i + C_j)/2, C_i = -(1/2) sum_j V_j r_ij^2 F_ij: this makes the
-// Laplacian and the gradient exact for quadratic / linear fields on a full lattice
-// (the plain operators are off by C0 - 1, -2.6 % for Wendland C2 at 2.6 dx) and,
-// being symmetric in i and j, keeps momentum exactly conserved. C_i is measured in
-// the same loop and used from the next step on (it changes on the flow time scale).
+// second moment (C_i + C_j)/2 (see density_terms.cpp): this makes the Laplacian and
+// the gradient exact for quadratic / linear fields on a full lattice (the plain
+// operators are off by C0 - 1, -2.6 % for Wendland C2 at 2.6 dx) and, being
+// symmetric in i and j, keeps momentum exactly conserved.
 #include "sph/pair_momentum.hpp"
 #include "sph/terms.hpp"
 #include "sph/with_kernel.hpp"
@@ -18,8 +16,7 @@ namespace {
 template <class Kernel>
 class SphFluid final : public PhysicsTerm {
  public:
-  SphFluid(Kernel k, double mu, bool continuity, bool normalize)
-      : k_(k), mu_(mu), continuity_(continuity), normalize_(normalize) {}
+  SphFluid(Kernel k, double mu, bool normalize) : k_(k), mu_(mu), normalize_(normalize) {}
   std::string name() const override { return "sph_fluid"; }
 
   void apply(ParticleSet& ps, const StepContext& ctx) override {
@@ -32,19 +29,16 @@ class SphFluid final : public PhysicsTerm {
     const double* y = ps.y.data();
     const double* ux = ps.ux.data();
     const double* uy = ps.uy.data();
-    const double* wx = ps.wx.data();
-    const double* wy = ps.wy.data();
     const double* rho = ps.rho.data();
     const double* p = ps.p.data();
     const double* m = ps.m.data();
     const double* C = ps.moment.data();
-    next_moment_.resize(n);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       if (ps.phase[i] != Phase::fluid) continue;
       const double xi = x[i], yi = y[i], rhoi = rho[i];
       const double p_rho2_i = p[i] / (rhoi * rhoi);
-      double ax = 0, ay = 0, drho = 0, moment = 0;
+      double ax = 0, ay = 0;
       for (std::uint32_t k = nl.begin(i); k < nl.end(i); ++k) {
         const std::uint32_t j = nbr[k];
         double dx = xi - x[j];
@@ -54,32 +48,22 @@ class SphFluid final : public PhysicsTerm {
         const double r2 = dx * dx + dy * dy;
         if (r2 >= rc2) continue;
         const double F0 = k_.F(std::sqrt(r2));
-        const double rhoj = rho[j];
-        moment += m[j] / rhoj * r2 * F0;
         const double F = normalize_ ? 2.0 * F0 / (C[i] + C[j]) : F0;
+        const double rhoj = rho[j];
         const auto a = pair_momentum(F, dx, dy, p_rho2_i, p[j] / (rhoj * rhoj), m[j], rhoi, rhoj, ux[i] - ux[j],
                                      uy[i] - uy[j], mu_);
         ax += a.ax;
         ay += a.ay;
-        drho += m[j] * F * ((wx[i] - wx[j]) * dx + (wy[i] - wy[j]) * dy);
       }
       ps.ax[i] += ax;
       ps.ay[i] += ay;
-      if (continuity_) ps.drho[i] += drho;
-      next_moment_[i] = -0.5 * moment;
-    }
-    if (normalize_) {
-#pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i)
-        if (ps.phase[i] == Phase::fluid) ps.moment[i] = next_moment_[i];
     }
   }
 
  private:
   Kernel k_;
   double mu_;
-  bool continuity_, normalize_;
-  std::vector<double> next_moment_;  // C_i measured this step (double buffer: no read-after-write)
+  bool normalize_;
 };
 
 }  // namespace
@@ -87,7 +71,6 @@ class SphFluid final : public PhysicsTerm {
 std::unique_ptr<PhysicsTerm> make_sph_fluid(const ResolvedScene& rs) {
   return with_kernel(rs.scene.numerics.kernel, rs.derived.support, [&](auto k) -> std::unique_ptr<PhysicsTerm> {
     return std::make_unique<SphFluid<decltype(k)>>(k, rs.scene.fluid.viscosity,
-                                                   rs.scene.numerics.density == DensityMethod::continuity,
                                                    rs.scene.numerics.gradient_normalization);
   });
 }

@@ -6,6 +6,7 @@
 
 namespace dmhs {
 
+std::unique_ptr<PhysicsTerm> make_continuity(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_summation_density(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_tait_eos(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_generalized_wall(const ResolvedScene& rs);

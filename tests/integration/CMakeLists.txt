@@ -1,0 +1,37 @@
+# Command-line integration tests: help/version, bad input (clear error, exit 1, no
+# output), a deliberately unstable scene (diagnosis, exit 3), and the output set.
+set(DMHS_BIN $<TARGET_FILE:dmhs>)
+set(SC ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
+set(EXPECT ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh)
+set(OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
+
+add_test(NAME cli_version COMMAND ${DMHS_BIN} --version)
+set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "dmhs [0-9]+\\.[0-9]+")
+foreach(sub "" run check)
+  add_test(NAME cli_help_${sub} COMMAND ${DMHS_BIN} ${sub} --help)
+  set_tests_properties(cli_help_${sub} PROPERTIES PASS_REGULAR_EXPRESSION "Usage")
+endforeach()
+add_test(NAME cli_check_prints_derived COMMAND ${DMHS_BIN} check ${SC}/base.toml)
+set_tests_properties(cli_check_prints_derived PROPERTIES
+  PASS_REGULAR_EXPRESSION "dx = .*sound speed .*time step .*limited by the viscous criterion.*particle-steps")
+
+function(bad_input name regex)
+  add_test(NAME cli_bad_${name} COMMAND ${EXPECT} 1 "${regex}" ${OUT}/bad_${name} ${DMHS_BIN} run ${ARGN} --out ${OUT}/bad_${name})
+endfunction()
+bad_input(malformed "malformed TOML" ${SC}/malformed.toml)
+bad_input(missing_key "fluid.viscosity: missing required key" ${SC}/missing_key.toml)
+bad_input(unknown_key "output.snapshot_every: unknown key" ${SC}/unknown_key.toml)
+bad_input(missing_file "cannot open scene file" ${SC}/does_not_exist.toml)
+bad_input(negative_viscosity "fluid.viscosity: value -0.001 is out of range; allowed \\(0, inf\\) Pa s" ${SC}/base.toml --set fluid.viscosity=-0.001)
+bad_input(too_few_particles "resolution.particles_across: value 8 is out of range" ${SC}/base.toml --set resolution.particles_across=8)
+bad_input(dt_above_limit "numerics.dt = 0.01 s exceeds the stability limit" ${SC}/base.toml --set numerics.dt=0.01)
+bad_input(wrong_type "forcing.acceleration: expected a number, got a string" ${SC}/base.toml --set forcing.acceleration=fast)
+
+add_test(NAME cli_unstable_scene_diagnosed COMMAND ${EXPECT} 3 "sound speed too low for the observed velocity"
+  ${OUT}/unstable ${DMHS_BIN} run ${SC}/base.toml --out ${OUT}/unstable --quiet
+  --set numerics.sound_speed=6.25e-7 --set run.end_time=1.0)
+add_test(NAME cli_run_writes_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_run_outputs.sh ${DMHS_BIN} ${SC}/base.toml ${OUT}/outputs)
+set_tests_properties(cli_bad_malformed cli_bad_missing_key cli_bad_unknown_key cli_bad_missing_file
+  cli_bad_negative_viscosity cli_bad_too_few_particles cli_bad_dt_above_limit cli_bad_wrong_type
+  cli_unstable_scene_diagnosed cli_run_writes_outputs cli_version cli_check_prints_derived
+  PROPERTIES LABELS cli)

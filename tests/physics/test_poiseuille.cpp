@@ -1,0 +1,76 @@
+// Plane Poiseuille flow against its exact solutions. Tolerances are the project's
+// accuracy requirements (issue 2): steady relative L2 <= 0.5 % at 40 particles
+// across; start-up <= 1 % at five times in [0.1, 2] D^2/nu; friction balance 1 %.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "run/run_scene.hpp"
+#include "scene_paths.hpp"
+
+using namespace dmhs;
+
+namespace {
+RunResult run(const ResolvedScene& rs, int threads = 0) {
+  RunOptions o;
+  o.threads = threads;
+  return run_scene(rs, o);
+}
+double steady_error(int across) {
+  const RunResult r = run(load_scene("poiseuille.toml", {"resolution.particles_across=" + std::to_string(across)}));
+  EXPECT_TRUE(r.ok);
+  return r.metrics["reference"]["profiles"].back()["rel_l2"].get<double>();
+}
+}  // namespace
+
+TEST(Poiseuille, SteadyProfileWithinHalfPercentAt40Across) {
+  const RunResult r = run(load_scene("poiseuille.toml"));
+  ASSERT_TRUE(r.ok);
+  const auto& ref = r.metrics["reference"];
+  EXPECT_LE(ref["profiles"].back()["rel_l2"].get<double>(), 0.005);
+  // Wall shear stress (traction on the wall particles) against rho g Z.
+  EXPECT_NEAR(ref["profiles"].back()["wall_shear_rel_error"].get<double>(), 0.0, 0.01);
+  // Friction on the walls balances the body force on the fluid within 1 %.
+  EXPECT_NEAR(ref["friction_balance"]["relative_imbalance"].get<double>(), 0.0, 0.01);
+  // Mass is conserved exactly: same particles, same masses.
+  EXPECT_EQ(r.metrics["mass"]["fluid_particles_final"], r.metrics["mass"]["fluid_particles_initial"]);
+  EXPECT_EQ(r.metrics["mass"]["final_kg_per_m"].get<double>(), r.metrics["mass"]["initial_kg_per_m"].get<double>());
+}
+
+TEST(Poiseuille, ConvergesUnderRefinement) {
+  // Measured: 6.2e-3, 2.1e-3, 8.5e-4 at 20/40/80 across (observed order 1.3-1.6).
+  // Assert first-order convergence at least: each halving of dx cuts the error by > 1.8.
+  const double e20 = steady_error(20), e40 = steady_error(40), e80 = steady_error(80);
+  const double order1 = std::log2(e20 / e40), order2 = std::log2(e40 / e80);
+  RecordProperty("errors", std::to_string(e20) + " " + std::to_string(e40) + " " + std::to_string(e80));
+  EXPECT_GT(order1, 0.85) << e20 << " " << e40;
+  EXPECT_GT(order2, 0.85) << e40 << " " << e80;
+}
+
+TEST(Poiseuille, StartupWithinOnePercentAtFiveTimes) {
+  const RunResult r = run(load_scene("poiseuille_startup.toml"));
+  ASSERT_TRUE(r.ok);
+  const auto& profiles = r.metrics["reference"]["profiles"];
+  ASSERT_EQ(profiles.size(), 5u);
+  for (const auto& p : profiles) EXPECT_LE(p["rel_l2"].get<double>(), 0.01) << "t = " << p["time_s"];
+}
+
+TEST(Poiseuille, ResultsIndependentOfThreadCount) {
+  // Fixed-chunk reductions and per-particle accumulation: 1 and 2 threads agree to round-off
+  // (in fact bit for bit; allow 1e-12 relative).
+  const ResolvedScene rs = load_scene("poiseuille.toml", {"run.end_time=0.2", "reference.times=[0.2]"});
+  const RunResult a = run(rs, 1), b = run(rs, 2);
+  const auto ua = a.probes.series("centreline_velocity_m_per_s"), ub = b.probes.series("centreline_velocity_m_per_s");
+  ASSERT_EQ(ua.size(), ub.size());
+  for (std::size_t i = 0; i < ua.size(); ++i) EXPECT_NEAR(ua[i], ub[i], 1e-12 * std::abs(ua.back()));
+  EXPECT_EQ(a.metrics["reference"]["profiles"][0]["rel_l2"].get<double>(),
+            b.metrics["reference"]["profiles"][0]["rel_l2"].get<double>());
+}
+
+TEST(Poiseuille, LucyKernelAndSummationDensityAlsoAccurate) {
+  for (const std::string opt : {"numerics.kernel=\"lucy\"", "numerics.density=\"summation\""}) {
+    const RunResult r = run(load_scene("poiseuille.toml", {opt}));
+    ASSERT_TRUE(r.ok) << opt;
+    EXPECT_LE(r.metrics["reference"]["profiles"].back()["rel_l2"].get<double>(), 0.01) << opt;
+  }
+}

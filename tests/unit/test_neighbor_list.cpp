@@ -1,0 +1,59 @@
+// The cell-list Verlet list finds exactly the pairs a brute-force periodic search finds.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include "neighbors/neighbor_list.hpp"
+
+using namespace dmhs;
+
+TEST(NeighborList, MatchesBruteForceWithPeriodicX) {
+  const double L = 1.0, ylo = -0.5, yhi = 0.5, rc = 0.08, skin = 0.01;
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> ux(0, L), uy(ylo + 1e-6, yhi - 1e-6);
+  ParticleSet ps;
+  ps.resize(600);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    ps.x[i] = ux(rng);
+    ps.y[i] = uy(rng);
+    ps.phase[i] = i % 7 == 0 ? Phase::wall : Phase::fluid;
+    ps.id[i] = static_cast<int>(i);
+  }
+  NeighborList nl(L, ylo, yhi, rc, skin);
+  ps.permute(nl.cell_order(ps));
+  nl.build(ps);
+  const double r2 = (rc + skin) * (rc + skin);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    std::set<std::uint32_t> expect, got;
+    for (std::size_t j = 0; j < ps.size(); ++j) {
+      if (i == j) continue;
+      if (ps.phase[i] == Phase::wall && ps.phase[j] == Phase::wall) continue;
+      double dx = ps.x[i] - ps.x[j];
+      dx -= L * std::round(dx / L);
+      const double dy = ps.y[i] - ps.y[j];
+      if (dx * dx + dy * dy < r2) expect.insert(static_cast<std::uint32_t>(j));
+    }
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) got.insert(nl.neighbors()[k]);
+    ASSERT_EQ(got, expect) << "particle " << i;
+  }
+  EXPECT_FALSE(nl.needs_rebuild(ps));
+  ps.x[3] = std::fmod(ps.x[3] + 0.6 * skin, L);
+  EXPECT_TRUE(nl.needs_rebuild(ps));
+}
+
+TEST(NeighborList, CellOrderIsAPermutationSortedByCell) {
+  ParticleSet ps;
+  ps.resize(100);
+  for (std::size_t i = 0; i < 100; ++i) {
+    ps.x[i] = 0.99 - 0.0099 * static_cast<double>(i);
+    ps.y[i] = 0.0;
+  }
+  NeighborList nl(1.0, -0.5, 0.5, 0.2, 0.0);
+  auto order = nl.cell_order(ps);
+  std::vector<std::uint32_t> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::uint32_t i = 0; i < 100; ++i) ASSERT_EQ(sorted[i], i);
+  for (std::size_t i = 1; i < 100; ++i) EXPECT_LE(ps.x[order[i - 1]] - 0.2, ps.x[order[i]]);
+}
