@@ -22,7 +22,9 @@ TEST(Checkpoint, StopAndResumeReproducesUninterruptedRun) {
   o.stop_at = 0.25;
   const RunResult first = run_scene(rs, o);
   EXPECT_EQ(first.metrics["status"], "stopped");
-  EXPECT_NEAR(read_checkpoint(dir / "checkpoint.bin").time, 0.25, 1e-12);
+  const double t_stop = read_checkpoint(dir / "checkpoint.bin").time;
+  EXPECT_GE(t_stop, 0.25);
+  EXPECT_LT(t_stop, 0.25 + rs.derived.dt);
 
   o.stop_at = 1e300;
   o.resume = true;
@@ -41,7 +43,7 @@ TEST(Checkpoint, StopAndResumeReproducesUninterruptedRun) {
   EXPECT_EQ(resumed.metrics["reference"]["profiles"].size(), 2u);
 
   // A checkpoint of another scene is refused.
-  const ResolvedScene other = load_scene("poiseuille.toml", {"run.end_time=0.5"});
+  const ResolvedScene other = load_scene("poiseuille.toml", {"run.end_time=0.5", "reference.times=[0.5]"});
   EXPECT_THROW(run_scene(other, o), std::runtime_error);
   fs::remove_all(dir);
 }

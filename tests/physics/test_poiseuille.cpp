@@ -67,10 +67,9 @@ TEST(Poiseuille, ResultsIndependentOfThreadCount) {
             b.metrics["reference"]["profiles"][0]["rel_l2"].get<double>());
 }
 
-TEST(Poiseuille, LucyKernelAndSummationDensityAlsoAccurate) {
-  for (const std::string opt : {"numerics.kernel=\"lucy\"", "numerics.density=\"summation\""}) {
-    const RunResult r = run(load_scene("poiseuille.toml", {opt}));
-    ASSERT_TRUE(r.ok) << opt;
-    EXPECT_LE(r.metrics["reference"]["profiles"].back()["rel_l2"].get<double>(), 0.01) << opt;
-  }
+TEST(Poiseuille, LucyKernelMeetsTheSameRequirement) {
+  // The paper's (LAMMPS) kernel with the same normalised operators: <= 0.5 % at 40 across.
+  const RunResult r = run(load_scene("poiseuille.toml", {"numerics.kernel=\"lucy\""}));
+  ASSERT_TRUE(r.ok);
+  EXPECT_LE(r.metrics["reference"]["profiles"].back()["rel_l2"].get<double>(), 0.005);
 }

@@ -209,9 +209,10 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   const long long steps_at_start = sim.steps();
   const double time_at_start = sim.time();
 
-  const double t_stop = std::min(t_end, opt.stop_at);
-  while (sim.time() < t_stop - eps) {
-    const double t_event = std::min({snapshot_time(next_snapshot), reference ? reference_time(next_reference) : 1e300, t_stop});
+  // stop_at ends the run at the first step boundary at or after it (steps are not
+  // shortened for it), so that a resumed run follows the same time grid.
+  while (sim.time() < t_end - eps && sim.time() < opt.stop_at - eps) {
+    const double t_event = std::min({snapshot_time(next_snapshot), reference ? reference_time(next_reference) : 1e300, t_end});
     const double h = std::min(d.dt, t_event - sim.time());
     sim.step(h);
     const bool at_event = sim.time() >= t_event - eps;

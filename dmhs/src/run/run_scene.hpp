@@ -17,7 +17,7 @@ struct RunOptions {
   bool quiet = true;
   bool resume = false;            // continue from out_dir/checkpoint.bin
   int threads = 0;                // 0: scene's run.threads, then the OpenMP default
-  double stop_at = 1e300;         // stop early at this simulated time [s] and write a checkpoint
+  double stop_at = 1e300;         // stop at the first step boundary at or after this time [s], checkpointed
 };
 
 struct RunResult {
