@@ -22,14 +22,7 @@ FlowMeasures measure_flow(const ParticleSet& ps, double rho0, double dx) {
     f.max_speed = std::max(f.max_speed, std::hypot(ps.vx[i], ps.vy[i]));
     f.max_density_deviation = std::max(f.max_density_deviation, std::abs(ps.rho[i] / rho0 - 1.0));
   }
-  std::size_t c = 0;
-  double s = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (fluid(i) && ps.y[i] < dx && ps.y[i] > -dx) {
-      s += ps.vx[i];
-      ++c;
-    }
-  f.centreline_velocity = c ? s / static_cast<double>(c) : 0.0;
+  f.centreline_velocity = centreline_mean(ps, dx, [&](std::size_t i) { return ps.vx[i]; });
   return f;
 }
 

@@ -17,14 +17,14 @@ struct FlowMeasures {
 
 FlowMeasures measure_flow(const ParticleSet& ps, double rho0, double dx);
 
-/// Mean of f(y) over the centreline particles used by measure_flow (|y| < dx).
+/// Mean of f(i) over the centreline particles (fluid with |y| < dx).
 template <class F>
 double centreline_mean(const ParticleSet& ps, double dx, F&& f) {
   double s = 0;
   std::size_t c = 0;
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.phase[i] == Phase::fluid && ps.y[i] < dx && ps.y[i] > -dx) {
-      s += f(ps.y[i]);
+      s += f(i);
       ++c;
     }
   return c ? s / static_cast<double>(c) : 0.0;

@@ -139,7 +139,7 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
                                f.max_speed};
     if (reference) {
       const double t = sim.time();
-      row.push_back(centreline_mean(ps, d.dx, [&](double y) { return reference->velocity(y, t); }));
+      row.push_back(centreline_mean(ps, d.dx, [&](std::size_t i) { return reference->velocity(ps.y[i], t); }));
       row.push_back(s.fluid.viscosity * reference->wall_shear_rate(t));
     }
     probes.add(std::move(row));

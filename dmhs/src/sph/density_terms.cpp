@@ -19,8 +19,6 @@
 
 namespace dmhs {
 
-TaitEos eos_of(const ResolvedScene& rs);
-
 namespace {
 
 /// Visit the in-support neighbours of fluid particle i: f(j, dx, dy, r2).

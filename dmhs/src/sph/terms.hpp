@@ -3,8 +3,12 @@
 #include <memory>
 
 #include "physics/physics_term.hpp"
+#include "sph/tait_eos.hpp"
 
 namespace dmhs {
+
+/// The scene's equation of state (rho0, B = rho0 c0^2/gamma, gamma, background pressure).
+TaitEos eos_of(const ResolvedScene& rs);
 
 std::unique_ptr<PhysicsTerm> make_continuity(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_summation_density(const ResolvedScene& rs);
