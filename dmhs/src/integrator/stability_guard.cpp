@@ -14,8 +14,6 @@ StabilityGuard::StabilityGuard(const ResolvedScene& rs, ChannelGeometry g)
     : rho0_(rs.scene.fluid.density),
       limit_(rs.scene.numerics.max_density_deviation),
       c0_(rs.derived.sound_speed),
-      dt_(rs.derived.dt),
-      dt_limit_(rs.derived.dt_limit),
       mach_design_(rs.derived.u_max / rs.derived.sound_speed),
       geom_(g) {}
 
@@ -30,8 +28,6 @@ std::string StabilityGuard::likely_cause(const ParticleSet& ps, const std::strin
                        "with c0 = {:.4g} m/s (design Mach {:.3g}); weak compressibility needs Mach <= 0.1 -- raise "
                        "numerics.sound_speed or leave it to be derived",
                        vmax, mach, c0_, mach_design_);
-  if (dt_ > dt_limit_ * 1.0000001)
-    return fmt::format("time step {:.4g} s above the stability limit {:.4g} s", dt_, dt_limit_);
   if (kind == "wall")
     return "wall penetration: the wall pressure could not stop the particle -- check the wall thickness "
            "(numerics.wall_layers) and lower numerics.dt_factor";

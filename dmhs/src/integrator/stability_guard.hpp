@@ -26,7 +26,7 @@ class StabilityGuard {
 
  private:
   std::string likely_cause(const ParticleSet& ps, const std::string& kind) const;
-  double rho0_, limit_, c0_, dt_, dt_limit_, mach_design_;
+  double rho0_, limit_, c0_, mach_design_;
   ChannelGeometry geom_;
 };
 
