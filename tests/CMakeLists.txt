@@ -16,7 +16,8 @@ dmhs_gtest(dmhs_unit_tests
   unit/test_exact_solutions.cpp
   unit/test_kernels.cpp
   unit/test_neighbor_list.cpp
-  unit/test_harmonic_fit.cpp)
+  unit/test_harmonic_fit.cpp
+  unit/test_sph_terms.cpp)
 gtest_discover_tests(dmhs_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 

@@ -37,14 +37,32 @@ TEST(Poiseuille, SteadyProfileWithinHalfPercentAt40Across) {
   EXPECT_EQ(r.metrics["mass"]["final_kg_per_m"].get<double>(), r.metrics["mass"]["initial_kg_per_m"].get<double>());
 }
 
-TEST(Poiseuille, ConvergesUnderRefinement) {
-  // Measured: 6.2e-3, 2.1e-3, 8.5e-4 at 20/40/80 across (observed order 1.3-1.6).
-  // Assert first-order convergence at least: each halving of dx cuts the error by > 1.8.
-  const double e20 = steady_error(20), e40 = steady_error(40), e80 = steady_error(80);
+TEST(Poiseuille, StartupConvergesAtSecondOrder) {
+  // The steady profile is a parabola, which the normalised operators and the quadratic
+  // wall extension reproduce exactly (steady error ~1.2e-4 at 20, 40 and 80 across:
+  // no resolution dependence left to measure). The early start-up, t = 0.05 D^2/nu,
+  // has thin layers near the walls, so its error does depend on dx. Measured
+  // 2026-12-14: 2.30e-3, 5.70e-4, 1.42e-4 at 20/40/80 across, observed order 2.01 and
+  // 2.00. Asserted: order >= 1.8 (second order expected from operators exact for
+  // quadratics; 1.8 leaves room for the 1e-4 floor at the finest level).
+  auto err = [](int across) {
+    const RunResult r = run(load_scene("poiseuille_startup.toml", {"resolution.particles_across=" + std::to_string(across),
+                                                                   "run.end_time=0.05", "reference.times=[0.05]"}));
+    EXPECT_TRUE(r.ok);
+    return r.metrics["reference"]["profiles"].back()["rel_l2"].get<double>();
+  };
+  const double e20 = err(20), e40 = err(40), e80 = err(80);
   const double order1 = std::log2(e20 / e40), order2 = std::log2(e40 / e80);
   RecordProperty("errors", std::to_string(e20) + " " + std::to_string(e40) + " " + std::to_string(e80));
-  EXPECT_GT(order1, 0.85) << e20 << " " << e40;
-  EXPECT_GT(order2, 0.85) << e40 << " " << e80;
+  EXPECT_GE(order1, 1.8) << e20 << " " << e40;
+  EXPECT_GE(order2, 1.8) << e40 << " " << e80;
+}
+
+TEST(Poiseuille, SteadyErrorIsAtItsFloorAtEveryResolution) {
+  // Exact-for-parabolas operators: the steady error must stay below 0.05 % from 20
+  // across up (measured 1.0e-4, 1.2e-4, 1.3e-4 at 20/40/80; the Adami wall extension
+  // gave 6.2e-3, 2.1e-3, 8.5e-4).
+  for (int across : {20, 80}) EXPECT_LE(steady_error(across), 5e-4) << across << " across";
 }
 
 TEST(Poiseuille, StartupWithinOnePercentAtFiveTimes) {

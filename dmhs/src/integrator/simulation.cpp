@@ -66,14 +66,19 @@ void Simulation::step(double dt) {
     if (ps_.phase[i] != Phase::fluid) continue;
     ps_.vx[i] += half * ps_.ax[i];
     ps_.vy[i] += half * ps_.ay[i];
-    double x = ps_.x[i] + dt * ps_.vx[i];
+    // Transport velocity v~ = v^{n+1/2} + dt/2 b^n (b = 0 without the transport-velocity term).
+    ps_.sx[i] = half * ps_.bx[i];
+    ps_.sy[i] = half * ps_.by[i];
+    const double tx = ps_.vx[i] + ps_.sx[i], ty = ps_.vy[i] + ps_.sy[i];
+    double x = ps_.x[i] + dt * tx;
     if (x >= L) x -= L;
     else if (x < 0.0) x += L;
     ps_.x[i] = x;
-    ps_.y[i] += dt * ps_.vy[i];
-    // Continuity sees v^{n+1/2}; viscosity the predicted end-of-step velocity.
-    ps_.wx[i] = ps_.vx[i];
-    ps_.wy[i] = ps_.vy[i];
+    ps_.y[i] += dt * ty;
+    // Continuity sees the velocity the particles move with; viscosity the predicted
+    // end-of-step velocity.
+    ps_.wx[i] = tx;
+    ps_.wy[i] = ty;
     ps_.ux[i] = ps_.vx[i] + half * ps_.ax[i];
     ps_.uy[i] = ps_.vy[i] + half * ps_.ay[i];
   }

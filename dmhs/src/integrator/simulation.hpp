@@ -2,7 +2,8 @@
 // The particle system advanced in time with kick-drift-kick (velocity Verlet),
 // density treated like a position:
 //   v^{n+1/2} = v^n + dt/2 a^n
-//   x^{n+1}   = x^n + dt v^{n+1/2}
+//   x^{n+1}   = x^n + dt v~^{n+1/2},  v~ = v^{n+1/2} + dt/2 b^n   (b: transport-velocity
+//               background acceleration, zero unless that term is on)
 //   density stage at (x^{n+1}, v^{n+1/2}):  rho^{n+1} = rho^n + dt drho   (or summation)
 //   force stage at (x^{n+1}, rho^{n+1}), viscosity with v* = v^{n+1/2} + dt/2 a^n
 //   v^{n+1}   = v^{n+1/2} + dt/2 a^{n+1}

@@ -12,7 +12,7 @@ namespace dmhs {
 
 namespace {
 
-constexpr char kMagic[8] = {'D', 'M', 'H', 'S', 'C', 'K', 'P', '1'};
+constexpr char kMagic[8] = {'D', 'M', 'H', 'S', 'C', 'K', 'P', '2'};
 
 struct Writer {
   std::ofstream& o;
@@ -54,13 +54,6 @@ struct Reader {
   }
 };
 
-template <class F>
-void for_each_array(ParticleSet& ps, F&& f) {
-  for (auto* v : {&ps.x, &ps.y, &ps.vx, &ps.vy, &ps.ax, &ps.ay, &ps.ux, &ps.uy, &ps.wx, &ps.wy, &ps.rho, &ps.drho,
-                  &ps.p, &ps.m, &ps.tau, &ps.moment})
-    f(*v);
-}
-
 }  // namespace
 
 void write_checkpoint(const std::filesystem::path& path, const CheckpointData& c) {
@@ -89,7 +82,7 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointData& c
     }
     w.str(c.records_json);
     ParticleSet ps = c.particles;
-    for_each_array(ps, [&](std::vector<double>& v) { w.vec(v); });
+    ps.for_each_real_array([&](std::vector<double>& v) { w.vec(v); });
     w.vec(ps.phase);
     w.vec(ps.id);
     if (!o) throw std::runtime_error(fmt::format("error while writing {}", tmp.string()));
@@ -124,7 +117,7 @@ CheckpointData read_checkpoint(const std::filesystem::path& path) {
     c.pvd_entries.emplace_back(t, r.str());
   }
   c.records_json = r.str();
-  for_each_array(c.particles, [&](std::vector<double>& v) { v = r.vec<double>(); });
+  c.particles.for_each_real_array([&](std::vector<double>& v) { v = r.vec<double>(); });
   c.particles.phase = r.vec<Phase>();
   c.particles.id = r.vec<std::int32_t>();
   return c;

@@ -1,11 +1,14 @@
 #include "particles/channel_lattice.hpp"
 
+#include "geometry/channel_geometry.hpp"
+
 namespace dmhs {
 
 ParticleSet make_channel_lattice(const ResolvedScene& rs, const std::function<double(double)>& initial_u) {
   const auto& d = rs.derived;
   const double Z = rs.scene.channel.half_width;
   const double rho0 = rs.scene.fluid.density;
+  const ChannelGeometry geom{Z, d.length};
   ParticleSet ps;
   ps.resize(static_cast<std::size_t>(d.n_fluid + d.n_wall));
   std::size_t k = 0;
@@ -29,7 +32,12 @@ ParticleSet make_channel_lattice(const ResolvedScene& rs, const std::function<do
   for (int l = 0; l < d.wall_layers; ++l)
     for (int side = 0; side < 2; ++side) {
       const double y = side == 0 ? -Z - (l + 0.5) * d.dx : Z + (l + 0.5) * d.dx;
-      for (int i = 0; i < d.columns; ++i) add((i + 0.5) * d.dx, y, Phase::wall, 0.0);
+      for (int i = 0; i < d.columns; ++i) {
+        const double x = (i + 0.5) * d.dx;
+        ps.wall_depth[k] = -geom.signed_distance(x, y);
+        geom.wall_normal(x, y, ps.wall_nx[k], ps.wall_ny[k]);
+        add(x, y, Phase::wall, 0.0);
+      }
     }
   return ps;
 }

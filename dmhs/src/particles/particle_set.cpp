@@ -14,15 +14,14 @@ void apply_order(std::vector<T>& v, const std::vector<std::uint32_t>& order, std
 }  // namespace
 
 void ParticleSet::resize(std::size_t n) {
-  for (auto* v : {&x, &y, &vx, &vy, &ax, &ay, &ux, &uy, &wx, &wy, &rho, &drho, &p, &m, &tau, &moment}) v->resize(n, 0.0);
+  for_each_real_array([n](std::vector<double>& v) { v.resize(n, 0.0); });
   phase.resize(n, Phase::fluid);
   id.resize(n, 0);
 }
 
 void ParticleSet::permute(const std::vector<std::uint32_t>& order) {
   std::vector<double> scratch;
-  for (auto* v : {&x, &y, &vx, &vy, &ax, &ay, &ux, &uy, &wx, &wy, &rho, &drho, &p, &m, &tau, &moment})
-    apply_order(*v, order, scratch);
+  for_each_real_array([&](std::vector<double>& v) { apply_order(v, order, scratch); });
   std::vector<Phase> sp;
   apply_order(phase, order, sp);
   std::vector<std::int32_t> si;

@@ -24,10 +24,24 @@ struct ParticleSet {
   // Isotropic second moment of the kernel gradient, C_i = -(1/2) sum_j V_j r_ij^2 F_ij
   // (1 for a complete, continuous support); normalises the SPH operators.
   std::vector<double> moment;
+  // Transport-velocity formulation (Adami, Hu & Adams 2013): background-pressure
+  // acceleration b [m/s^2] measured in the force stage, and the transport-velocity
+  // offset s = v_transport - v [m/s] the particle drifts with during the current step.
+  std::vector<double> bx, by, sx, sy;
+  // Wall particles: unit normal of the wall surface pointing into the fluid, and the
+  // particle's depth below that surface [m] (set from the geometry when generated).
+  std::vector<double> wall_nx, wall_ny, wall_depth;
   std::vector<Phase> phase;
   std::vector<std::int32_t> id;  // stable identity across re-sorting
 
   std::size_t size() const { return x.size(); }
+  /// Visit every per-particle real array (one list for resize, permute and checkpoints).
+  template <class F>
+  void for_each_real_array(F&& f) {
+    for (auto* v : {&x, &y, &vx, &vy, &ax, &ay, &ux, &uy, &wx, &wy, &rho, &drho, &p, &m, &tau, &moment, &bx, &by,
+                    &sx, &sy, &wall_nx, &wall_ny, &wall_depth})
+      f(*v);
+  }
   void resize(std::size_t n);
   /// Reorder every array: new[i] = old[order[i]].
   void permute(const std::vector<std::uint32_t>& order);

@@ -28,6 +28,7 @@ TermRegistry builtin_terms() {
   r.add("generalized_wall", make_generalized_wall);
   r.add("sph_fluid", make_sph_fluid);
   r.add("body_force", make_body_force);
+  r.add("transport_velocity", make_transport_velocity);
   return r;
 }
 
@@ -35,6 +36,7 @@ std::vector<std::string> terms_for(const ResolvedScene& rs) {
   std::vector<std::string> t;
   t.push_back(rs.scene.numerics.density == DensityMethod::summation ? "summation_density" : "continuity");
   t.insert(t.end(), {"tait_eos", "generalized_wall", "sph_fluid", "body_force"});
+  if (rs.derived.transport_factor > 0) t.push_back("transport_velocity");
   return t;
 }
 

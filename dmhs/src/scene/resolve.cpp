@@ -161,6 +161,13 @@ ResolvedScene resolve(const Scene& scene) {
   }
   d.eos_B = s.fluid.density * d.sound_speed * d.sound_speed / num.eos_exponent;
 
+  // Particle regularisation: needed once the viscous diffusion over one particle
+  // spacing is slower than advection across it (cell Reynolds number > 1), where
+  // lattice-scale disorder is no longer damped by viscosity.
+  d.cell_reynolds = d.u_max * d.dx / d.nu;
+  d.transport_factor = num.transport_velocity ? *num.transport_velocity : (d.cell_reynolds > 1.0 ? 1.0 : 0.0);
+  d.transport_pressure = d.transport_factor * s.fluid.density * d.sound_speed * d.sound_speed;
+
   // Time step limits (Morris, Fox & Zhu 1997).
   d.dt_acoustic = num.cfl_acoustic * d.h / (d.sound_speed + d.u_max);
   d.dt_viscous = num.cfl_viscous * d.h * d.h / d.nu;

@@ -40,6 +40,11 @@ struct DerivedParameters {
   std::string sound_speed_source;
   double eos_B = 0;              // Tait B = rho0 c0^2 / gamma [Pa]
 
+  // Particle regularisation (transport velocity)
+  double cell_reynolds = 0;      // u_max dx / nu
+  double transport_factor = 0;   // p_b / (rho0 c0^2); 0 = off
+  double transport_pressure = 0; // background pressure p_b of the transport velocity [Pa]
+
   // Time step
   double dt_acoustic = 0, dt_viscous = 0, dt_force = 0;  // [s]
   double dt_limit = 0;           // min of the three [s]

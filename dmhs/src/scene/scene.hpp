@@ -45,6 +45,13 @@ struct ResolutionSpec {
 
 enum class KernelKind { wendland_c2, lucy };
 enum class DensityMethod { continuity, summation };
+/// Ghost velocity of wall particles: Adami et al. (2012) Shepard extrapolation, or the
+/// quadratic no-slip extension u(n) = A n + B n^2 (exact for parabolic near-wall profiles).
+enum class WallVelocity { adami, quadratic };
+/// Pressure level used by the momentum equation: the Tait pressure as is, or with its
+/// mean over the fluid removed (the level is arbitrary in a closed periodic domain, and
+/// SPH's zero-order error turns any uniform level into lattice-scale forces).
+enum class PressureGauge { absolute, mean };
 
 struct NumericsSpec {
   KernelKind kernel = KernelKind::wendland_c2;
@@ -61,6 +68,11 @@ struct NumericsSpec {
   double cfl_viscous = 0.125;            // dt <= cfl_viscous h^2 / nu
   double cfl_force = 0.25;               // dt <= cfl_force sqrt(h / |g|max)
   double background_pressure = 0;       // p_b [Pa] added to the Tait equation
+  WallVelocity wall_velocity = WallVelocity::quadratic;
+  PressureGauge pressure_gauge = PressureGauge::mean;
+  // Transport-velocity background pressure / (rho0 c0^2); 0 = off. Derived when absent:
+  // 1 where the cell Reynolds number u_max dx / nu exceeds 1, else 0.
+  std::optional<double> transport_velocity;
   double eos_exponent = 7;               // Tait gamma
   std::optional<int> wall_layers;        // layers of wall particles; derived (support) when absent
   double skin_factor = 0.15;             // Verlet skin / support radius

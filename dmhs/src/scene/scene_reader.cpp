@@ -116,6 +116,14 @@ void read_numerics(const toml::table& root, Scene& s) {
   n.cfl_viscous = sec.number("cfl_viscous", Range::open_closed(0, 0.125), "", 0.125);
   n.cfl_force = sec.number("cfl_force", Range::open_closed(0, 0.25), "", 0.25);
   n.background_pressure = sec.number("background_pressure", Range::non_negative(), "Pa", 0.0);
+  n.wall_velocity = sec.choice("wall_velocity", {"quadratic", "adami"}, "quadratic") == "adami"
+                        ? WallVelocity::adami
+                        : WallVelocity::quadratic;
+  n.pressure_gauge = sec.choice("pressure_gauge", {"mean", "absolute"}, "mean") == "absolute"
+                         ? PressureGauge::absolute
+                         : PressureGauge::mean;
+  n.transport_velocity =
+      sec.optional_number("transport_velocity", Range::closed(0, 10), "(background pressure / (rho0 c0^2); 0 = off)");
   n.eos_exponent = sec.number("eos_exponent", Range::closed(1, 7), "", 7.0);
   if (auto w = sec.optional_integer("wall_layers", 1, 10)) n.wall_layers = static_cast<int>(*w);
   n.skin_factor = sec.number("skin_factor", Range::closed(0, 0.5), "(skin / support radius)", 0.15);

@@ -44,6 +44,9 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                       {"cfl_viscous", n.cfl_viscous},
                                       {"cfl_force", n.cfl_force},
                                       {"background_pressure", n.background_pressure},
+                                      {"transport_velocity", d.transport_factor},
+                                      {"wall_velocity", n.wall_velocity == WallVelocity::adami ? "adami" : "quadratic"},
+                                      {"pressure_gauge", n.pressure_gauge == PressureGauge::mean ? "mean" : "absolute"},
                                       {"eos_exponent", n.eos_exponent},
                                       {"wall_layers", d.wall_layers},
                                       {"skin_factor", n.skin_factor},
@@ -78,6 +81,8 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                      {"viscous_time_D2_over_nu", d.viscous_time},
                                      {"sound_speed_source", d.sound_speed_source},
                                      {"eos_B", d.eos_B},
+                                     {"cell_reynolds", d.cell_reynolds},
+                                     {"transport_pressure", d.transport_pressure},
                                      {"dt_acoustic", d.dt_acoustic},
                                      {"dt_viscous", d.dt_viscous},
                                      {"dt_force", std::isinf(d.dt_force) ? -1.0 : d.dt_force},
@@ -131,6 +136,12 @@ std::string describe(const ResolvedScene& rs) {
                        ? fmt::format(" with delta-SPH diffusion, delta = {:g}", s.numerics.density_diffusion)
                        : std::string(),
                    s.numerics.eos_exponent, d.eos_B, s.numerics.background_pressure));
+  if (d.transport_factor > 0)
+    line(fmt::format("  regularisation  transport velocity (Adami et al. 2013), background pressure {:.6g} Pa "
+                     "= {:g} rho0 c0^2; cell Reynolds number u_max dx/nu = {:.3g}",
+                     d.transport_pressure, d.transport_factor, d.cell_reynolds));
+  else
+    line(fmt::format("  regularisation  none (cell Reynolds number u_max dx/nu = {:.3g} <= 1)", d.cell_reynolds));
   line(fmt::format("  velocity scale  u_max = {:.6g} m/s ({}), Re(Z) = {:.4g}", d.u_max, d.u_max_source, d.reynolds));
   line(fmt::format("  sound speed     c0 = {:.6g} m/s ({}), Mach = {:.3g}", d.sound_speed, d.sound_speed_source,
                    d.u_max / d.sound_speed));

@@ -9,10 +9,15 @@
 //    integrator as rho^{n+1} = rho^n + dt drho(x^{n+1}, v^{n+1/2}) -- density treated
 //    like a position in velocity Verlet, which keeps acoustic modes neutrally stable;
 //  * summation:   rho_i = sum_j m_j W_ij  (the particle itself and wall particles included);
-//  * Tait EOS:    p_i = p(rho_i) for the fluid.
+//  * Tait EOS:    p_i = p(rho_i) for the fluid; with pressure_gauge = "mean" the mean over
+//                 the fluid is subtracted (only differences matter in a closed periodic
+//                 domain, and a uniform level p0 would act through the zero-order error of
+//                 the symmetric SPH gradient, p0 sum_j m_j (1/rho_i^2 + 1/rho_j^2) grad W_ij,
+//                 which is not zero when particle rows slide past each other).
 // Both density terms also measure the kernel second moment
 //   C_i = -(1/2) sum_j V_j r_ij^2 F_ij,
 // which the momentum terms use to normalise their operators.
+#include "core/deterministic_reduce.hpp"
 #include "sph/tait_eos.hpp"
 #include "sph/terms.hpp"
 #include "sph/with_kernel.hpp"
@@ -121,17 +126,26 @@ class SummationDensity final : public PhysicsTerm {
 
 class TaitEosTerm final : public PhysicsTerm {
  public:
-  explicit TaitEosTerm(TaitEos eos) : eos_(eos) {}
+  TaitEosTerm(TaitEos eos, bool mean_gauge) : eos_(eos), mean_gauge_(mean_gauge) {}
   std::string name() const override { return "tait_eos"; }
   void apply(ParticleSet& ps, const StepContext&) override {
     const std::size_t n = ps.size();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i)
       if (ps.phase[i] == Phase::fluid) ps.p[i] = eos_.pressure(ps.rho[i]);
+    if (mean_gauge_) {
+      const double sp = deterministic_sum(n, [&](std::size_t i) { return ps.phase[i] == Phase::fluid ? ps.p[i] : 0.0; });
+      const double nf = deterministic_sum(n, [&](std::size_t i) { return ps.phase[i] == Phase::fluid ? 1.0 : 0.0; });
+      const double mean = sp / nf;
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i)
+        if (ps.phase[i] == Phase::fluid) ps.p[i] -= mean;
+    }
   }
 
  private:
   TaitEos eos_;
+  bool mean_gauge_;
 };
 
 class BodyForce final : public PhysicsTerm {
@@ -162,7 +176,9 @@ std::unique_ptr<PhysicsTerm> make_summation_density(const ResolvedScene& rs) {
     return std::make_unique<SummationDensity<decltype(k)>>(k, rs.scene.numerics.gradient_normalization);
   });
 }
-std::unique_ptr<PhysicsTerm> make_tait_eos(const ResolvedScene& rs) { return std::make_unique<TaitEosTerm>(eos_of(rs)); }
+std::unique_ptr<PhysicsTerm> make_tait_eos(const ResolvedScene& rs) { 
+  return std::make_unique<TaitEosTerm>(eos_of(rs), rs.scene.numerics.pressure_gauge == PressureGauge::mean);
+}
 std::unique_ptr<PhysicsTerm> make_body_force(const ResolvedScene&) { return std::make_unique<BodyForce>(); }
 
 }  // namespace dmhs

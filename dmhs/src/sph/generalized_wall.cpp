@@ -4,6 +4,22 @@
 //   rho_w = EOS^{-1}(p_w)
 //   u_w  = 2 v_w - sum_f v_f W_wf / sum_f W_wf   (ghost velocity for no-slip, eq. 22-23)
 // The continuity equation sees the wall's own velocity v_w (zero for fixed walls).
+//
+// The Shepard extrapolation of u_w is only first-order: a wall particle at depth d_w
+// gets minus the fluid velocity at the mean distance of its fluid neighbours, not at
+// +d_w. In a Stokes layer only a few particles thick this overestimates the near-wall
+// velocity by tens of per cent. wall_velocity = "quadratic" instead extends the
+// velocity into the wall as the Taylor series that satisfies no-slip, with n the
+// distance from the wall surface (negative inside the wall):
+//   u(n) = A n + B n^2,
+//   B = -g_t / (2 nu)       (momentum balance at a wall at rest: nu u_nn = -g_t; the
+//                            tangential pressure gradient is not included),
+//   A = sum_f W_wf n_f (u_f - B n_f^2) / sum_f W_wf n_f^2   over fluid neighbours with n_f > 0
+//       (kernel-weighted least squares of u_f - B n_f^2 = A n_f: a particle that comes
+//       close to the wall has little weight, so its velocity noise is not amplified by
+//       1/n_f -- dividing by n_f made the near-wall layer unstable),
+//   u_w = u(-d_w) = -A d_w + B d_w^2.
+// It is exact for the parabolic near-wall profiles of Poiseuille and Womersley flow.
 #include "sph/tait_eos.hpp"
 #include "sph/terms.hpp"
 #include "sph/with_kernel.hpp"
@@ -15,7 +31,8 @@ namespace {
 template <class Kernel>
 class GeneralizedWall final : public PhysicsTerm {
  public:
-  GeneralizedWall(Kernel k, TaitEos eos) : k_(k), eos_(eos) {}
+  GeneralizedWall(Kernel k, TaitEos eos, bool quadratic, double nu, double dx)
+      : k_(k), eos_(eos), quadratic_(quadratic), nu_(nu), n_min2_(0.01 * dx * dx) {}
   std::string name() const override { return "generalized_wall"; }
 
   void apply(ParticleSet& ps, const StepContext& ctx) override {
@@ -28,6 +45,11 @@ class GeneralizedWall final : public PhysicsTerm {
     for (std::size_t w = 0; w < n; ++w) {
       if (ps.phase[w] != Phase::wall) continue;
       double sw = 0, sp = 0, svx = 0, svy = 0, srx = 0, sry = 0;
+      // Quadratic extension: wall normal, depth, B = -g_t / (2 nu), and the A sums.
+      const double nx = ps.wall_nx[w], ny = ps.wall_ny[w], depth = ps.wall_depth[w];
+      const double gn = ctx.gx * nx + ctx.gy * ny;
+      const double Bx = -(ctx.gx - gn * nx) / (2.0 * nu_), By = -(ctx.gy - gn * ny) / (2.0 * nu_);
+      double swa = 0, sax = 0, say = 0;
       for (std::uint32_t k = nl.begin(w); k < nl.end(w); ++k) {
         const std::uint32_t f = nbr[k];
         double dx = ps.x[w] - ps.x[f];
@@ -43,12 +65,23 @@ class GeneralizedWall final : public PhysicsTerm {
         svy += ps.uy[f] * W;
         srx += ps.rho[f] * dx * W;
         sry += ps.rho[f] * dy * W;
+        const double nf = -(dx * nx + dy * ny) - depth;  // distance of f from the wall surface
+        if (quadratic_ && nf > 0) {
+          swa += W * nf * nf;
+          sax += W * nf * (ps.ux[f] - Bx * nf * nf);
+          say += W * nf * (ps.uy[f] - By * nf * nf);
+        }
       }
       // Fixed walls: v_w = a_w = 0.
       if (sw > 0) {
         ps.p[w] = (sp + ctx.gx * srx + ctx.gy * sry) / sw;
-        ps.ux[w] = -svx / sw;
-        ps.uy[w] = -svy / sw;
+        if (quadratic_ && swa > n_min2_ * sw) {
+          ps.ux[w] = -sax / swa * depth + Bx * depth * depth;
+          ps.uy[w] = -say / swa * depth + By * depth * depth;
+        } else {
+          ps.ux[w] = -svx / sw;
+          ps.uy[w] = -svy / sw;
+        }
       } else {
         ps.p[w] = eos_.p_background;
         ps.ux[w] = ps.uy[w] = 0.0;
@@ -61,6 +94,9 @@ class GeneralizedWall final : public PhysicsTerm {
  private:
   Kernel k_;
   TaitEos eos_;
+  bool quadratic_;
+  double nu_;     // kinematic viscosity [m^2/s]
+  double n_min2_;  // fit only when the weighted mean n_f^2 exceeds this [m^2]
 };
 
 }  // namespace
@@ -72,7 +108,8 @@ TaitEos eos_of(const ResolvedScene& rs) {
 
 std::unique_ptr<PhysicsTerm> make_generalized_wall(const ResolvedScene& rs) {
   return with_kernel(rs.scene.numerics.kernel, rs.derived.support, [&](auto k) -> std::unique_ptr<PhysicsTerm> {
-    return std::make_unique<GeneralizedWall<decltype(k)>>(k, eos_of(rs));
+    return std::make_unique<GeneralizedWall<decltype(k)>>(
+        k, eos_of(rs), rs.scene.numerics.wall_velocity == WallVelocity::quadratic, rs.derived.nu, rs.derived.dx);
   });
 }
 

@@ -16,5 +16,6 @@ std::unique_ptr<PhysicsTerm> make_tait_eos(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_generalized_wall(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_sph_fluid(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_body_force(const ResolvedScene& rs);
+std::unique_ptr<PhysicsTerm> make_transport_velocity(const ResolvedScene& rs);
 
 }  // namespace dmhs

@@ -1,0 +1,112 @@
+// Unit checks of individual SPH terms against what their equations promise:
+// the quadratic no-slip wall extension is exact for a parabolic profile, the mean
+// pressure gauge removes only the uniform level, and the transport-velocity
+// background force vanishes on a uniform lattice and repels a displaced particle.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "integrator/simulation.hpp"
+#include "physics/physics_term.hpp"
+#include "scene/scene_reader.hpp"
+
+using namespace dmhs;
+
+namespace {
+ResolvedScene scene(const std::vector<std::string>& sets = {}) {
+  return resolve(read_scene_file(std::string(DMHS_SCENES) + "/poiseuille.toml", sets));
+}
+}  // namespace
+
+TEST(GeneralizedWall, QuadraticExtensionIsExactForTheSteadyPoiseuilleProfile) {
+  // u(y) = U (1 - y^2/Z^2) with U = g Z^2 / (2 nu) has u_nn = -g/nu at both walls, the
+  // curvature the extension assumes; the ghost velocity of every wall particle must
+  // then be the parabola continued into the wall, u(y_w) (negative there).
+  const ResolvedScene rs = scene();
+  const double Z = rs.scene.channel.half_width, U = rs.derived.g0 * Z * Z / (2.0 * rs.derived.nu);
+  auto u = [&](double y) { return U * (1.0 - y * y / (Z * Z)); };
+  // The forces are evaluated at t = 0 with g = g0 (constant forcing).
+  const Simulation sim(rs, u);
+  const ParticleSet& ps = sim.particles();
+  int walls = 0;
+  for (std::size_t w = 0; w < ps.size(); ++w) {
+    // Wall particles with no fluid inside their support interact with nothing.
+    if (ps.phase[w] != Phase::wall || ps.wall_depth[w] + 0.5 * rs.derived.dx >= rs.derived.support) continue;
+    ++walls;
+    EXPECT_NEAR(ps.ux[w], u(ps.y[w]), 1e-9 * U) << "wall particle at y = " << ps.y[w];
+    EXPECT_NEAR(ps.uy[w], 0.0, 1e-12 * U);
+  }
+  EXPECT_GT(walls, 0);
+}
+
+TEST(GeneralizedWall, AdamiExtrapolationIsOnlyFirstOrderNearTheWall) {
+  // The contrast that motivates the quadratic extension: the Shepard ghost velocity is
+  // minus the mean velocity of the fluid around the wall particle, which for the
+  // deeper wall layers is far from the continued profile.
+  const ResolvedScene rs = scene({"numerics.wall_velocity=\"adami\""});
+  const double Z = rs.scene.channel.half_width, U = rs.derived.g0 * Z * Z / (2.0 * rs.derived.nu);
+  auto u = [&](double y) { return U * (1.0 - y * y / (Z * Z)); };
+  const Simulation sim(rs, u);
+  const ParticleSet& ps = sim.particles();
+  double worst = 0;
+  for (std::size_t w = 0; w < ps.size(); ++w)
+    if (ps.phase[w] == Phase::wall) worst = std::max(worst, std::abs(ps.ux[w] - u(ps.y[w])));
+  // The second wall layer (depth 1.5 dx) sees only the first fluid row (0.5 dx):
+  // ghost -u(0.5 dx) instead of u(-1.5 dx) ~ -3 u(0.5 dx), an error of ~2 u(0.5 dx).
+  const double first_row = u(-Z + 0.5 * rs.derived.dx);
+  EXPECT_GT(worst, 1.0 * first_row);
+}
+
+TEST(TaitEos, MeanGaugeRemovesOnlyTheUniformLevel) {
+  const ResolvedScene rs = scene();
+  Simulation sim(rs, [](double) { return 0.0; });
+  ParticleSet ps = sim.particles();
+  const double rho0 = rs.scene.fluid.density;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.phase[i] == Phase::fluid) ps.rho[i] = rho0 * (1.001 + 0.002 * std::sin(ps.y[i] * 1e3));
+  const StepContext ctx{0, rs.derived.dt, 0, 0, sim.neighbors()};
+  auto eos = builtin_terms().create("tait_eos", rs);
+  eos->apply(ps, ctx);
+  ParticleSet abs = ps;
+  builtin_terms().create("tait_eos", resolve(read_scene_file(std::string(DMHS_SCENES) + "/poiseuille.toml",
+                                                             {"numerics.pressure_gauge=\"absolute\""})))
+      ->apply(abs, ctx);
+  double sum = 0, n = 0, offset = 0;
+  bool first = true;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.phase[i] != Phase::fluid) continue;
+    sum += ps.p[i];
+    n += 1;
+    if (first) offset = abs.p[i] - ps.p[i], first = false;
+    EXPECT_NEAR(abs.p[i] - ps.p[i], offset, 1e-9 * std::abs(offset));  // same shift everywhere
+  }
+  EXPECT_GT(offset, 0.0);  // the compressed fluid had a positive absolute level
+  EXPECT_NEAR(sum / n, 0.0, 1e-9 * offset);
+}
+
+TEST(TransportVelocity, BackgroundForceVanishesOnTheLatticeAndRepelsADisplacedParticle) {
+  const ResolvedScene rs = scene({"numerics.transport_velocity=1"});
+  Simulation sim(rs, [](double) { return 0.0; });
+  ParticleSet& ps = sim.particles();
+  const double pb = rs.derived.transport_pressure, dx = rs.derived.dx, rho0 = rs.scene.fluid.density;
+  // Scale of b for a particle displaced by a whole spacing: p_b / (rho0 dx).
+  const double scale = pb / (rho0 * dx);
+  double worst = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.phase[i] == Phase::fluid) worst = std::max(worst, std::hypot(ps.bx[i], ps.by[i]));
+  EXPECT_LT(worst, 1e-10 * scale);  // uniform lattice, walls included
+
+  // Move one particle in the middle of the channel 0.2 dx towards +x and re-evaluate.
+  std::size_t k = ps.size();
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.phase[i] == Phase::fluid && std::abs(ps.y[i]) < dx) k = i;
+  ASSERT_LT(k, ps.size());
+  ps.x[k] += 0.2 * dx;
+  const double ymax = rs.scene.channel.half_width + (rs.derived.wall_layers + 1) * dx;
+  NeighborList nl(rs.derived.length, -ymax, ymax, rs.derived.support, rs.derived.skin);
+  nl.build(ps);
+  const StepContext ctx{0, rs.derived.dt, 0, 0, nl};
+  builtin_terms().create("transport_velocity", rs)->apply(ps, ctx);
+  EXPECT_LT(ps.bx[k], -1e-3 * scale);                // pushed back towards its lattice site
+  EXPECT_NEAR(ps.by[k], 0.0, 1e-9 * std::abs(ps.bx[k]));  // by symmetry
+}
