@@ -17,7 +17,9 @@ dmhs_gtest(dmhs_unit_tests
   unit/test_kernels.cpp
   unit/test_neighbor_list.cpp
   unit/test_harmonic_fit.cpp
-  unit/test_sph_terms.cpp)
+  unit/test_sph_terms.cpp
+  unit/test_valve_geometry.cpp
+  unit/test_valve_particles.cpp)
 gtest_discover_tests(dmhs_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 

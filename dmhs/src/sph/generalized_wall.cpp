@@ -20,6 +20,8 @@
 //       1/n_f -- dividing by n_f made the near-wall layer unstable),
 //   u_w = u(-d_w) = -A d_w + B d_w^2.
 // It is exact for the parabolic near-wall profiles of Poiseuille and Womersley flow.
+// Wall particles without a single wall normal (leaflets, with fluid on both sides;
+// marked by a negative depth) keep the Shepard extrapolation.
 #include "sph/tait_eos.hpp"
 #include "sph/terms.hpp"
 #include "sph/with_kernel.hpp"
@@ -66,7 +68,7 @@ class GeneralizedWall final : public PhysicsTerm {
         srx += ps.rho[f] * dx * W;
         sry += ps.rho[f] * dy * W;
         const double nf = -(dx * nx + dy * ny) - depth;  // distance of f from the wall surface
-        if (quadratic_ && nf > 0) {
+        if (quadratic_ && depth >= 0 && nf > 0) {
           swa += W * nf * nf;
           sax += W * nf * (ps.ux[f] - Bx * nf * nf);
           say += W * nf * (ps.uy[f] - By * nf * nf);
@@ -75,7 +77,7 @@ class GeneralizedWall final : public PhysicsTerm {
       // Fixed walls: v_w = a_w = 0.
       if (sw > 0) {
         ps.p[w] = (sp + ctx.gx * srx + ctx.gy * sry) / sw;
-        if (quadratic_ && swa > n_min2_ * sw) {
+        if (quadratic_ && depth >= 0 && swa > n_min2_ * sw) {
           ps.ux[w] = -sax / swa * depth + Bx * depth * depth;
           ps.uy[w] = -say / swa * depth + By * depth * depth;
         } else {

@@ -1,0 +1,91 @@
+#pragma once
+// Analytic description of the paper's 2D bicuspid valve, shared by the particle
+// generator and the mesh generator (through the exported boundary curves):
+//
+//   * a channel |y| < Z, periodic in x with length Lx;
+//   * a circular chamber (sinus) of radius R > Z centred on the axis at
+//     (x_c, 0), x_c = Lx/2; it meets the channel walls at the junctions
+//     x_c -/+ a, a = sqrt(R^2 - Z^2);
+//   * two rigid leaflets, capsules of length L and thickness t (a segment of
+//     length L swept by a disc of radius t/2), rooted on the walls at the
+//     upstream junction (x_c - a, +-(Z - t/2)) and pointing downstream, tilted
+//     towards the axis by the opening angle theta (theta = 0: parallel to the
+//     axis, the paper's fixed open membrane).
+//
+// The fluid is the union of channel and chamber minus the leaflets. Queries:
+// region, signed distance to the nearest boundary (positive in the fluid) and
+// the unit normal of that boundary pointing into the fluid. Distances to the
+// walls are exact (nearest point on the straight walls and arcs, junction
+// corners included); the leaflet distance is the exact capsule distance.
+#include <array>
+#include <vector>
+
+namespace dmhs {
+
+struct ValveSpec {
+  double half_width = 0.0125;       // Z [m]
+  double chamber_radius = 0.0215;   // R [m]
+  double leaflet_length = 0.016;    // L [m]
+  double leaflet_thickness = 0.001; // t [m]
+  double opening_angle = 0.0;       // theta [rad], tilt of the leaflets towards the axis
+  double length = 0.086;            // periodic length Lx [m] (default 4 R)
+};
+
+enum class Region { fluid, wall, leaflet };
+
+struct Vec2 {
+  double x = 0, y = 0;
+};
+
+struct BoundaryQuery {
+  double distance = 0;  // signed distance to the nearest boundary: > 0 in the fluid [m]
+  Vec2 normal;          // unit normal of that boundary, pointing into the fluid
+  Vec2 nearest;         // nearest boundary point (x unwrapped near the query point) [m]
+  Region region = Region::fluid;
+  bool leaflet = false; // the nearest boundary is a leaflet surface
+};
+
+/// A boundary curve sampled as a polyline (closed == true: first point repeated implicitly).
+struct BoundaryCurve {
+  const char* name;
+  std::vector<Vec2> points;
+  bool closed = false;
+};
+
+class ValveGeometry {
+ public:
+  /// Throws std::invalid_argument naming the parameter for an impossible shape.
+  explicit ValveGeometry(const ValveSpec& s);
+
+  const ValveSpec& spec() const { return s_; }
+  double chamber_x() const { return xc_; }
+  double junction_half_span() const { return a_; }  // a = sqrt(R^2 - Z^2)
+  /// Root and tip of the centre segment of leaflet k (0: upper, 1: lower).
+  Vec2 leaflet_root(int k) const { return root_[k]; }
+  Vec2 leaflet_tip(int k) const { return tip_[k]; }
+
+  BoundaryQuery query(double x, double y) const;
+  Region region(double x, double y) const { return query(x, y).region; }
+  /// Signed distance to the channel-and-chamber walls alone (leaflets ignored): > 0 inside.
+  double wall_distance(double x, double y) const;
+  /// Signed distance to leaflet k's surface: > 0 outside the leaflet.
+  double leaflet_distance(int k, double x, double y) const;
+
+  /// The boundary as polylines with points at most `spacing` apart: lower and upper
+  /// walls (channel segments and chamber arcs, one open curve each over one period)
+  /// and the two leaflet outlines (closed).
+  std::vector<BoundaryCurve> boundary_curves(double spacing) const;
+
+  double wrap_x(double x) const;
+
+ private:
+  // Nearest point on the wall of side `side` (+1 upper, -1 lower) for x in [0, Lx).
+  Vec2 nearest_wall_point(double x, double y, int side) const;
+  bool inside_domain(double x, double y) const;
+
+  ValveSpec s_;
+  double xc_ = 0, a_ = 0;
+  std::array<Vec2, 2> root_{}, tip_{};
+};
+
+}  // namespace dmhs

@@ -1,0 +1,139 @@
+// Valve geometry queries against hand-computed points (defaults: Z = 12.5 mm,
+// R = 21.5 mm, L = 16 mm, t = 1 mm, Lx = 86 mm, chamber centre x_c = 43 mm,
+// junction half-span a = sqrt(R^2 - Z^2) = 17.493 mm).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "geometry/valve_geometry.hpp"
+
+using namespace dmhs;
+
+namespace {
+const ValveGeometry g{ValveSpec{}};
+const double Z = 0.0125, R = 0.0215, xc = 0.043, t = 0.001;
+const double a = std::sqrt(R * R - Z * Z);
+constexpr double tol = 1e-12;
+}  // namespace
+
+TEST(ValveGeometry, ChannelPointsAndWalls) {
+  auto q = g.query(0.005, 0.0);
+  EXPECT_EQ(q.region, Region::fluid);
+  EXPECT_NEAR(q.distance, Z, tol);
+  EXPECT_NEAR(std::abs(q.normal.y), 1.0, tol);
+  q = g.query(0.005, 0.010);
+  EXPECT_NEAR(q.distance, Z - 0.010, tol);
+  EXPECT_NEAR(q.normal.x, 0.0, tol);
+  EXPECT_NEAR(q.normal.y, -1.0, tol);  // the upper wall's normal points down, into the fluid
+  q = g.query(0.005, 0.013);
+  EXPECT_EQ(q.region, Region::wall);
+  EXPECT_NEAR(q.distance, -0.0005, tol);
+  EXPECT_NEAR(q.normal.y, -1.0, tol);
+  q = g.query(0.080, -0.0126);
+  EXPECT_EQ(q.region, Region::wall);
+  EXPECT_NEAR(q.distance, -0.0001, tol);
+  EXPECT_NEAR(q.normal.y, 1.0, tol);
+}
+
+TEST(ValveGeometry, ChamberArcDistancesAndNormals) {
+  auto q = g.query(xc, 0.020);  // on the axis of the chamber, 1.5 mm below the top of the arc
+  EXPECT_EQ(q.region, Region::fluid);
+  EXPECT_NEAR(q.distance, R - 0.020, tol);
+  EXPECT_NEAR(q.normal.x, 0.0, tol);
+  EXPECT_NEAR(q.normal.y, -1.0, tol);
+  const double c = std::cos(std::numbers::pi / 4), s = std::sin(std::numbers::pi / 4);
+  q = g.query(xc + 0.0225 * c, 0.0225 * s);  // 1 mm outside the arc at 45 degrees
+  EXPECT_EQ(q.region, Region::wall);
+  EXPECT_NEAR(q.distance, -0.001, tol);
+  EXPECT_NEAR(q.normal.x, -c, 1e-9);
+  EXPECT_NEAR(q.normal.y, -s, 1e-9);
+  q = g.query(xc + 0.0205 * c, -0.0205 * s);  // 1 mm inside, lower arc
+  EXPECT_NEAR(q.distance, 0.001, tol);
+  EXPECT_NEAR(q.normal.x, -c, 1e-9);
+  EXPECT_NEAR(q.normal.y, s, 1e-9);
+}
+
+TEST(ValveGeometry, JunctionCornerIsTheNearestPointInItsFan) {
+  // Downstream upper junction J = (x_c + a, Z): the fluid points between the flat-wall
+  // normal (0, -1) and the arc normal (-a, -Z)/R have J as their nearest boundary point.
+  const double bx = -a / R, by = -1.0 - Z / R, bn = std::hypot(bx, by);
+  const double nx = bx / bn, ny = by / bn;  // bisector of the fan
+  const auto q = g.query(xc + a + 0.002 * nx, Z + 0.002 * ny);
+  EXPECT_EQ(q.region, Region::fluid);
+  EXPECT_NEAR(q.distance, 0.002, 1e-12);
+  EXPECT_NEAR(q.normal.x, nx, 1e-9);
+  EXPECT_NEAR(q.normal.y, ny, 1e-9);
+  EXPECT_NEAR(q.nearest.x, xc + a, 1e-12);
+  EXPECT_NEAR(q.nearest.y, Z, 1e-12);
+}
+
+TEST(ValveGeometry, LeafletsAreCapsulesRootedAtTheUpstreamJunction) {
+  EXPECT_NEAR(g.leaflet_root(0).x, xc - a, tol);
+  EXPECT_NEAR(g.leaflet_root(0).y, Z - t / 2, tol);
+  EXPECT_NEAR(g.leaflet_tip(1).x, xc - a + 0.016, tol);
+  EXPECT_NEAR(g.leaflet_tip(1).y, -Z + t / 2, tol);
+  // Above the upper leaflet, in the sinus: 0.5 mm above its top face y = Z.
+  auto q = g.query(xc - 0.010, Z + 0.0005);
+  EXPECT_EQ(q.region, Region::fluid);
+  EXPECT_TRUE(q.leaflet);
+  EXPECT_NEAR(q.distance, 0.0005, tol);
+  EXPECT_NEAR(q.normal.y, 1.0, tol);
+  // Inside the leaflet.
+  q = g.query(xc - 0.010, Z - 0.0005);
+  EXPECT_EQ(q.region, Region::leaflet);
+  EXPECT_NEAR(q.distance, -0.0005, tol);
+  // Chamber centre: nearest boundary is the round tip of a leaflet, 1.5 mm upstream.
+  const double tip_x = xc - a + 0.016;
+  q = g.query(xc, 0.0);
+  EXPECT_TRUE(q.leaflet);
+  EXPECT_NEAR(q.distance, std::hypot(xc - tip_x, Z - t / 2) - t / 2, tol);
+  // Below the lower leaflet near its root, the face y = -Z + t.
+  q = g.query(xc - a + 0.004, -Z + t + 0.0002);
+  EXPECT_NEAR(q.distance, 0.0002, tol);
+  EXPECT_NEAR(q.normal.y, 1.0, tol);
+}
+
+TEST(ValveGeometry, PeriodicInX) {
+  for (double y : {-0.012, 0.0, 0.011}) {
+    const auto a0 = g.query(0.001, y), a1 = g.query(0.001 + 0.086, y), a2 = g.query(0.001 - 0.086, y);
+    EXPECT_NEAR(a0.distance, a1.distance, 1e-12);
+    EXPECT_NEAR(a0.distance, a2.distance, 1e-12);
+  }
+}
+
+TEST(ValveGeometry, OpeningAngleTiltsTheLeafletsTowardsTheAxis) {
+  ValveSpec s;
+  s.opening_angle = 20.0 * std::numbers::pi / 180.0;
+  const ValveGeometry v(s);
+  EXPECT_NEAR(v.leaflet_tip(0).y, Z - t / 2 - 0.016 * std::sin(s.opening_angle), tol);
+  EXPECT_NEAR(v.leaflet_tip(1).y, -(Z - t / 2 - 0.016 * std::sin(s.opening_angle)), tol);
+}
+
+TEST(ValveGeometry, ImpossibleShapesAreRefusedWithTheParameterName) {
+  auto refused = [](ValveSpec s, const char* key) {
+    try {
+      ValveGeometry v(s);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what()).find(key) != std::string::npos;
+    }
+    return false;
+  };
+  ValveSpec s;
+  s.chamber_radius = 0.01;
+  EXPECT_TRUE(refused(s, "chamber_radius"));
+  s = ValveSpec{};
+  s.length = 0.05;
+  EXPECT_TRUE(refused(s, "valve.length"));
+  s = ValveSpec{};
+  s.leaflet_length = 0.05;
+  EXPECT_TRUE(refused(s, "leaflet_length"));
+  s = ValveSpec{};
+  s.opening_angle = 1.2;
+  EXPECT_TRUE(refused(s, "opening_angle"));
+}
+
+TEST(ValveGeometry, BoundaryCurvesLieOnTheBoundary) {
+  for (const auto& c : g.boundary_curves(2e-4))
+    for (const auto& p : c.points) EXPECT_NEAR(g.query(p.x, p.y).distance, 0.0, 1e-9) << c.name << " " << p.x << " " << p.y;
+}
