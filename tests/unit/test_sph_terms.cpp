@@ -68,9 +68,7 @@ TEST(TaitEos, MeanGaugeRemovesOnlyTheUniformLevel) {
   auto eos = builtin_terms().create("tait_eos", rs);
   eos->apply(ps, ctx);
   ParticleSet abs = ps;
-  builtin_terms().create("tait_eos", resolve(read_scene_file(std::string(DMHS_SCENES) + "/poiseuille.toml",
-                                                             {"numerics.pressure_gauge=\"absolute\""})))
-      ->apply(abs, ctx);
+  builtin_terms().create("tait_eos", scene({"numerics.pressure_gauge=\"absolute\""}))->apply(abs, ctx);
   double sum = 0, n = 0, offset = 0;
   bool first = true;
   for (std::size_t i = 0; i < ps.size(); ++i) {

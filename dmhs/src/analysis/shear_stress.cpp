@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "neighbors/pair_visitor.hpp"
 #include "sph/with_kernel.hpp"
 
 namespace dmhs {
@@ -9,8 +10,7 @@ namespace dmhs {
 void compute_shear_stress(const ResolvedScene& rs, ParticleSet& ps, const NeighborList& nl) {
   with_kernel(rs.scene.numerics.kernel, rs.derived.support, [&](auto k) {
     const double mu = rs.scene.fluid.viscosity;
-    const auto& nbr = nl.neighbors();
-    const double L = nl.length(), halfL = 0.5 * L, rc2 = k.rc * k.rc;
+    const double rc2 = k.rc * k.rc;
     const std::size_t n = ps.size();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
@@ -20,14 +20,7 @@ void compute_shear_stress(const ResolvedScene& rs, ParticleSet& ps, const Neighb
       }
       // M = sum V (v_j - v_i) (x) gradW ;  B = sum V (r_j - r_i) (x) gradW
       double M[2][2] = {{0, 0}, {0, 0}}, B[2][2] = {{0, 0}, {0, 0}};
-      for (std::uint32_t q = nl.begin(i); q < nl.end(i); ++q) {
-        const std::uint32_t j = nbr[q];
-        double dx = ps.x[i] - ps.x[j];
-        if (dx > halfL) dx -= L;
-        else if (dx < -halfL) dx += L;
-        const double dy = ps.y[i] - ps.y[j];
-        const double r2 = dx * dx + dy * dy;
-        if (r2 >= rc2) continue;
+      for_each_in_support(ps, nl, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
         const double F = k.F(std::sqrt(r2));
         const double V = ps.m[j] / ps.rho[j];
         const double gx = F * dx, gy = F * dy;  // grad_i W_ij
@@ -36,7 +29,7 @@ void compute_shear_stress(const ResolvedScene& rs, ParticleSet& ps, const Neighb
         M[1][0] += V * dvy * gx; M[1][1] += V * dvy * gy;
         B[0][0] -= V * dx * gx; B[0][1] -= V * dx * gy;
         B[1][0] -= V * dy * gx; B[1][1] -= V * dy * gy;
-      }
+      });
       const double det = B[0][0] * B[1][1] - B[0][1] * B[1][0];
       double Bi[2][2];
       if (std::abs(det) > 1e-12 * (B[0][0] * B[0][0] + B[1][1] * B[1][1])) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "neighbors/pair_visitor.hpp"
 #include "sph/pair_momentum.hpp"
 #include "sph/with_kernel.hpp"
 
@@ -11,20 +12,13 @@ WallTraction wall_traction(const ResolvedScene& rs, const ParticleSet& ps, const
   return with_kernel(rs.scene.numerics.kernel, rs.derived.support, [&](auto k) {
     const double mu = rs.scene.fluid.viscosity;
     const bool normalize = rs.scene.numerics.gradient_normalization;
-    const auto& nbr = nl.neighbors();
-    const double L = nl.length(), halfL = 0.5 * L, rc2 = k.rc * k.rc;
+    const double L = nl.length(), rc2 = k.rc * k.rc;
     double lower = 0, upper = 0;
     for (std::size_t w = 0; w < ps.size(); ++w) {
       if (ps.phase[w] != Phase::wall) continue;
       double fx = 0;
-      for (std::uint32_t q = nl.begin(w); q < nl.end(w); ++q) {
-        const std::uint32_t f = nbr[q];
-        double dx = ps.x[f] - ps.x[w];
-        if (dx > halfL) dx -= L;
-        else if (dx < -halfL) dx += L;
-        const double dy = ps.y[f] - ps.y[w];
-        const double r2 = dx * dx + dy * dy;
-        if (r2 >= rc2) continue;
+      for_each_in_support(ps, nl, w, rc2, [&](std::uint32_t f, double dx_wf, double dy_wf, double r2) {
+        const double dx = -dx_wf, dy = -dy_wf;  // r_f - r_w
         // Acceleration of fluid particle f due to wall particle w; the wall feels -m_f times it.
         const double F0 = k.F(std::sqrt(r2));
         const double F = normalize ? 2.0 * F0 / (ps.moment[f] + ps.moment[w]) : F0;
@@ -32,7 +26,7 @@ WallTraction wall_traction(const ResolvedScene& rs, const ParticleSet& ps, const
                                      ps.p[w] / (ps.rho[w] * ps.rho[w]), ps.m[w], ps.rho[f], ps.rho[w],
                                      ps.ux[f] - ps.ux[w], ps.uy[f] - ps.uy[w], mu);
         fx -= ps.m[f] * a.ax;
-      }
+      });
       (ps.y[w] < 0 ? lower : upper) += fx;
     }
     return WallTraction{lower / L, upper / L, lower + upper};

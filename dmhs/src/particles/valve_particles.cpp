@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "neighbors/neighbor_list.hpp"
+#include "neighbors/pair_visitor.hpp"
 #include "sph/kernels.hpp"
 
 namespace dmhs {
@@ -29,20 +29,11 @@ struct Builder {
   }
 };
 
-double y_extent(const ValveGeometry& g, double dx, int layers) {
-  return g.spec().chamber_radius + (layers + 1) * dx;
-}
-
-NeighborList make_list(const ValveGeometry& g, double dx, double support, int layers) {
-  const double ymax = y_extent(g, dx, layers);
-  return NeighborList(g.spec().length, -ymax, ymax, support, 0.0);
-}
-
-int layers_of(const ParticleSet& ps, double dx, const ValveGeometry& g) {
-  double deepest = 0;
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    if (ps.phase[i] == Phase::wall) deepest = std::max(deepest, std::abs(ps.y[i]) - g.spec().chamber_radius);
-  return static_cast<int>(std::ceil(deepest / dx)) + 1;
+/// A neighbour list (no skin) whose cell grid covers every particle of the set.
+NeighborList list_covering(const ParticleSet& ps, double length, double support) {
+  double ymax = 0;
+  for (double y : ps.y) ymax = std::max(ymax, std::abs(y));
+  return NeighborList(length, -ymax - support, ymax + support, support, 0.0);
 }
 
 }  // namespace
@@ -54,10 +45,9 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
   Builder b{{}, dx, rho0};
   ValveParticleCounts c;
   // Fluid lattice, aligned with the channel walls.
-  const int rows = static_cast<int>(std::ceil((R - Z) / dx)) + static_cast<int>(std::ceil(2 * Z / dx)) +
-                   static_cast<int>(std::ceil((R - Z) / dx));
-  const int j0 = -static_cast<int>(std::ceil((R - Z) / dx));
-  for (int j = j0; j < j0 + rows + 1; ++j)
+  // Rows y = -Z + (j + 1/2) dx spanning the chamber, -R < y < R.
+  const int j_lo = static_cast<int>(std::floor((Z - R) / dx)), j_hi = static_cast<int>(std::ceil((Z + R) / dx));
+  for (int j = j_lo; j <= j_hi; ++j)
     for (int i = 0; i < columns; ++i) {
       const double x = (i + 0.5) * dx, y = -Z + (j + 0.5) * dx;
       const auto q = g.query(x, y);
@@ -115,24 +105,15 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
   return std::move(b.ps);
 }
 
-std::vector<double> summation_density(const ParticleSet& ps_in, double length, double support) {
-  ParticleSet ps = ps_in;
-  double ymax = 0;
-  for (double y : ps.y) ymax = std::max(ymax, std::abs(y));
-  NeighborList nl(length, -ymax - support, ymax + support, support, 0.0);
+std::vector<double> summation_density(const ParticleSet& ps, double length, double support) {
+  NeighborList nl = list_covering(ps, length, support);
   nl.build(ps);
   const WendlandC2 k(support);
   std::vector<double> rho(ps.size(), 0.0);
-  const double L = length;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     double s = ps.m[i] * k.W(0.0);
-    for (auto q = nl.begin(i); q < nl.end(i); ++q) {
-      const auto j = nl.neighbors()[q];
-      double dx = ps.x[i] - ps.x[j];
-      dx -= L * std::round(dx / L);
-      const double r = std::hypot(dx, ps.y[i] - ps.y[j]);
-      if (r < support) s += ps.m[j] * k.W(r);
-    }
+    for_each_in_support(ps, nl, i, support * support,
+                        [&](std::uint32_t j, double, double, double r2) { s += ps.m[j] * k.W(std::sqrt(r2)); });
     rho[i] = s;
   }
   return rho;
@@ -142,7 +123,7 @@ double relax_fluid_lattice(ParticleSet& ps, const ValveGeometry& g, double dx, d
                            double beta) {
   const WendlandC2 k(support);
   const double L = g.spec().length, cap = 0.1 * dx;
-  NeighborList nl = make_list(g, dx, support, layers_of(ps, dx, g));
+  NeighborList nl = list_covering(ps, L, support);
   std::vector<double> sx(ps.size()), sy(ps.size());
   for (int it = 0; it < iterations; ++it) {
     nl.build(ps);
@@ -150,16 +131,11 @@ double relax_fluid_lattice(ParticleSet& ps, const ValveGeometry& g, double dx, d
       sx[i] = sy[i] = 0;
       if (ps.phase[i] != Phase::fluid) continue;
       double gx = 0, gy = 0;
-      for (auto q = nl.begin(i); q < nl.end(i); ++q) {
-        const auto j = nl.neighbors()[q];
-        double rx = ps.x[i] - ps.x[j];
-        rx -= L * std::round(rx / L);
-        const double ry = ps.y[i] - ps.y[j], r = std::hypot(rx, ry);
-        if (r >= support) continue;
-        const double V = ps.m[j] / ps.rho[j], F = k.F(r);
+      for_each_in_support(ps, nl, i, support * support, [&](std::uint32_t j, double rx, double ry, double r2) {
+        const double V = ps.m[j] / ps.rho[j], F = k.F(std::sqrt(r2));
         gx += V * F * rx;
         gy += V * F * ry;
-      }
+      });
       double dxs = -beta * support * support * gx, dys = -beta * support * support * gy;
       const double len = std::hypot(dxs, dys);
       if (len > cap) dxs *= cap / len, dys *= cap / len;

@@ -18,6 +18,7 @@
 //   C_i = -(1/2) sum_j V_j r_ij^2 F_ij,
 // which the momentum terms use to normalise their operators.
 #include "core/deterministic_reduce.hpp"
+#include "neighbors/pair_visitor.hpp"
 #include "sph/tait_eos.hpp"
 #include "sph/terms.hpp"
 #include "sph/with_kernel.hpp"
@@ -25,23 +26,6 @@
 namespace dmhs {
 
 namespace {
-
-/// Visit the in-support neighbours of fluid particle i: f(j, dx, dy, r2).
-template <class F>
-inline void for_each_in_support(const ParticleSet& ps, const NeighborList& nl, std::size_t i, double rc2, F&& f) {
-  const auto& nbr = nl.neighbors();
-  const double L = nl.length(), halfL = 0.5 * L;
-  const double xi = ps.x[i], yi = ps.y[i];
-  for (std::uint32_t k = nl.begin(i); k < nl.end(i); ++k) {
-    const std::uint32_t j = nbr[k];
-    double dx = xi - ps.x[j];
-    if (dx > halfL) dx -= L;
-    else if (dx < -halfL) dx += L;
-    const double dy = yi - ps.y[j];
-    const double r2 = dx * dx + dy * dy;
-    if (r2 < rc2) f(j, dx, dy, r2);
-  }
-}
 
 template <class Kernel>
 class Continuity final : public PhysicsTerm {

@@ -22,6 +22,7 @@
 // It is exact for the parabolic near-wall profiles of Poiseuille and Womersley flow.
 // Wall particles without a single wall normal (leaflets, with fluid on both sides;
 // marked by a negative depth) keep the Shepard extrapolation.
+#include "neighbors/pair_visitor.hpp"
 #include "sph/tait_eos.hpp"
 #include "sph/terms.hpp"
 #include "sph/with_kernel.hpp"
@@ -38,9 +39,6 @@ class GeneralizedWall final : public PhysicsTerm {
   std::string name() const override { return "generalized_wall"; }
 
   void apply(ParticleSet& ps, const StepContext& ctx) override {
-    const auto& nl = ctx.neighbors;
-    const auto& nbr = nl.neighbors();
-    const double L = nl.length(), halfL = 0.5 * L;
     const double rc2 = k_.rc * k_.rc;
     const std::size_t n = ps.size();
 #pragma omp parallel for schedule(static)
@@ -52,14 +50,7 @@ class GeneralizedWall final : public PhysicsTerm {
       const double gn = ctx.gx * nx + ctx.gy * ny;
       const double Bx = -(ctx.gx - gn * nx) / (2.0 * nu_), By = -(ctx.gy - gn * ny) / (2.0 * nu_);
       double swa = 0, sax = 0, say = 0;
-      for (std::uint32_t k = nl.begin(w); k < nl.end(w); ++k) {
-        const std::uint32_t f = nbr[k];
-        double dx = ps.x[w] - ps.x[f];
-        if (dx > halfL) dx -= L;
-        else if (dx < -halfL) dx += L;
-        const double dy = ps.y[w] - ps.y[f];
-        const double r2 = dx * dx + dy * dy;
-        if (r2 >= rc2) continue;
+      for_each_in_support(ps, ctx.neighbors, w, rc2, [&](std::uint32_t f, double dx, double dy, double r2) {
         const double W = k_.W(std::sqrt(r2));
         sw += W;
         sp += ps.p[f] * W;
@@ -73,7 +64,7 @@ class GeneralizedWall final : public PhysicsTerm {
           sax += W * nf * (ps.ux[f] - Bx * nf * nf);
           say += W * nf * (ps.uy[f] - By * nf * nf);
         }
-      }
+      });
       // Fixed walls: v_w = a_w = 0.
       if (sw > 0) {
         ps.p[w] = (sp + ctx.gx * srx + ctx.gy * sry) / sw;

@@ -5,6 +5,7 @@
 // the gradient exact for quadratic / linear fields on a full lattice (the plain
 // operators are off by C0 - 1, -2.6 % for Wendland C2 at 2.6 dx) and, being
 // symmetric in i and j, keeps momentum exactly conserved.
+#include "neighbors/pair_visitor.hpp"
 #include "sph/pair_momentum.hpp"
 #include "sph/terms.hpp"
 #include "sph/with_kernel.hpp"
@@ -20,13 +21,8 @@ class SphFluid final : public PhysicsTerm {
   std::string name() const override { return "sph_fluid"; }
 
   void apply(ParticleSet& ps, const StepContext& ctx) override {
-    const auto& nl = ctx.neighbors;
-    const auto& nbr = nl.neighbors();
-    const double L = nl.length(), halfL = 0.5 * L;
     const double rc2 = k_.rc * k_.rc;
     const std::size_t n = ps.size();
-    const double* x = ps.x.data();
-    const double* y = ps.y.data();
     const double* ux = ps.ux.data();
     const double* uy = ps.uy.data();
     const double* rho = ps.rho.data();
@@ -36,17 +32,10 @@ class SphFluid final : public PhysicsTerm {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       if (ps.phase[i] != Phase::fluid) continue;
-      const double xi = x[i], yi = y[i], rhoi = rho[i];
+      const double rhoi = rho[i];
       const double p_rho2_i = p[i] / (rhoi * rhoi);
       double ax = 0, ay = 0;
-      for (std::uint32_t k = nl.begin(i); k < nl.end(i); ++k) {
-        const std::uint32_t j = nbr[k];
-        double dx = xi - x[j];
-        if (dx > halfL) dx -= L;
-        else if (dx < -halfL) dx += L;
-        const double dy = yi - y[j];
-        const double r2 = dx * dx + dy * dy;
-        if (r2 >= rc2) continue;
+      for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
         const double F0 = k_.F(std::sqrt(r2));
         const double F = normalize_ ? 2.0 * F0 / (C[i] + C[j]) : F0;
         const double rhoj = rho[j];
@@ -54,7 +43,7 @@ class SphFluid final : public PhysicsTerm {
                                      uy[i] - uy[j], mu_);
         ax += a.ax;
         ay += a.ay;
-      }
+      });
       ps.ax[i] += ax;
       ps.ay[i] += ay;
     }

@@ -19,6 +19,7 @@
 // the velocity itself, and at 1 m/s it turned the lattice-scale oscillation of b in
 // sliding particle rows into 7 % velocity noise within 0.05 s of Womersley flow.
 // p_b = factor rho0 c0^2 (Adami et al. use p_b = p0, PySPH rho0 c0^2).
+#include "neighbors/pair_visitor.hpp"
 #include "sph/terms.hpp"
 #include "sph/with_kernel.hpp"
 
@@ -33,13 +34,8 @@ class TransportVelocity final : public PhysicsTerm {
   std::string name() const override { return "transport_velocity"; }
 
   void apply(ParticleSet& ps, const StepContext& ctx) override {
-    const auto& nl = ctx.neighbors;
-    const auto& nbr = nl.neighbors();
-    const double L = nl.length(), halfL = 0.5 * L;
     const double rc2 = k_.rc * k_.rc;
     const std::size_t n = ps.size();
-    const double* x = ps.x.data();
-    const double* y = ps.y.data();
     const double* m = ps.m.data();
     const double* rho = ps.rho.data();
     const double* ux = ps.ux.data();
@@ -53,14 +49,7 @@ class TransportVelocity final : public PhysicsTerm {
       const double Vi = m[i] / rho[i], Vi2 = Vi * Vi;
       double bx = 0, by = 0;
       double gxx = 0, gxy = 0, gyx = 0, gyy = 0;  // C_i grad v: g_ab = C_i dv_a/dx_b
-      for (std::uint32_t q = nl.begin(i); q < nl.end(i); ++q) {
-        const std::uint32_t j = nbr[q];
-        double dx = x[i] - x[j];
-        if (dx > halfL) dx -= L;
-        else if (dx < -halfL) dx += L;
-        const double dy = y[i] - y[j];
-        const double r2 = dx * dx + dy * dy;
-        if (r2 >= rc2) continue;
+      for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
         const double Vj = m[j] / rho[j];
         const double F = k_.F(std::sqrt(r2));
         const double wF = (Vi2 + Vj * Vj) * F;  // (V_i^2 + V_j^2) grad_i W_ij = wF r_ij
@@ -71,7 +60,7 @@ class TransportVelocity final : public PhysicsTerm {
         gxy += dvx * dy;
         gyx += dvy * dx;
         gyy += dvy * dy;
-      }
+      });
       ps.bx[i] = pb_ / m[i] * bx;
       ps.by[i] = pb_ / m[i] * by;
       ps.ax[i] += (sx[i] * gxx + sy[i] * gxy) / C[i];

@@ -1,0 +1,32 @@
+#pragma once
+// The one pair loop of the solver: visit the listed neighbours j of particle i that
+// lie inside the support, f(j, dx, dy, r2) with (dx, dy) = r_i - r_j under the
+// periodic minimum image along x and r2 = dx^2 + dy^2 < rc2. Inlined into each
+// term's own loop, so there is no call per pair.
+#include <cstdint>
+
+#include "neighbors/neighbor_list.hpp"
+#include "particles/particle_set.hpp"
+
+namespace dmhs {
+
+template <class F>
+inline void for_each_in_support(const ParticleSet& ps, const NeighborList& nl, std::size_t i, double rc2, F&& f) {
+  const std::uint32_t* nbr = nl.neighbors().data();
+  const double* x = ps.x.data();
+  const double* y = ps.y.data();
+  const double L = nl.length(), halfL = 0.5 * L;
+  const double xi = x[i], yi = y[i];
+  const std::uint32_t end = nl.end(i);
+  for (std::uint32_t k = nl.begin(i); k < end; ++k) {
+    const std::uint32_t j = nbr[k];
+    double dx = xi - x[j];
+    if (dx > halfL) dx -= L;
+    else if (dx < -halfL) dx += L;
+    const double dy = yi - y[j];
+    const double r2 = dx * dx + dy * dy;
+    if (r2 < rc2) f(j, dx, dy, r2);
+  }
+}
+
+}  // namespace dmhs
