@@ -27,7 +27,8 @@ dmhs_gtest(dmhs_physics_tests
   physics/test_poiseuille.cpp
   physics/test_womersley.cpp
   physics/test_stability_guard.cpp
-  physics/test_checkpoint.cpp)
+  physics/test_checkpoint.cpp
+  physics/test_valve.cpp)
 gtest_discover_tests(dmhs_physics_tests PROPERTIES LABELS physics TIMEOUT 900 DISCOVERY_TIMEOUT 60)
 
 

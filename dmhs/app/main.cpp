@@ -1,6 +1,7 @@
 // dmhs command line: run and check scenes.
 //   dmhs run SCENE.toml --out DIR [--set section.key=value ...]
 //   dmhs check SCENE.toml [--set ...]
+//   dmhs geometry SCENE.toml --out DIR [--set ...]
 // Exit codes: 0 success, 1 bad scene or input, 2 bad command line,
 // 3 simulation stopped by the stability guard, 4 output error.
 #include <CLI/CLI.hpp>
@@ -8,6 +9,8 @@
 #include <fmt/format.h>
 
 #include "core/version.hpp"
+#include "io/geometry_export.hpp"
+#include "particles/initial_particles.hpp"
 #include "physics/physics_term.hpp"
 #include "run/run_scene.hpp"
 #include "scene/resolved_scene.hpp"
@@ -19,7 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 
 int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
-  const dmhs::ResolvedScene rs = dmhs::resolve(dmhs::read_scene_file(scene, sets));
+  const dmhs::ResolvedScene rs = dmhs::with_counted_particles(dmhs::resolve(dmhs::read_scene_file(scene, sets)));
   fmt::print("{}", dmhs::describe(rs));
   fmt::print("  physics terms   {}\n", fmt::join(dmhs::terms_for(rs), ", "));
   return 0;
@@ -28,7 +31,7 @@ int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
 int cmd_run(const std::string& scene, const std::vector<std::string>& sets, const fs::path& out, int threads,
             bool quiet, bool resume, bool overwrite) {
   // Everything that can be wrong with the input is found before anything is written.
-  const dmhs::ResolvedScene rs = dmhs::resolve(dmhs::read_scene_file(scene, sets));
+  const dmhs::ResolvedScene rs = dmhs::with_counted_particles(dmhs::resolve(dmhs::read_scene_file(scene, sets)));
   if (!resume && fs::exists(out / "metrics.json") && !overwrite)
     throw dmhs::SceneError(fmt::format("--out {}: holds the results of an earlier run; pass --overwrite to replace "
                                        "them or --resume to continue from its checkpoint",
@@ -39,7 +42,7 @@ int cmd_run(const std::string& scene, const std::vector<std::string>& sets, cons
   if (!resume && overwrite && fs::exists(out)) {
     fs::remove_all(out / "snapshots");
     for (const char* f : {"metrics.json", "probes.csv", "profiles.csv", "particles.pvd", "failure.txt",
-                          "last_valid.vtp", "checkpoint.bin", "scene.resolved.toml"})
+                          "last_valid.vtp", "checkpoint.bin", "scene.resolved.toml", "mean_fields.vtp"})
       fs::remove(out / f);
   }
   if (!quiet) fmt::print("{}", dmhs::describe(rs));
@@ -63,6 +66,14 @@ int cmd_run(const std::string& scene, const std::vector<std::string>& sets, cons
     fmt::print("  exact reference {}: max profile relative L2 error {:.3e}\n", ref["solution"].get<std::string>(),
                ref["max_profile_rel_l2"].get<double>());
   }
+  return 0;
+}
+
+int cmd_geometry(const std::string& scene, const std::vector<std::string>& sets, const fs::path& out) {
+  const dmhs::ResolvedScene rs = dmhs::with_counted_particles(dmhs::resolve(dmhs::read_scene_file(scene, sets)));
+  dmhs::export_geometry(rs, out);
+  fmt::print("dmhs: boundary curves and particle set-up of '{}' ({} fluid + {} wall particles) written to {}\n",
+             rs.scene.name, rs.derived.n_fluid, rs.derived.n_wall, out.string());
   return 0;
 }
 
@@ -92,6 +103,12 @@ int main(int argc, char** argv) {
   check->add_option("scene", scene, "Scene file (TOML)")->required();
   check->add_option("--set", sets, "Override a scene value: section.key=value (repeatable)");
 
+  auto* geometry = app.add_subcommand(
+      "geometry", "Export the boundary curves (JSON, VTK) and a picture of the particle set-up into --out");
+  geometry->add_option("scene", scene, "Scene file (TOML)")->required();
+  geometry->add_option("--out", out, "Output directory")->required();
+  geometry->add_option("--set", sets, "Override a scene value: section.key=value (repeatable)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -99,6 +116,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*check) return cmd_check(scene, sets);
+    if (*geometry) return cmd_geometry(scene, sets, out);
     if (*run) return cmd_run(scene, sets, out, threads, quiet, resume, overwrite);
   } catch (const dmhs::SceneError& e) {
     fmt::print(stderr, "dmhs: scene error: {}\n", e.what());

@@ -124,7 +124,7 @@ TEST(ValveGeometry, ImpossibleShapesAreRefusedWithTheParameterName) {
   EXPECT_TRUE(refused(s, "chamber_radius"));
   s = ValveSpec{};
   s.length = 0.05;
-  EXPECT_TRUE(refused(s, "valve.length"));
+  EXPECT_TRUE(refused(s, "geometry.length"));
   s = ValveSpec{};
   s.leaflet_length = 0.05;
   EXPECT_TRUE(refused(s, "leaflet_length"));

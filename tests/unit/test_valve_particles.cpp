@@ -1,19 +1,21 @@
 // Particle set-up of the valve: the wall particles sit where the exported boundary
-// curves say the walls are, and after a short relaxation the fluid next to the
-// curved chamber wall has the right summation density.
+// curves say the walls are, and the fluid next to the curved chamber wall has the
+// summation density of the complete lattice.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "geometry/valve_geometry.hpp"
 #include "particles/valve_particles.hpp"
+#include "sph/kernels.hpp"
 
 using namespace dmhs;
 
 namespace {
 const ValveGeometry g{ValveSpec{}};
-const double dx = 0.025 / 40;  // level 1: 40 particles across 2Z
+const double dx = 0.025 / 50;  // level 1: 50 particles across 2Z (leaflet 2 spacings thick)
 const double support = 2.6 * dx;
 const int layers = 3;
 
@@ -42,12 +44,34 @@ TEST(ValveParticles, FirstWallLayerLiesHalfASpacingBehindTheExportedCurves) {
   int checked = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     if (ps.phase[i] != Phase::wall || ps.wall_depth[i] < 0 || ps.wall_depth[i] > 0.75 * dx) continue;
+    if (ps.face[i] != 0) continue;  // leaflet copies: see the next test
     // Skip the junction corners, where the nearest curve point is the corner itself.
     if (std::abs(std::abs(ps.x[i] - g.chamber_x()) - g.junction_half_span()) < 2 * dx) continue;
     ++checked;
     EXPECT_NEAR(distance_to_curves(curves, ps.x[i], ps.y[i]), 0.5 * dx, 0.1 * dx) << ps.x[i] << " " << ps.y[i];
   }
   EXPECT_GT(checked, 200);
+}
+
+TEST(ValveParticles, LeafletFaceCopiesLieTheirDepthBehindTheExportedOutline) {
+  const ParticleSet ps = make_valve_particles(g, dx, layers, 1056.0);
+  const auto curves = g.boundary_curves(dx / 20);
+  const double h = 0.5 * g.spec().leaflet_thickness;
+  int checked = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.face[i] == 0 || ps.wall_depth[i] < 0 || ps.wall_depth[i] > h) continue;  // face copies, own half
+    // Away from the caps, where the nearest outline point is on the rounded end.
+    const int k = static_cast<int>(ps.face[i] - 1) / 4;
+    const Vec2 r0 = g.leaflet_root(k), r1 = g.leaflet_tip(k);
+    const double a = ((ps.x[i] - r0.x) * (r1.x - r0.x) + (ps.y[i] - r0.y) * (r1.y - r0.y)) / 0.016;
+    if (a < 2 * h || a > 0.016 - 2 * h) continue;
+    ++checked;
+    EXPECT_NEAR(distance_to_curves(curves, ps.x[i], ps.y[i]), ps.wall_depth[i], 0.1 * dx);
+    // The copy's normal points out of its own face.
+    const double side = ps.face[i] - 1 - 4 * k;  // 0 upper, 1 lower
+    EXPECT_NEAR(ps.wall_ny[i], side == 0 ? 1.0 : -1.0, 1e-12);
+  }
+  EXPECT_GT(checked, 100);
 }
 
 TEST(ValveParticles, NoFluidParticleInsideAWallOrLeaflet) {
@@ -60,32 +84,56 @@ TEST(ValveParticles, NoFluidParticleInsideAWallOrLeaflet) {
     }
 }
 
-// NOT MET YET (issue 3): measured 2026-12-14 at 40 across, relative to the bulk
-// lattice value (Wendland C2 at 2.6 dx sums to 1.0105 rho0 on the square lattice):
-// worst deviation next to the chamber arc 23 % unrelaxed (lattice points up to 1 dx
-// from the arc), 9.1 % after 100 shifting steps (beta 0.02), 6.1 % after 300 (0.05),
-// 5.2 % after 500 (0.1), while the bulk drifted to 1.02-1.04. The simple shifting
-// does not converge to a uniform state; a proper relaxation (background-pressure
-// dynamics with damping, or a boundary-fitted first fluid layer) is the next step.
-TEST(ValveParticles, DISABLED_RelaxedLatticeHasUniformDensityNextToTheCurvedWall) {
-  ParticleSet ps = make_valve_particles(g, dx, layers, 1056.0);
-  auto worst_near_arc = [&](const ParticleSet& p) {
-    const auto rho = summation_density(p, g.spec().length, support);
-    double worst = 0;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      if (p.phase[i] != Phase::fluid) continue;
-      const double r = std::hypot(p.x[i] - g.chamber_x(), p.y[i]);
-      const bool near_arc = std::abs(p.y[i]) > g.spec().half_width + support &&
-                            g.spec().chamber_radius - r < support;
-      const bool near_leaflet = std::min(g.leaflet_distance(0, p.x[i], p.y[i]), g.leaflet_distance(1, p.x[i], p.y[i])) < support;
-      if (near_arc && !near_leaflet) worst = std::max(worst, std::abs(rho[i] / 1056.0 - 1.0));
+// Summation density of the fluid next to the chamber wall, relative to the value on
+// the complete square lattice (what a fluid particle next to a flat wall has, and
+// what the bulk has: Wendland C2 at 2.6 dx sums to 1.0105 rho0 there), so that the
+// kernel's own lattice error (1 %) is not counted as a defect of the set-up.
+double worst_next_to_arc(const ParticleSet& p, bool corners) {
+  const auto rho = summation_density(p, g, support);
+  const WendlandC2 k(support);
+  double lattice = 0;
+  for (int i = -3; i <= 3; ++i)
+    for (int j = -3; j <= 3; ++j) {
+      const double r = dx * std::hypot(i, j);
+      if (r < support) lattice += 1056.0 * dx * dx * k.W(r);
     }
-    return worst;
-  };
-  const double before = worst_near_arc(ps);
-  relax_fluid_lattice(ps, g, dx, support, 100);
-  const double after = worst_near_arc(ps);
-  RecordProperty("before", std::to_string(before));
-  RecordProperty("after", std::to_string(after));
-  EXPECT_LE(after, 0.01) << "before relaxation " << before;
+  double worst = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.phase[i] != Phase::fluid) continue;
+    const double r = std::hypot(p.x[i] - g.chamber_x(), p.y[i]);
+    const bool near_arc = std::abs(p.y[i]) > g.spec().half_width && g.spec().chamber_radius - r < support;
+    const bool near_leaflet =
+        std::min(g.leaflet_distance(0, p.x[i], p.y[i]), g.leaflet_distance(1, p.x[i], p.y[i])) < support;
+    const bool near_corner =
+        std::abs(std::abs(p.x[i] - g.chamber_x()) - g.junction_half_span()) < 2 * support;
+    if (near_arc && !near_leaflet && near_corner == corners && std::abs(rho[i] / lattice - 1.0) > worst) {
+      worst = std::abs(rho[i] / lattice - 1.0);
+    }
+  }
+  return worst;
+}
+
+// Along the chamber arc the fluid continues the concentric wall arcs (body-fitted
+// layers), so it meets the curved wall as the lattice meets a flat one. Measured
+// 2026-12-14 at 50 across: 0.17 % worst deviation from the lattice density,
+// without any relaxation.
+TEST(ValveParticles, BodyFittedFluidHasLatticeDensityAlongTheCurvedWall) {
+  const ParticleSet ps = make_valve_particles(g, dx, layers, 1056.0);
+  EXPECT_LE(worst_next_to_arc(ps, false), 0.01);
+}
+
+// NOT MET YET (issue 3): at the four junction corners, where the chamber arc meets
+// the flat channel wall at a sharp convex edge, measured 2026-12-14 at 50 across,
+// relative to the lattice density: 9.1 % unrelaxed. Shifting relaxation (the
+// default 500 steps) brings the corners to 3.5 % but lets the fitted layers along
+// the arc drift (0.2 % -> 2.5 / 3.5 / 4.6 % after 10 / 20 / 80 steps); relaxing only
+// the corner fluid by density diffusion gave 3.7 % at best. The acute wedge between
+// a leaflet's outer face and the arc at the root holds one fluid particle 19.5 %
+// over-dense (it sees wall on both sides). Next: a rounded junction (a fillet in
+// the shared geometry) and removing fluid sites that cannot fit a wedge apex.
+TEST(ValveParticles, DISABLED_RelaxedFluidHasLatticeDensityAtTheJunctionCorners) {
+  ParticleSet ps = make_valve_particles(g, dx, layers, 1056.0);
+  relax_fluid_lattice(ps, g, dx, support, 500);
+  EXPECT_LE(worst_next_to_arc(ps, true), 0.01);
+  EXPECT_LE(worst_next_to_arc(ps, false), 0.01);
 }

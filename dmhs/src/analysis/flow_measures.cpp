@@ -16,6 +16,9 @@ FlowMeasures measure_flow(const ParticleSet& ps, double rho0, double dx) {
     return fluid(i) ? 0.5 * ps.m[i] * (ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i]) : 0.0;
   });
   f.bulk_velocity = f.momentum_x / f.mass;
+  f.transverse_velocity_rms =
+      std::sqrt(deterministic_sum(n, [&](std::size_t i) { return fluid(i) ? ps.m[i] * ps.vy[i] * ps.vy[i] : 0.0; }) /
+                f.mass);
   for (std::size_t i = 0; i < n; ++i) {
     if (!fluid(i)) continue;
     ++f.fluid_particles;

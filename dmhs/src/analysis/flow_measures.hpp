@@ -11,6 +11,7 @@ struct FlowMeasures {
   double centreline_velocity = 0; // mean x-velocity of particles with |y| < dx [m/s]
   double kinetic_energy = 0;      // [J/m]
   double max_speed = 0;           // [m/s]
+  double transverse_velocity_rms = 0;  // mass-weighted rms of u_y [m/s]: zero in any 1D channel flow
   double max_density_deviation = 0;  // max |rho/rho0 - 1|
   std::size_t fluid_particles = 0;
 };

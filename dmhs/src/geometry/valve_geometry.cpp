@@ -11,21 +11,11 @@ namespace dmhs {
 namespace {
 double norm(Vec2 v) { return std::hypot(v.x, v.y); }
 Vec2 sub(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
-[[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("valve geometry: " + what); }
 }  // namespace
 
 ValveGeometry::ValveGeometry(const ValveSpec& s) : s_(s) {
+  check_valve_spec(s);
   const double Z = s.half_width, R = s.chamber_radius;
-  if (!(Z > 0)) bad("valve.half_width must be > 0");
-  if (!(R > Z)) bad("valve.chamber_radius must exceed valve.half_width (the chamber must bulge out of the channel)");
-  if (!(s.length >= 2 * (R + Z)))
-    bad("valve.length must be >= 2 (chamber_radius + half_width) = " + std::to_string(2 * (R + Z)) +
-        " m so that a periodic image of the chamber is never the nearest wall");
-  if (!(s.leaflet_thickness > 0 && s.leaflet_thickness < Z))
-    bad("valve.leaflet_thickness must be in (0, half_width)");
-  if (!(s.leaflet_length > 0)) bad("valve.leaflet_length must be > 0");
-  if (!(s.opening_angle >= -0.5 * std::numbers::pi && s.opening_angle <= 0.5 * std::numbers::pi))
-    bad("valve.opening_angle must be in [-90, 90] degrees");
   xc_ = 0.5 * s.length;
   a_ = std::sqrt(R * R - Z * Z);
   const double h = 0.5 * s.leaflet_thickness;
@@ -34,11 +24,7 @@ ValveGeometry::ValveGeometry(const ValveSpec& s) : s_(s) {
     root_[k] = {xc_ - a_, side * (Z - h)};
     tip_[k] = {root_[k].x + s.leaflet_length * std::cos(s.opening_angle),
                root_[k].y - side * s.leaflet_length * std::sin(s.opening_angle)};
-    if (std::hypot(tip_[k].x - xc_, tip_[k].y) > R - h)
-      bad("the leaflet tips must lie inside the chamber: shorten valve.leaflet_length or change "
-          "valve.opening_angle");
   }
-  if (tip_[0].y - h < tip_[1].y + h) bad("valve.opening_angle closes the leaflets onto each other");
 }
 
 double ValveGeometry::wrap_x(double x) const {

@@ -20,16 +20,10 @@
 #include <array>
 #include <vector>
 
+#include "scene/valve_spec.hpp"
+
 namespace dmhs {
 
-struct ValveSpec {
-  double half_width = 0.0125;       // Z [m]
-  double chamber_radius = 0.0215;   // R [m]
-  double leaflet_length = 0.016;    // L [m]
-  double leaflet_thickness = 0.001; // t [m]
-  double opening_angle = 0.0;       // theta [rad], tilt of the leaflets towards the axis
-  double length = 0.086;            // periodic length Lx [m] (default 4 R)
-};
 
 enum class Region { fluid, wall, leaflet };
 

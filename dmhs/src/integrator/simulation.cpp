@@ -1,17 +1,29 @@
 #include "integrator/simulation.hpp"
 
 #include "core/deterministic_reduce.hpp"
-#include "particles/channel_lattice.hpp"
+#include "particles/valve_particles.hpp"
+#include <algorithm>
+#include <cmath>
 
 namespace dmhs {
 
+namespace {
+/// Neighbour list whose cell grid spans every particle (walls included) plus a cell.
+NeighborList neighbor_list_for(const ResolvedScene& rs, const ParticleSet& ps) {
+  double ymax = rs.scene.channel.half_width;
+  for (double y : ps.y) ymax = std::max(ymax, std::abs(y));
+  ymax += rs.derived.dx + rs.derived.support;
+  const DomainShape shape(rs);
+  return NeighborList(rs.derived.length, -ymax, ymax, rs.derived.support, rs.derived.skin,
+                      shape.valve() ? leaflet_frames(*shape.valve()) : std::vector<LeafletFrame>{});
+}
+}  // namespace
+
 Simulation::Simulation(const ResolvedScene& rs, const std::function<double(double)>& initial_u)
     : rs_(rs),
-      geom_{rs.scene.channel.half_width, rs.derived.length},
-      ps_(make_channel_lattice(rs, initial_u)),
-      nl_(rs.derived.length, -rs.scene.channel.half_width - (rs.derived.wall_layers + 1) * rs.derived.dx,
-          rs.scene.channel.half_width + (rs.derived.wall_layers + 1) * rs.derived.dx, rs.derived.support,
-          rs.derived.skin),
+      shape_(rs),
+      ps_(make_initial_particles(rs, shape_, initial_u, &setup_)),
+      nl_(neighbor_list_for(rs, ps_)),
       forcing_(rs),
       continuity_(rs.scene.numerics.density == DensityMethod::continuity) {
   const TermRegistry registry = builtin_terms();
@@ -60,7 +72,7 @@ void Simulation::force_stage(double dt) {
 void Simulation::step(double dt) {
   const std::size_t n = ps_.size();
   const double half = 0.5 * dt;
-  const double L = geom_.length;
+  const double L = shape_.length();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (ps_.phase[i] != Phase::fluid) continue;
@@ -93,7 +105,7 @@ void Simulation::step(double dt) {
     ps_.vx[i] += half * ps_.ax[i];
     ps_.vy[i] += half * ps_.ay[i];
   }
-  forcing_.observe(dt, bulk_velocity());
+  forcing_.observe(dt, flux_velocity());
 }
 
 double Simulation::bulk_velocity() const {
@@ -101,6 +113,13 @@ double Simulation::bulk_velocity() const {
   const double mv = deterministic_sum(n, [&](std::size_t i) { return ps_.phase[i] == Phase::fluid ? ps_.m[i] * ps_.vx[i] : 0.0; });
   const double m = deterministic_sum(n, [&](std::size_t i) { return ps_.phase[i] == Phase::fluid ? ps_.m[i] : 0.0; });
   return mv / m;
+}
+
+double Simulation::flux_velocity() const {
+  if (!shape_.valve()) return bulk_velocity();
+  const std::size_t n = ps_.size();
+  const double mv = deterministic_sum(n, [&](std::size_t i) { return ps_.phase[i] == Phase::fluid ? ps_.m[i] * ps_.vx[i] : 0.0; });
+  return mv / (rs_.scene.fluid.density * rs_.derived.channel_area);
 }
 
 void Simulation::restore(ParticleSet ps, double t, long long step) {

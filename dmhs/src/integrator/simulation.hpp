@@ -17,8 +17,9 @@
 #include <vector>
 
 #include "forcing/body_force_schedule.hpp"
-#include "geometry/channel_geometry.hpp"
+#include "geometry/domain_shape.hpp"
 #include "neighbors/neighbor_list.hpp"
+#include "particles/initial_particles.hpp"
 #include "particles/particle_set.hpp"
 #include "physics/physics_term.hpp"
 #include "scene/resolved_scene.hpp"
@@ -27,8 +28,8 @@ namespace dmhs {
 
 class Simulation {
  public:
-  /// Builds the lattice with the given initial velocity profile u(y) and evaluates the
-  /// forces at t = 0.
+  /// Builds the particle set of the scene's geometry with the given initial velocity
+  /// profile u(y) (channel part only) and evaluates the forces at t = 0.
   Simulation(const ResolvedScene& rs, const std::function<double(double)>& initial_u);
 
   void step(double dt);
@@ -37,12 +38,18 @@ class Simulation {
   const ParticleSet& particles() const { return ps_; }
   ParticleSet& particles() { return ps_; }
   const NeighborList& neighbors() const { return nl_; }
-  const ChannelGeometry& geometry() const { return geom_; }
+  const DomainShape& geometry() const { return shape_; }
+  /// Report of the particle set-up (counts, lattice quality next to curved walls).
+  const InitialParticleReport& setup_report() const { return setup_; }
   BodyForceSchedule& forcing() { return forcing_; }
   double time() const { return t_; }
   long long steps() const { return step_; }
   double current_gx() const { return gx_; }
   double bulk_velocity() const;  // mass-weighted mean fluid x-velocity [m/s]
+  /// Mean velocity of the straight channel section, Q / (2Z) with the flow rate
+  /// Q = sum_i m_i u_i / (rho0 Lx) (the same at every section of a periodic domain);
+  /// equal to the bulk velocity in the plane channel. The flux controller holds it.
+  double flux_velocity() const;
   std::vector<std::string> term_names() const;
 
   /// Restore a state (from a checkpoint): particles, time, step count.
@@ -54,7 +61,8 @@ class Simulation {
   void force_stage(double dt);
 
   ResolvedScene rs_;
-  ChannelGeometry geom_;
+  DomainShape shape_;
+  InitialParticleReport setup_;
   ParticleSet ps_;
   NeighborList nl_;
   std::vector<std::unique_ptr<PhysicsTerm>> terms_;

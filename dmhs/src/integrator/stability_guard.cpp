@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <utility>
 
 namespace dmhs {
 
@@ -10,12 +11,13 @@ std::string Diagnosis::message() const {
   return fmt::format("simulation unstable: {}\n  where: {}\n  when:  {}\n  likely cause: {}", what, where, when, cause);
 }
 
-StabilityGuard::StabilityGuard(const ResolvedScene& rs, ChannelGeometry g)
+StabilityGuard::StabilityGuard(const ResolvedScene& rs, DomainShape g)
     : rho0_(rs.scene.fluid.density),
       limit_(rs.scene.numerics.max_density_deviation),
       c0_(rs.derived.sound_speed),
       mach_design_(rs.derived.u_max / rs.derived.sound_speed),
-      geom_(g) {}
+      penetration_tolerance_(0.25 * rs.derived.dx),
+      geom_(std::move(g)) {}
 
 std::string StabilityGuard::likely_cause(const ParticleSet& ps, const std::string& kind) const {
   double vmax = 0;
@@ -49,9 +51,13 @@ std::optional<Diagnosis> StabilityGuard::check(const ParticleSet& ps, double t, 
     if (!finite)
       return Diagnosis{"non-finite value (NaN or inf) in position, velocity, density or pressure",
                        fmt::format("fluid particle id {}", ps.id[i]), when, likely_cause(ps, "nan")};
-    if (!geom_.in_fluid(ps.x[i], ps.y[i]))
-      return Diagnosis{"fluid particle left the fluid domain through a wall",
-                       fmt::format("fluid particle id {} at (x, y) = ({:.6g}, {:.6g}) m, {:.3g} m inside the wall",
+    // The SPH wall surface lies half a spacing in front of the first wall layer; a
+    // fluid particle may graze it at a sharp corner. It has gone through once it is
+    // more than a quarter spacing behind the surface (halfway to the first layer).
+    if (geom_.signed_distance(ps.x[i], ps.y[i]) < -penetration_tolerance_)
+      return Diagnosis{geom_.valve() ? "fluid particle left the fluid domain through a wall or a leaflet"
+                                     : "fluid particle left the fluid domain through a wall",
+                       fmt::format("fluid particle id {} at (x, y) = ({:.6g}, {:.6g}) m, {:.3g} m inside the solid",
                                    ps.id[i], ps.x[i], ps.y[i], -geom_.signed_distance(ps.x[i], ps.y[i])),
                        when, likely_cause(ps, "wall")};
     const double dev = std::abs(ps.rho[i] / rho0_ - 1.0);

@@ -1,11 +1,12 @@
 #pragma once
 // Stability guard: every few steps, look for NaN, density deviation above the
-// limit, and fluid particles that left the fluid domain through a wall. On a
+// limit, and fluid particles that left the fluid domain through a wall (more than
+// dx/4 behind the wall surface). On a
 // violation it returns a diagnosis: what, where, when and the likely cause.
 #include <optional>
 #include <string>
 
-#include "geometry/channel_geometry.hpp"
+#include "geometry/domain_shape.hpp"
 #include "particles/particle_set.hpp"
 #include "scene/resolved_scene.hpp"
 
@@ -21,13 +22,14 @@ struct Diagnosis {
 
 class StabilityGuard {
  public:
-  StabilityGuard(const ResolvedScene& rs, ChannelGeometry g);
+  StabilityGuard(const ResolvedScene& rs, DomainShape g);
   std::optional<Diagnosis> check(const ParticleSet& ps, double t, long long step) const;
 
  private:
   std::string likely_cause(const ParticleSet& ps, const std::string& kind) const;
   double rho0_, limit_, c0_, mach_design_;
-  ChannelGeometry geom_;
+  double penetration_tolerance_;  // [m] behind the wall surface (dx/4)
+  DomainShape geom_;
 };
 
 }  // namespace dmhs

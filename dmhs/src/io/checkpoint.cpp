@@ -12,7 +12,7 @@ namespace dmhs {
 
 namespace {
 
-constexpr char kMagic[8] = {'D', 'M', 'H', 'S', 'C', 'K', 'P', '2'};
+constexpr char kMagic[8] = {'D', 'M', 'H', 'S', 'C', 'K', 'P', '3'};
 
 struct Writer {
   std::ofstream& o;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
+#include <vtkCellData.h>
 #include <vtkFieldData.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
@@ -82,6 +83,78 @@ void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& p
     throw std::runtime_error(fmt::format("VTK writer failed on {}", path.string()));
   }
   commit_file(tmp, path);
+}
+
+namespace {
+void write_poly_atomic(const std::filesystem::path& path, vtkPolyData* poly) {
+  const auto tmp = temporary_path_for(path);
+  vtkNew<vtkXMLPolyDataWriter> w;
+  w->SetFileName(tmp.string().c_str());
+  w->SetInputData(poly);
+  w->SetDataModeToAppended();
+  w->SetCompressorTypeToZLib();
+  if (w->Write() != 1) {
+    std::filesystem::remove(tmp);
+    throw std::runtime_error(fmt::format("VTK writer failed on {}", path.string()));
+  }
+  commit_file(tmp, path);
+}
+}  // namespace
+
+void write_points_vtp(const std::filesystem::path& path, const std::vector<double>& x, const std::vector<double>& y,
+                      const std::vector<PointField>& fields, double time) {
+  const auto n = static_cast<vtkIdType>(x.size());
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  pts->SetNumberOfPoints(n);
+  vtkNew<vtkCellArray> verts;
+  for (vtkIdType i = 0; i < n; ++i) {
+    pts->SetPoint(i, x[static_cast<std::size_t>(i)], y[static_cast<std::size_t>(i)], 0.0);
+    verts->InsertNextCell(1, &i);
+  }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(pts);
+  poly->SetVerts(verts);
+  for (const auto& f : fields) {
+    if (f.values.size() != static_cast<std::size_t>(n) * static_cast<std::size_t>(f.components))
+      throw std::invalid_argument(fmt::format("point field '{}' has {} values for {} points", f.name, f.values.size(), n));
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(f.name.c_str());
+    const int nc = f.components == 2 ? 3 : f.components;
+    a->SetNumberOfComponents(nc);
+    a->SetNumberOfTuples(n);
+    for (vtkIdType i = 0; i < n; ++i)
+      for (int c = 0; c < nc; ++c)
+        a->SetComponent(i, c, c < f.components ? f.values[static_cast<std::size_t>(i * f.components + c)] : 0.0);
+    poly->GetPointData()->AddArray(a);
+  }
+  vtkNew<vtkDoubleArray> t;
+  t->SetName("TimeValue");
+  t->InsertNextValue(time);
+  poly->GetFieldData()->AddArray(t);
+  write_poly_atomic(path, poly);
+}
+
+void write_polylines_vtp(const std::filesystem::path& path,
+                         const std::vector<std::vector<std::pair<double, double>>>& lines,
+                         const std::vector<bool>& closed) {
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> cells;
+  vtkNew<vtkIntArray> curve;
+  curve->SetName("curve");
+  for (std::size_t c = 0; c < lines.size(); ++c) {
+    std::vector<vtkIdType> ids;
+    for (const auto& [px, py] : lines[c]) ids.push_back(pts->InsertNextPoint(px, py, 0.0));
+    if (c < closed.size() && closed[c] && !ids.empty()) ids.push_back(ids.front());
+    cells->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
+    curve->InsertNextValue(static_cast<int>(c));
+  }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(pts);
+  poly->SetLines(cells);
+  poly->GetCellData()->AddArray(curve);
+  write_poly_atomic(path, poly);
 }
 
 ParticleSet read_particles_vtp(const std::filesystem::path& path) {

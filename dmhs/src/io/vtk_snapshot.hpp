@@ -14,6 +14,23 @@ namespace dmhs {
 /// stress, mass, phase and id as point data; atomic.
 void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& ps, double time);
 
+/// A named per-point field: 1 component (scalar) or 3 (vector, z = 0 in 2D).
+struct PointField {
+  std::string name;
+  int components = 1;
+  std::vector<double> values;  // size = points * components
+};
+
+/// Write points (x, y, 0) with the given point fields as VTK XML PolyData; atomic.
+void write_points_vtp(const std::filesystem::path& path, const std::vector<double>& x, const std::vector<double>& y,
+                      const std::vector<PointField>& fields, double time);
+
+/// Write polylines (one cell each, closed ones repeat their first point) with a
+/// per-cell integer "curve" index; atomic.
+void write_polylines_vtp(const std::filesystem::path& path,
+                         const std::vector<std::vector<std::pair<double, double>>>& lines,
+                         const std::vector<bool>& closed);
+
 /// Read a .vtp particle snapshot back (positions, velocity, density, pressure, phase, id).
 ParticleSet read_particles_vtp(const std::filesystem::path& path);
 

@@ -1,11 +1,14 @@
 #include "neighbors/neighbor_list.hpp"
 
 #include <numeric>
+#include <utility>
 
 namespace dmhs {
 
-NeighborList::NeighborList(double length, double y_min, double y_max, double radius, double skin)
-    : grid_(length, y_min, y_max, radius + skin), search_radius_(radius + skin), skin_(skin) {}
+NeighborList::NeighborList(double length, double y_min, double y_max, double radius, double skin,
+                           std::vector<LeafletFrame> leaflets)
+    : grid_(length, y_min, y_max, radius + skin), search_radius_(radius + skin), skin_(skin),
+      leaflets_(std::move(leaflets)) {}
 
 std::vector<std::uint32_t> NeighborList::cell_order(const ParticleSet& ps) const {
   const std::size_t n = ps.size();
@@ -38,6 +41,7 @@ void NeighborList::build(const ParticleSet& ps) {
   const double r2max = search_radius_ * search_radius_;
   const double L = grid_.length, halfL = 0.5 * L;
   const int ncx = grid_.ncx, ncy = grid_.ncy;
+  const double* face = ps.face.data();
 
   // Visit the 3x3 block of cells around particle i, x periodic; call f(j) for each
   // candidate within the search radius.
@@ -60,7 +64,11 @@ void NeighborList::build(const ParticleSet& ps) {
           if (dx > halfL) dx -= L;
           else if (dx < -halfL) dx += L;
           const double dy = ps.y[i] - ps.y[j];
-          if (dx * dx + dy * dy < r2max) f(j);
+          if (dx * dx + dy * dy >= r2max) continue;
+          // A leaflet copy sees only the fluid nearest to its face.
+          if (wall_i && face[i] != 0.0 && !sees_leaflet_copy(leaflets_, face[i], ps.x[j], ps.y[j], L)) continue;
+          if (!wall_i && face[j] != 0.0 && !sees_leaflet_copy(leaflets_, face[j], ps.x[i], ps.y[i], L)) continue;
+          f(j);
         }
       }
     }

@@ -4,18 +4,22 @@
 // neighbour (fluid and wall); wall particles list only fluid neighbours (all the
 // wall condition needs). Lists are full (each pair appears from both sides) so
 // that each particle accumulates only its own sums: no races, and results that
-// do not depend on the number of threads.
+// do not depend on the number of threads. A leaflet copy and a fluid particle are
+// neighbours only if the copy's face is the one nearest to the fluid particle
+// (neighbors/leaflet_faces.hpp).
 #include <cstdint>
 #include <vector>
 
 #include "neighbors/cell_grid.hpp"
+#include "neighbors/leaflet_faces.hpp"
 #include "particles/particle_set.hpp"
 
 namespace dmhs {
 
 class NeighborList {
  public:
-  NeighborList(double length, double y_min, double y_max, double radius, double skin);
+  NeighborList(double length, double y_min, double y_max, double radius, double skin,
+               std::vector<LeafletFrame> leaflets = {});
 
   /// Permutation that sorts particles by cell (stable, so deterministic).
   std::vector<std::uint32_t> cell_order(const ParticleSet& ps) const;
@@ -36,6 +40,7 @@ class NeighborList {
   double search_radius_, skin_;
   std::vector<std::uint32_t> offsets_, nbr_, cell_start_, cell_items_, counts_;
   std::vector<double> x0_, y0_;
+  std::vector<LeafletFrame> leaflets_;
   long long builds_ = 0;
 };
 

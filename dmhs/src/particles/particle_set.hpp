@@ -31,6 +31,9 @@ struct ParticleSet {
   // Wall particles: unit normal of the wall surface pointing into the fluid, and the
   // particle's depth below that surface [m] (set from the geometry when generated).
   std::vector<double> wall_nx, wall_ny, wall_depth;
+  // Leaflet copies: face code 1 + 4 k + face (see neighbors/leaflet_faces.hpp): the
+  // particle interacts only with fluid nearest to that face of leaflet k; 0 otherwise.
+  std::vector<double> face;
   std::vector<Phase> phase;
   std::vector<std::int32_t> id;  // stable identity across re-sorting
 
@@ -39,7 +42,7 @@ struct ParticleSet {
   template <class F>
   void for_each_real_array(F&& f) {
     for (auto* v : {&x, &y, &vx, &vy, &ax, &ay, &ux, &uy, &wx, &wy, &rho, &drho, &p, &m, &tau, &moment, &bx, &by,
-                    &sx, &sy, &wall_nx, &wall_ny, &wall_depth})
+                    &sx, &sy, &wall_nx, &wall_ny, &wall_depth, &face})
       f(*v);
   }
   void resize(std::size_t n);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "neighbors/leaflet_faces.hpp"
 #include "neighbors/pair_visitor.hpp"
 #include "sph/kernels.hpp"
 
@@ -30,10 +31,11 @@ struct Builder {
 };
 
 /// A neighbour list (no skin) whose cell grid covers every particle of the set.
-NeighborList list_covering(const ParticleSet& ps, double length, double support) {
+NeighborList list_covering(const ParticleSet& ps, double length, double support,
+                           std::vector<LeafletFrame> leaflets) {
   double ymax = 0;
   for (double y : ps.y) ymax = std::max(ymax, std::abs(y));
-  return NeighborList(length, -ymax - support, ymax + support, support, 0.0);
+  return NeighborList(length, -ymax - support, ymax + support, support, 0.0, std::move(leaflets));
 }
 
 }  // namespace
@@ -44,18 +46,54 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
   const int columns = static_cast<int>(std::lround(Lx / dx));
   Builder b{{}, dx, rho0};
   ValveParticleCounts c;
-  // Fluid lattice, aligned with the channel walls.
-  // Rows y = -Z + (j + 1/2) dx spanning the chamber, -R < y < R.
+  const double eps = 1e-9;
+  auto fluid_site = [&](double x, double y) {
+    const auto q = g.query(x, y);
+    return q.region == Region::fluid && q.distance >= 0.5 * dx * (1 - eps);
+  };
+  // Fluid next to the chamber wall: body-fitted arcs at radius R - (l + 1/2) dx, as
+  // many layers as the kernel support is wide plus one, spacing ~dx along each, in
+  // the caps of the chamber beyond the channel strip (|y| > Z). They continue the
+  // concentric wall arcs, so the fluid meets the curved wall exactly as it meets the
+  // flat one.
+  std::vector<Vec2> arc_fluid;
+  const int fitted_layers = 2 * layers;
+  for (int l = 0; l < fitted_layers; ++l) {
+    const double r = R - (l + 0.5) * dx;
+    if (r <= 0) break;
+    const int n = static_cast<int>(std::lround(2 * std::numbers::pi * r / dx));
+    for (int k = 0; k < n; ++k) {
+      const double phi = 2 * std::numbers::pi * (k + 0.5) / n;
+      const double x = xc + r * std::cos(phi), y = r * std::sin(phi);
+      if (std::abs(y) <= Z || !fluid_site(x, y)) continue;
+      arc_fluid.push_back({g.wrap_x(x), y});
+    }
+  }
+  auto near_arc_fluid = [&](double x, double y) {
+    for (const Vec2& p : arc_fluid) {
+      double ddx = std::abs(p.x - x);
+      ddx = std::min(ddx, Lx - ddx);
+      if (ddx < 0.75 * dx && std::hypot(ddx, p.y - y) < 0.75 * dx) return true;
+    }
+    return false;
+  };
+  // Elsewhere the square lattice aligned with the channel walls, rows
+  // y = -Z + (j + 1/2) dx spanning the chamber, -R < y < R, without the sites that
+  // clash (closer than 0.75 dx) with the body-fitted arcs.
   const int j_lo = static_cast<int>(std::floor((Z - R) / dx)), j_hi = static_cast<int>(std::ceil((Z + R) / dx));
   for (int j = j_lo; j <= j_hi; ++j)
     for (int i = 0; i < columns; ++i) {
       const double x = (i + 0.5) * dx, y = -Z + (j + 0.5) * dx;
-      const auto q = g.query(x, y);
-      if (q.region == Region::fluid && q.distance >= 0.5 * dx * (1 - 1e-9)) {
-        b.add(x, y, Phase::fluid, 0.0, {});
-        ++c.fluid;
-      }
+      if (!fluid_site(x, y)) continue;
+      if (std::abs(y) > Z - dx && std::hypot(x - xc, y) > R - (fitted_layers + 1) * dx && near_arc_fluid(x, y))
+        continue;
+      b.add(x, y, Phase::fluid, 0.0, {});
+      ++c.fluid;
     }
+  for (const Vec2& p : arc_fluid) {
+    b.add(p.x, p.y, Phase::fluid, 0.0, {});
+    ++c.fluid;
+  }
   auto add_wall = [&](double x, double y) {
     const double d = g.wall_distance(x, y);
     if (d >= 0) return false;
@@ -64,27 +102,48 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
     ++c.wall;
     return true;
   };
-  // Channel walls: lattice rows beyond y = +-Z.
-  const std::size_t first_wall = b.ps.size();
-  for (int l = 0; l < layers; ++l)
-    for (int side : {-1, 1})
-      for (int i = 0; i < columns; ++i) add_wall((i + 0.5) * dx, side * (Z + (l + 0.5) * dx));
-  const std::size_t channel_walls_end = b.ps.size();
-  // Chamber wall: concentric arcs, spacing dx along each.
+  // Chamber wall: concentric arcs at R + (l + 1/2) dx, spacing ~dx along each,
+  // beyond the channel strip (|y| > Z).
+  std::vector<Vec2> arc_wall;
   for (int l = 0; l < layers; ++l) {
     const double r = R + (l + 0.5) * dx;
     const int n = static_cast<int>(std::lround(2 * std::numbers::pi * r / dx));
     for (int k = 0; k < n; ++k) {
       const double phi = 2 * std::numbers::pi * (k + 0.5) / n;
       const double x = xc + r * std::cos(phi), y = r * std::sin(phi);
-      if (g.wall_distance(x, y) >= 0) continue;
-      bool clash = false;
-      for (std::size_t w = first_wall; w < channel_walls_end && !clash; ++w)
-        clash = std::hypot(b.ps.x[w] - x, b.ps.y[w] - y) < 0.75 * dx;
-      if (!clash) add_wall(x, y);
+      // Only where the arc is the nearest wall at the layer's own depth (not past the
+      // junctions, where the flat wall is nearer).
+      if (std::abs(y) > Z && std::abs(g.wall_distance(x, y) + (l + 0.5) * dx) < 0.25 * dx)
+        arc_wall.push_back({g.wrap_x(x), y});
     }
   }
-  // Leaflets: lattice in the leaflet frame.
+  for (const Vec2& p : arc_wall) add_wall(p.x, p.y);
+  // Elsewhere the lattice continued into the walls, `layers` spacings deep: the
+  // channel walls' rows and the fill of the junction corners, without the sites that
+  // clash (closer than 0.75 dx) with the arcs.
+  auto near_arc_wall = [&](double x, double y) {
+    for (const Vec2& p : arc_wall) {
+      double ddx = std::abs(p.x - x);
+      ddx = std::min(ddx, Lx - ddx);
+      if (ddx < 0.75 * dx && std::hypot(ddx, p.y - y) < 0.75 * dx) return true;
+    }
+    return false;
+  };
+  for (int j = j_lo - layers - 1; j <= j_hi + layers + 1; ++j)
+    for (int i = 0; i < columns; ++i) {
+      const double x = (i + 0.5) * dx, y = -Z + (j + 0.5) * dx;
+      const double d = g.wall_distance(x, y);
+      if (d >= 0 || d < -layers * dx) continue;
+      if (std::abs(y) > Z && std::abs(x - xc) < R + (layers + 1) * dx && near_arc_wall(x, y)) continue;
+      add_wall(x, y);
+    }
+  // Leaflets: lattice in the leaflet frame (a along the centre segment, tt across),
+  // filling the capsule, caps included. Every site carries one copy per face it is
+  // within reach of (neighbors/leaflet_faces.hpp): upper and lower always, the tip
+  // and root caps within `layers` spacings of them. The face copies carry the face
+  // normal and the depth below it (quadratic ghost velocity); the cap copies use the
+  // Shepard ghost (depth -1).
+  const double h = 0.5 * s.leaflet_thickness, reach = layers * dx;
   for (int k = 0; k < 2; ++k) {
     const Vec2 r0 = g.leaflet_root(k), r1 = g.leaflet_tip(k);
     const double L = std::hypot(r1.x - r0.x, r1.y - r0.y);
@@ -92,21 +151,42 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
     const int ns = std::max(1, static_cast<int>(std::lround(L / dx)));
     const int nt = std::max(1, static_cast<int>(std::lround(s.leaflet_thickness / dx)));
     const double ds = L / ns, dt = s.leaflet_thickness / nt;
-    for (int i = 0; i < ns; ++i)
+    const int ncap = static_cast<int>(std::ceil(h / ds));
+    for (int i = -ncap; i < ns + ncap; ++i)
       for (int j = 0; j < nt; ++j) {
-        const double a = (i + 0.5) * ds, t = -0.5 * s.leaflet_thickness + (j + 0.5) * dt;
+        const double a = (i + 0.5) * ds, t = -h + (j + 0.5) * dt;
         const double x = r0.x + a * e.x + t * n.x, y = r0.y + a * e.y + t * n.y;
-        if (g.wall_distance(x, y) <= 0) continue;  // the root inside the wall is wall already
-        b.add(g.wrap_x(x), y, Phase::wall, -1.0, {}, ds * dt);  // mass of the area it stands for
-        ++c.leaflet;
+        if (g.leaflet_distance(k, x, y) >= 0) continue;  // outside the capsule (cap corners)
+        if (g.wall_distance(x, y) <= 0) continue;        // the root inside the wall is wall already
+        auto add_copy = [&](LeafletFace f, Vec2 nrm, double depth) {
+          b.add(g.wrap_x(x), y, Phase::wall, depth, nrm, ds * dt);  // mass of the area it stands for
+          b.ps.face.back() = leaflet_face_code(k, f);
+          ++c.leaflet;
+          ++c.wall;
+        };
+        add_copy(LeafletFace::upper, n, h - t);
+        add_copy(LeafletFace::lower, {-n.x, -n.y}, h + t);
+        if (a > L - reach) add_copy(LeafletFace::tip, {}, -1.0);
+        if (a < reach) add_copy(LeafletFace::root, {}, -1.0);
       }
   }
   if (counts) *counts = c;
   return std::move(b.ps);
 }
 
-std::vector<double> summation_density(const ParticleSet& ps, double length, double support) {
-  NeighborList nl = list_covering(ps, length, support);
+std::vector<LeafletFrame> leaflet_frames(const ValveGeometry& g) {
+  std::vector<LeafletFrame> f;
+  for (int k = 0; k < 2; ++k) {
+    const Vec2 r0 = g.leaflet_root(k), r1 = g.leaflet_tip(k);
+    const double L = std::hypot(r1.x - r0.x, r1.y - r0.y);
+    f.push_back({r0.x, r0.y, (r1.x - r0.x) / L, (r1.y - r0.y) / L, L});
+  }
+  return f;
+}
+
+std::vector<double> summation_density(const ParticleSet& ps, const ValveGeometry& g, double support) {
+  const double length = g.spec().length;
+  NeighborList nl = list_covering(ps, length, support, leaflet_frames(g));
   nl.build(ps);
   const WendlandC2 k(support);
   std::vector<double> rho(ps.size(), 0.0);
@@ -119,11 +199,23 @@ std::vector<double> summation_density(const ParticleSet& ps, double length, doub
   return rho;
 }
 
+double lattice_summation_density(double rho0, double dx, double support) {
+  const WendlandC2 k(support);
+  const int n = static_cast<int>(std::ceil(support / dx)) + 1;
+  double s = 0;
+  for (int i = -n; i <= n; ++i)
+    for (int j = -n; j <= n; ++j) {
+      const double r = dx * std::hypot(i, j);
+      if (r < support) s += rho0 * dx * dx * k.W(r);
+    }
+  return s;
+}
+
 double relax_fluid_lattice(ParticleSet& ps, const ValveGeometry& g, double dx, double support, int iterations,
                            double beta) {
   const WendlandC2 k(support);
   const double L = g.spec().length, cap = 0.1 * dx;
-  NeighborList nl = list_covering(ps, L, support);
+  NeighborList nl = list_covering(ps, L, support, leaflet_frames(g));
   std::vector<double> sx(ps.size()), sy(ps.size());
   for (int it = 0; it < iterations; ++it) {
     nl.build(ps);
@@ -152,11 +244,12 @@ double relax_fluid_lattice(ParticleSet& ps, const ValveGeometry& g, double dx, d
       }
     }
   }
-  const auto rho = summation_density(ps, L, support);
+  const auto rho = summation_density(ps, g, support);
+  const double lattice = lattice_summation_density(ps.rho.empty() ? 1.0 : ps.rho[0], dx, support);
   double worst = 0;
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.phase[i] == Phase::fluid && g.query(ps.x[i], ps.y[i]).distance < support)
-      worst = std::max(worst, std::abs(rho[i] / ps.rho[i] - 1.0));
+      worst = std::max(worst, std::abs(rho[i] / lattice - 1.0));
   return worst;
 }
 

@@ -10,11 +10,13 @@
 //    spacing dx, where the point lies in the wall region and is not closer than
 //    0.75 dx to a channel-wall particle (the junction corners);
 //  * leaflets: rigid, wall-type particles on a lattice in the leaflet's own frame
-//    (spacing ~dx along it, round(t/dx) >= 1 rows across), outside the walls.
+//    (spacing ~dx along it, round(t/dx) >= 1 rows across, caps included), outside
+//    the walls; one copy per leaflet face within reach of the site
+//    (neighbors/leaflet_faces.hpp: fluid sees a leaflet through its nearest face).
 // Wall particles carry depth and normal from the geometry (the quadratic wall
-// extension needs them); leaflet particles get depth -1 (no single normal: the
-// leaflet has fluid on both sides), which selects the Shepard ghost velocity.
+// extension needs them).
 #include "geometry/valve_geometry.hpp"
+#include "neighbors/leaflet_faces.hpp"
 #include "particles/particle_set.hpp"
 
 namespace dmhs {
@@ -27,17 +29,27 @@ struct ValveParticleCounts {
 ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, double rho0,
                                  ValveParticleCounts* counts = nullptr);
 
+/// Summation density of a particle inside the complete square lattice of spacing
+/// dx (Wendland C2 with the given support): the reference the set-up aims for (it
+/// differs from rho0 by the kernel's lattice error, +1.05 % at 2.6 dx).
+double lattice_summation_density(double rho0, double dx, double support);
+
 /// Relax the fluid particles towards a uniform distribution with the walls and
 /// leaflets held fixed: `iterations` steps of the shifting
 ///   dr_i = -beta r_c^2 sum_j V_j grad W_ij   (Lind et al. 2012, with beta = 0.02),
 /// each step's displacement capped at dx/10 and kept at least dx/4 inside the fluid.
-/// Returns the largest summation-density deviation |rho/rho0 - 1| of the fluid
-/// particles within one support of a boundary, after relaxation.
+/// It smooths the seams where the body-fitted layers meet the square lattice and the
+/// junction corners (at the price of some drift of the fitted layers; see the tests).
+/// Returns the largest |rho/rho_lattice - 1| of the fluid particles within one
+/// support of a boundary, after relaxation.
 double relax_fluid_lattice(ParticleSet& ps, const ValveGeometry& g, double dx, double support, int iterations,
                            double beta = 0.02);
 
+/// The leaflets' frames for the neighbour search (root, direction, length).
+std::vector<LeafletFrame> leaflet_frames(const ValveGeometry& g);
+
 /// Summation density rho_i = sum_j m_j W_ij (the particle itself included) of
 /// every particle, Wendland C2 with the given support.
-std::vector<double> summation_density(const ParticleSet& ps, double length, double support);
+std::vector<double> summation_density(const ParticleSet& ps, const ValveGeometry& g, double support);
 
 }  // namespace dmhs

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <optional>
 
 #include "analysis/channel_reference.hpp"
 #include "analysis/flow_measures.hpp"
@@ -19,6 +20,7 @@
 #include "io/checkpoint.hpp"
 #include "io/vtk_snapshot.hpp"
 #include "run/progress.hpp"
+#include "run/valve_outputs.hpp"
 
 namespace dmhs {
 
@@ -92,8 +94,14 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   ProbeTable& probes = result.probes;
   probes.columns = {"time_s", "step", "g_x_m_per_s2", "bulk_velocity_m_per_s", "centreline_velocity_m_per_s",
                     "wall_shear_lower_pa", "wall_shear_upper_pa", "max_density_deviation", "kinetic_energy_j_per_m",
-                    "max_speed_m_per_s"};
+                    "max_speed_m_per_s", "transverse_velocity_rms_m_per_s"};
   if (reference) probes.columns.insert(probes.columns.end(), {"centreline_exact_m_per_s", "wall_shear_exact_pa"});
+  std::optional<ValveOutputs> valve;
+  if (s.geometry == GeometryKind::valve) {
+    valve.emplace(rs, sim);
+    const auto c = valve->probe_columns();
+    probes.columns.insert(probes.columns.end(), c.begin(), c.end());
+  }
   json records = json::array();  // per reference time
   std::string profiles_csv = "time_s,y_m,u_particles_m_per_s,u_exact_m_per_s\n";
   PvdSeries pvd(out / "particles.pvd");
@@ -127,6 +135,7 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
     json saved = json::parse(c.records_json);
     records = saved["records"];
     profiles_csv = saved["profiles_csv"].get<std::string>();
+    if (valve && saved.contains("valve")) valve->restore(saved["valve"]);
   }
 
   auto record_probe = [&]() {
@@ -136,11 +145,15 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
     std::vector<double> row = {sim.time(),      static_cast<double>(sim.steps()), sim.current_gx(),
                                f.bulk_velocity, f.centreline_velocity,            wt.lower,
                                wt.upper,        f.max_density_deviation,          f.kinetic_energy,
-                               f.max_speed};
+                               f.max_speed,     f.transverse_velocity_rms};
     if (reference) {
       const double t = sim.time();
       row.push_back(centreline_mean(ps, d.dx, [&](std::size_t i) { return reference->velocity(ps.y[i], t); }));
       row.push_back(s.fluid.viscosity * reference->wall_shear_rate(t));
+    }
+    if (valve) {
+      const auto v = valve->probe_values(sim);
+      row.insert(row.end(), v.begin(), v.end());
     }
     probes.add(std::move(row));
   };
@@ -180,7 +193,9 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
     c.probe_columns = probes.columns;
     c.probe_rows = probes.rows;
     c.pvd_entries = pvd.entries();
-    c.records_json = json{{"records", records}, {"profiles_csv", profiles_csv}}.dump();
+    json saved{{"records", records}, {"profiles_csv", profiles_csv}};
+    if (valve) saved["valve"] = valve->state();
+    c.records_json = saved.dump();
     c.particles = sim.particles();
     write_checkpoint(out / "checkpoint.bin", c);
   };
@@ -207,6 +222,7 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   ParticleSet last_valid = sim.particles();
   double last_valid_time = sim.time();
   const long long steps_at_start = sim.steps();
+  bool averaging_complete = false;
   const double time_at_start = sim.time();
 
   // stop_at ends the run at the first step boundary at or after it (steps are not
@@ -226,13 +242,26 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
       last_valid_time = sim.time();
     }
     handle_events();
+    if (valve) {
+      valve->update(sim, probes);
+      if (valve->averaging_done() && s.averaging.stop_when_done) {
+        averaging_complete = true;
+        if (sim.time() > last_valid_time) {  // end on a checked state
+          if (auto diag = guard.check(sim.particles(), sim.time(), sim.steps())) {
+            result.ok = false;
+            result.failure = diag;
+          }
+        }
+        break;
+      }
+    }
     if (write && sim.time() >= next_checkpoint - eps) {
       save_checkpoint();
       next_checkpoint += s.run.checkpoint_interval;
     }
     progress.update(sim.steps(), sim.time());
   }
-  const bool stopped_early = result.ok && sim.time() < t_end - eps;
+  const bool stopped_early = result.ok && sim.time() < t_end - eps && !averaging_complete;
   if (stopped_early && write) save_checkpoint();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   progress.finish(sim.steps(), sim.time());
@@ -250,7 +279,10 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   m["steps_this_run"] = steps_run;
   m["simulated_time_s"] = sim.time();
   m["threads"] = omp_get_max_threads();
-  m["particles"] = {{"fluid", d.n_fluid}, {"wall", d.n_wall}, {"total", rs.n_particles()}};
+  m["particles"] = {{"fluid", d.n_fluid}, {"wall", d.n_wall}, {"leaflet", d.n_leaflet}, {"total", rs.n_particles()}};
+  if (valve)
+    m["setup"] = {{"relaxation_steps", d.relaxation_steps},
+                  {"max_density_deviation_near_boundaries", sim.setup_report().worst_density_near_curved_wall}};
   m["particle_steps"] = particle_steps;
   m["particle_steps_per_second"] = wall > 0 ? particle_steps / wall : 0.0;
   m["simulated_seconds_per_wall_second"] = wall > 0 ? (sim.time() - time_at_start) / wall : 0.0;
@@ -271,6 +303,10 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
                     {"when", result.failure->when},
                     {"likely_cause", result.failure->cause},
                     {"last_valid_time_s", last_valid_time}};
+  }
+  if (valve) {
+    m["valve"] = valve->metrics(probes);
+    m["valve"]["stopped_when_averaging_complete"] = averaging_complete;
   }
   if (reference) {
     json r;
@@ -322,6 +358,7 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   if (write) {
     probes.write_csv(out / "probes.csv");
     if (reference) write_text_atomic(out / "profiles.csv", profiles_csv);
+    if (valve) valve->write(out);
     if (result.failure) {
       write_particles_vtp(out / "last_valid.vtp", last_valid, last_valid_time);
       write_text_atomic(out / "failure.txt", result.failure->message() + "\n");

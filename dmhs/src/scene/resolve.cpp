@@ -4,10 +4,12 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include "exact/channel_exact.hpp"
 #include "scene/resolved_scene.hpp"
 #include "scene/scene_error.hpp"
+#include "scene/valve_spec.hpp"
 #include "sph/lattice_moment.hpp"
 #include "sph/with_kernel.hpp"
 
@@ -27,7 +29,18 @@ int default_particles_across(const Scene& s, double stokes_layer) {
   n *= std::pow(2.0, s.resolution.level - 1);
   int ni = static_cast<int>(std::ceil(n - 1e-9));
   if (ni % 2) ++ni;  // even: rows symmetric about the centreline
-  return std::max(ni, 10);
+  ni = std::max(ni, 10);
+  if (s.geometry == GeometryKind::valve) {
+    // Leaflet faces on lattice rows (t a whole number of spacings, so that the fluid
+    // lattice meets both faces at half a spacing) and leaflets at least one kernel
+    // support minus a spacing thick: the smallest such count at or above ni.
+    const double t = s.valve.leaflet_thickness;
+    for (int m = ni; m <= 8 * ni; m += 2) {
+      const double dx = 2.0 * Z / m, rows = t / dx;
+      if (std::abs(rows - std::round(rows)) < 1e-6 && t + dx >= s.numerics.support_factor * dx * (1 - 1e-9)) return m;
+    }
+  }
+  return ni;
 }
 
 /// Expected max |u| over the run, from the exact channel solution of the forcing.
@@ -39,6 +52,14 @@ double expected_max_velocity(const Scene& s, const DerivedParameters& d, std::st
       source = "steady Poiseuille centreline |g| Z^2 / (2 nu)";
       return std::abs(d.g0) * Z * Z / (2.0 * d.nu);
     case ForcingKind::flux_controlled:
+      if (s.geometry == GeometryKind::valve) {
+        // The flow squeezes between the leaflets (gap 2 (Z - t) for parallel leaflets,
+        // less when they tilt in): Poiseuille peak of the same flux through the gap.
+        const double gap = std::max(0.2 * Z, Z - s.valve.leaflet_thickness -
+                                                 s.valve.leaflet_length * std::max(0.0, std::sin(s.valve.opening_angle)));
+        source = "Poiseuille peak 1.5 |U_mean| Z / (Z - t) through the gap between the leaflets";
+        return 1.5 * std::abs(s.forcing.mean_velocity) * Z / gap;
+      }
       source = "Poiseuille peak 1.5 |U_mean|";
       return 1.5 * std::abs(s.forcing.mean_velocity);
     case ForcingKind::sinusoidal: {
@@ -61,6 +82,44 @@ double expected_max_velocity(const Scene& s, const DerivedParameters& d, std::st
     }
   }
   return 0;
+}
+
+/// Valve-specific derived numbers: the periodic length actually used, the area
+/// estimate of the particle counts (the particle builder gives the exact ones), the
+/// leaflet resolution check and the set-up relaxation.
+void resolve_valve(const Scene& s, DerivedParameters& d) {
+  ValveSpec v = s.valve;
+  v.length = d.length;
+  try {
+    check_valve_spec(v);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(fmt::format("{} (after rounding geometry.length to {} columns of dx = {:g} m)", e.what(),
+                                 d.columns, d.dx));
+  }
+  // A leaflet has fluid on both faces. Fluid particles on opposite faces are t + dx
+  // apart; closer than the kernel support they would interact through the leaflet.
+  const double t = v.leaflet_thickness;
+  if (t + d.dx < d.support * (1 - 1e-9)) {
+    const int n_min = static_cast<int>(std::ceil(2.0 * v.half_width * (s.numerics.support_factor - 1.0) / t - 1e-9));
+    throw SceneError(fmt::format(
+        "valve.leaflet_thickness = {:g} m is thinner than the kernel support minus one spacing ({:g} m at dx = {:g} "
+        "m): fluid on the two faces would interact through the leaflet; allowed resolution.particles_across >= {} "
+        "or valve.leaflet_thickness >= {:g} m",
+        t, d.support - d.dx, d.dx, n_min, d.support - d.dx));
+  }
+  // Fluid area: channel strip, plus the two circular caps of the chamber beyond it,
+  // minus the leaflets (capsules, all of their area counted).
+  const double Z = v.half_width, R = v.chamber_radius;
+  const double in_strip = 2.0 * (Z * std::sqrt(R * R - Z * Z) + R * R * std::asin(Z / R));
+  const double leaflets = 2.0 * (v.leaflet_length * t + std::numbers::pi * t * t / 4.0);
+  const double area = 2.0 * Z * d.length + (std::numbers::pi * R * R - in_strip) - leaflets;
+  d.n_fluid = std::llround(area / (d.dx * d.dx));
+  const double wall_len = 2.0 * (d.length - 2.0 * std::sqrt(R * R - Z * Z)) + 2.0 * R * (std::numbers::pi - 2.0 * std::asin(Z / R));
+  d.n_wall = std::llround(wall_len * d.wall_layers / d.dx + leaflets / (d.dx * d.dx));
+  // Relaxation of the lattice cut by the curved walls: enough shifting steps for a
+  // particle to travel a few spacings at the capped step dx/10.
+  d.relaxation_steps = s.numerics.relaxation_steps.value_or(500);
+  d.exact_counts = false;
 }
 
 }  // namespace
@@ -135,6 +194,9 @@ ResolvedScene resolve(const Scene& scene) {
   d.lattice_moment = with_kernel(num.kernel, d.support, [&](auto k) { return lattice_moment(k, d.dx); });
   d.n_fluid = static_cast<long long>(d.particles_across) * d.columns;
   d.n_wall = 2LL * d.wall_layers * d.columns;
+  d.channel_area = 2.0 * Z * d.length;
+  d.exact_counts = true;
+  if (s.geometry == GeometryKind::valve) resolve_valve(s, d);
 
   // Velocity scale and sound speed: c0 >= u_max / Mach (weak compressibility) and the
   // viscous criterion c0^2 >= nu u_max / (Z delta) of Morris et al. (1997) with the
@@ -187,6 +249,11 @@ ResolvedScene resolve(const Scene& scene) {
   d.cost_particle_steps = static_cast<double>(d.steps) * static_cast<double>(d.n_fluid + d.n_wall);
   d.probe_interval = s.output.probe_interval > 0 ? s.output.probe_interval : s.run.end_time / 1000.0;
   d.probe_interval = std::max(d.probe_interval, d.dt);
+  if (s.averaging.enabled) {
+    d.steady_window = s.averaging.steady_window > 0 ? s.averaging.steady_window : s.averaging.window;
+    d.average_interval = s.averaging.sample_interval > 0 ? s.averaging.sample_interval : s.averaging.window / 200.0;
+    d.average_interval = std::max(d.average_interval, d.dt);
+  }
   return rs;
 }
 

@@ -21,6 +21,8 @@ struct DerivedParameters {
   double cell_size = 0;      // neighbour cell edge r_c + skin [m]
   double particle_mass = 0;  // rho0 dx^2 [kg/m] per unit depth
   double lattice_moment = 1; // kernel second moment C0 on the square lattice (1 = continuous limit)
+  double channel_area = 0;   // 2 Z Lx [m^2]: the flux velocity is sum m u / (rho0 channel_area)
+  int relaxation_steps = 0;  // set-up relaxation of the fluid lattice next to curved walls (valve)
 
   // Fluid and flow estimates
   double nu = 0;                 // kinematic viscosity [m^2/s]
@@ -54,6 +56,10 @@ struct DerivedParameters {
   long long n_fluid = 0, n_wall = 0;
   double cost_particle_steps = 0;
   double probe_interval = 0;     // [s]
+  double steady_window = 0;      // [s] window of the statistical-steadiness test
+  double average_interval = 0;   // [s] between samples of the time average
+  long long n_leaflet = 0;       // leaflet particles (counted in n_wall)
+  bool exact_counts = false;     // n_fluid / n_wall counted from the particle set (else estimated)
 };
 
 struct ResolvedScene {

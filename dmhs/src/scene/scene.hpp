@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "scene/valve_spec.hpp"
+
 namespace dmhs {
 
 struct FluidSpec {
@@ -17,6 +19,10 @@ struct ChannelSpec {
   double half_width = 0;  // Z [m]: walls at y = -Z and y = +Z
   double length = 0;      // periodic length along x [m] (rounded to whole particle columns)
 };
+
+/// geometry.type: the plane channel, or the channel with the valve chamber and two
+/// leaflets (section [valve]; its half_width and length are the channel's).
+enum class GeometryKind { channel, valve };
 
 enum class ForcingKind { constant, sinusoidal, flux_controlled };
 
@@ -35,6 +41,21 @@ enum class InitialVelocity { rest, developed };
 
 struct InitialSpec {
   InitialVelocity velocity = InitialVelocity::rest;
+};
+
+/// Time averaging of statistically steady flows (valve scenes). The run is
+/// statistically steady once the means of the monitored signals (kinetic energy
+/// and the driving body force) over two consecutive windows of length
+/// `steady_window` differ by less than `steady_tolerance` (relative); averaging
+/// then runs for `window` seconds, or starts at the fixed time `start` if given.
+struct AveragingSpec {
+  bool enabled = false;
+  std::optional<double> start;       // [s]; absent: when statistically steady
+  double window = 0;                 // [s] averaging window
+  double steady_window = 0;          // [s]; 0: derived (= window)
+  double steady_tolerance = 0.01;    // relative change between consecutive windows
+  double sample_interval = 0;        // [s]; 0: derived (window / 200)
+  bool stop_when_done = true;        // end the run when the window is complete
 };
 
 struct ResolutionSpec {
@@ -77,6 +98,7 @@ struct NumericsSpec {
   std::optional<int> wall_layers;        // layers of wall particles; derived (support) when absent
   double skin_factor = 0.15;             // Verlet skin / support radius
   double max_density_deviation = 0.03;   // stability guard limit on |rho/rho0 - 1|
+  std::optional<int> relaxation_steps;   // particle set-up relaxation next to curved walls; derived when absent
   int guard_interval = 10;               // steps between stability checks
 };
 
@@ -103,6 +125,8 @@ struct Scene {
   std::string description;
   FluidSpec fluid;
   ChannelSpec channel;
+  GeometryKind geometry = GeometryKind::channel;
+  ValveSpec valve;  // geometry == valve
   ForcingSpec forcing;
   InitialSpec initial;
   ResolutionSpec resolution;
@@ -110,6 +134,7 @@ struct Scene {
   RunSpec run;
   OutputSpec output;
   ReferenceSpec reference;
+  AveragingSpec averaging;
 };
 
 std::string to_string(ForcingKind k);

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <fstream>
+#include <numbers>
+#include <stdexcept>
 #include <sstream>
 
 #include "scene/scene_error.hpp"
@@ -46,9 +48,35 @@ void read_fluid(const toml::table& root, Scene& s) {
 
 void read_geometry(const toml::table& root, Scene& s) {
   auto sec = section(root, "geometry", true);
-  sec.choice("type", {"channel"}, "channel");
+  s.geometry = sec.choice("type", {"channel", "valve"}, "channel") == "valve" ? GeometryKind::valve
+                                                                            : GeometryKind::channel;
   s.channel.half_width = sec.number("half_width", Range::open_closed(0, 10), "m");
-  s.channel.length = sec.number("length", Range::open_closed(0, 1000), "m");
+  auto valve = section(root, "valve", false);
+  if (s.geometry == GeometryKind::valve) {
+    // Defaults: the paper's valve (Z = 12.5 mm, R = 21.5 mm, L = 16 mm). The leaflet
+    // thickness (1 mm, the scale of a native leaflet) must exceed the kernel support
+    // minus one spacing so that the two faces of a leaflet do not see each other's
+    // fluid; the periodic length (default 4 R) keeps the chamber's periodic images at
+    // least one chamber diameter apart (see README).
+    auto& v = s.valve;
+    v.half_width = s.channel.half_width;
+    v.chamber_radius = valve.number("chamber_radius", Range::open_closed(0, 10), "m", 0.0215);
+    v.leaflet_length = valve.number("leaflet_length", Range::open_closed(0, 10), "m", 0.016);
+    v.leaflet_thickness = valve.number("leaflet_thickness", Range::open_closed(0, 1), "m", 0.001);
+    v.opening_angle =
+        valve.number("opening_angle", Range::closed(-90, 90), "degrees", 0.0) * std::numbers::pi / 180.0;
+    s.channel.length = sec.number("length", Range::open_closed(0, 1000), "m", 4.0 * v.chamber_radius);
+    v.length = s.channel.length;
+    try {
+      check_valve_spec(v);
+    } catch (const std::invalid_argument& e) {
+      throw SceneError(e.what());
+    }
+  } else {
+    if (valve.present()) throw SceneError("[valve]: only allowed with geometry.type = \"valve\"");
+    s.channel.length = sec.number("length", Range::open_closed(0, 1000), "m");
+  }
+  valve.finish();
   sec.finish();
 }
 
@@ -129,6 +157,31 @@ void read_numerics(const toml::table& root, Scene& s) {
   n.skin_factor = sec.number("skin_factor", Range::closed(0, 0.5), "(skin / support radius)", 0.15);
   n.max_density_deviation = sec.number("max_density_deviation", Range::open_closed(0, 0.5), "", 0.03);
   n.guard_interval = static_cast<int>(sec.integer("guard_interval", 1, 10000, 10));
+  if (auto r = sec.optional_integer("relaxation_steps", 0, 100000)) n.relaxation_steps = static_cast<int>(*r);
+  sec.finish();
+}
+
+void read_averaging(const toml::table& root, Scene& s) {
+  auto sec = section(root, "averaging", false);
+  auto& a = s.averaging;
+  a.enabled = sec.present();
+  if (a.enabled && s.geometry != GeometryKind::valve)
+    throw SceneError("[averaging]: only allowed with geometry.type = \"valve\"");
+  if (a.enabled) {
+    a.window = sec.number("window", Range::positive(), "s");
+    a.start = sec.optional_number("start", Range::non_negative(), "s");
+    a.steady_window = sec.number("steady_window", Range::non_negative(), "s", 0.0);
+    a.steady_tolerance = sec.number("steady_tolerance", Range::open_closed(0, 1), "", 0.01);
+    a.sample_interval = sec.number("sample_interval", Range::non_negative(), "s", 0.0);
+    a.stop_when_done = sec.boolean("stop_when_done", true);
+    if (a.start && *a.start + a.window > s.run.end_time * (1 + 1e-12))
+      throw SceneError(fmt::format("averaging.start + averaging.window = {:g} s is after run.end_time = {:g} s; "
+                                   "allowed start in [0, {:g}] s",
+                                   *a.start + a.window, s.run.end_time, s.run.end_time - a.window));
+    if (a.window > s.run.end_time)
+      throw SceneError(fmt::format("averaging.window = {:g} s is longer than run.end_time = {:g} s; allowed (0, {:g}] s",
+                                   a.window, s.run.end_time, s.run.end_time));
+  }
   sec.finish();
 }
 
@@ -158,6 +211,8 @@ void read_reference(const toml::table& root, Scene& s) {
     if (t > s.run.end_time)
       throw SceneError(fmt::format("reference.times: entry {:g} s is after run.end_time = {:g} s; allowed [0, {:g}] s",
                                    t, s.run.end_time, s.run.end_time));
+  if (s.reference.exact && s.geometry != GeometryKind::channel)
+    throw SceneError("reference.exact: exact solutions exist only for geometry.type = \"channel\"");
   if (s.reference.exact && s.forcing.kind == ForcingKind::flux_controlled)
     throw SceneError("reference.exact: no exact solution for flux_controlled forcing; allowed with constant or "
                      "sinusoidal forcing");
@@ -166,7 +221,7 @@ void read_reference(const toml::table& root, Scene& s) {
 Scene build_scene(const toml::table& root) {
   static const std::vector<std::string> sections = {"scene",      "fluid",    "geometry", "forcing", "initial",
                                                     "resolution", "numerics", "run",      "output",  "reference",
-                                                    "derived"};
+                                                    "valve",      "averaging", "derived"};
   for (const auto& [k, v] : root) {
     bool ok = false;
     for (const auto& s : sections) ok = ok || s == k.str();
@@ -189,6 +244,7 @@ Scene build_scene(const toml::table& root) {
   read_run(root, s);
   read_output(root, s);
   read_reference(root, s);
+  read_averaging(root, s);
   // [derived] is written by `dmhs run` into scene.resolved.toml for the record; it is
   // recomputed from the inputs above on every read and never trusted.
   return s;

@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <numbers>
 #include <sstream>
 
 #include "scene/resolved_scene.hpp"
@@ -13,7 +14,15 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
   toml::table root;
   root.insert("scene", toml::table{{"name", s.name}, {"description", s.description}});
   root.insert("fluid", toml::table{{"density", s.fluid.density}, {"viscosity", s.fluid.viscosity}});
-  root.insert("geometry", toml::table{{"type", "channel"}, {"half_width", s.channel.half_width}, {"length", d.length}});
+  const bool valve = s.geometry == GeometryKind::valve;
+  root.insert("geometry", toml::table{{"type", valve ? "valve" : "channel"},
+                                      {"half_width", s.channel.half_width},
+                                      {"length", d.length}});
+  if (valve)
+    root.insert("valve", toml::table{{"chamber_radius", s.valve.chamber_radius},
+                                     {"leaflet_length", s.valve.leaflet_length},
+                                     {"leaflet_thickness", s.valve.leaflet_thickness},
+                                     {"opening_angle", s.valve.opening_angle * 180.0 / std::numbers::pi}});
   toml::table forcing{{"type", to_string(s.forcing.kind)}};
   switch (s.forcing.kind) {
     case ForcingKind::constant: forcing.insert("acceleration", d.g0); break;
@@ -52,6 +61,7 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                       {"skin_factor", n.skin_factor},
                                       {"max_density_deviation", n.max_density_deviation},
                                       {"guard_interval", n.guard_interval}});
+  if (valve) root["numerics"].as_table()->insert("relaxation_steps", d.relaxation_steps);
   root.insert("run", toml::table{{"end_time", s.run.end_time},
                                  {"seed", static_cast<int64_t>(s.run.seed)},
                                  {"threads", s.run.threads},
@@ -60,6 +70,15 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
   toml::array times;
   for (double t : s.reference.times) times.push_back(t);
   root.insert("reference", toml::table{{"exact", s.reference.exact}, {"times", times}, {"fit_window", s.reference.fit_window}});
+  if (s.averaging.enabled) {
+    toml::table a{{"window", s.averaging.window},
+                  {"steady_window", d.steady_window},
+                  {"steady_tolerance", s.averaging.steady_tolerance},
+                  {"sample_interval", d.average_interval},
+                  {"stop_when_done", s.averaging.stop_when_done}};
+    if (s.averaging.start) a.insert("start", *s.averaging.start);
+    root.insert("averaging", a);
+  }
   root.insert("derived", toml::table{{"dx", d.dx},
                                      {"length", d.length},
                                      {"columns", d.columns},
@@ -91,6 +110,8 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                      {"steps", d.steps},
                                      {"n_fluid", d.n_fluid},
                                      {"n_wall", d.n_wall},
+                                     {"n_leaflet", d.n_leaflet},
+                                     {"particle_counts", d.exact_counts ? "counted" : "estimated"},
                                      {"cost_particle_steps", d.cost_particle_steps}});
   std::ostringstream os;
   os << "# Resolved by dmhs: every derived parameter made explicit. [derived] is informational.\n";
@@ -108,6 +129,11 @@ std::string describe(const ResolvedScene& rs) {
                    s.fluid.viscosity, d.nu));
   line(fmt::format("  channel         Z = {:g} m, periodic length = {:.6g} m ({} columns)", s.channel.half_width,
                    d.length, d.columns));
+  if (s.geometry == GeometryKind::valve)
+    line(fmt::format("  valve           chamber R = {:g} m, leaflets L = {:g} m, t = {:g} m, opening angle {:g} deg; "
+                     "set-up relaxation {} steps",
+                     s.valve.chamber_radius, s.valve.leaflet_length, s.valve.leaflet_thickness,
+                     s.valve.opening_angle * 180.0 / std::numbers::pi, d.relaxation_steps));
   switch (s.forcing.kind) {
     case ForcingKind::constant: line(fmt::format("  forcing         constant g = {:g} m/s^2", d.g0)); break;
     case ForcingKind::sinusoidal:
@@ -148,8 +174,15 @@ std::string describe(const ResolvedScene& rs) {
   line(fmt::format("  time step       dt = {:.6g} s, limited by the {} criterion", d.dt, d.dt_limited_by));
   line(fmt::format("                  acoustic {:.4g} s, viscous {:.4g} s, force {} s", d.dt_acoustic, d.dt_viscous,
                    std::isinf(d.dt_force) ? std::string("inf") : fmt::format("{:.4g}", d.dt_force)));
-  line(fmt::format("  particles       {} fluid + {} wall ({} layers) = {}", d.n_fluid, d.n_wall, d.wall_layers,
-                   d.n_fluid + d.n_wall));
+  line(fmt::format("  particles       {} fluid + {} wall ({} layers{}) = {}{}", d.n_fluid, d.n_wall, d.wall_layers,
+                   d.n_leaflet > 0 ? fmt::format(", {} in the leaflets", d.n_leaflet) : std::string(),
+                   d.n_fluid + d.n_wall, d.exact_counts ? "" : " (estimated from the areas)"));
+  if (s.averaging.enabled)
+    line(fmt::format("  averaging       window {:g} s from {}, samples every {:.4g} s", s.averaging.window,
+                     s.averaging.start ? fmt::format("t = {:g} s", *s.averaging.start)
+                                       : fmt::format("statistical steadiness (two {:g} s windows within {:g} %)",
+                                                     d.steady_window, 100 * s.averaging.steady_tolerance),
+                     d.average_interval));
   line(fmt::format("  run             end time {:g} s = {:.3g} D^2/nu, {} steps, cost {:.4g} particle-steps",
                    s.run.end_time, s.run.end_time / d.viscous_time, d.steps, d.cost_particle_steps));
   if (d.u_max / d.sound_speed > 0.1 + 1e-9)

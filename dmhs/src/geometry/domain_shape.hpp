@@ -1,0 +1,42 @@
+#pragma once
+// The fluid domain of a resolved scene, whichever geometry it uses: the plane
+// channel or the valve. The integrator, the stability guard and the probes ask
+// it only what every geometry can answer (periodic length, signed distance to the
+// nearest wall or leaflet); the valve's own queries stay on ValveGeometry.
+#include <optional>
+
+#include "geometry/channel_geometry.hpp"
+#include "geometry/valve_geometry.hpp"
+#include "scene/resolved_scene.hpp"
+
+namespace dmhs {
+
+class DomainShape {
+ public:
+  explicit DomainShape(const ResolvedScene& rs)
+      : channel_{rs.scene.channel.half_width, rs.derived.length} {
+    if (rs.scene.geometry == GeometryKind::valve) {
+      ValveSpec v = rs.scene.valve;
+      v.length = rs.derived.length;
+      valve_.emplace(v);
+    }
+  }
+
+  double length() const { return channel_.length; }
+  double half_width() const { return channel_.half_width; }
+  /// Signed distance to the nearest wall or leaflet surface: > 0 in the fluid [m].
+  double signed_distance(double x, double y) const {
+    return valve_ ? valve_->query(x, y).distance : channel_.signed_distance(x, y);
+  }
+  bool in_fluid(double x, double y) const { return signed_distance(x, y) > 0.0; }
+  double wrap_x(double x) const { return channel_.wrap_x(x); }
+  const ChannelGeometry& channel() const { return channel_; }
+  /// The valve geometry, or null for the plane channel.
+  const ValveGeometry* valve() const { return valve_ ? &*valve_ : nullptr; }
+
+ private:
+  ChannelGeometry channel_;
+  std::optional<ValveGeometry> valve_;
+};
+
+}  // namespace dmhs

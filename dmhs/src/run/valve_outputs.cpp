@@ -1,0 +1,233 @@
+#include "run/valve_outputs.hpp"
+
+#include <cmath>
+
+#include "analysis/shear_stress.hpp"
+#include "analysis/steadiness.hpp"
+#include "io/vtk_snapshot.hpp"
+
+namespace dmhs {
+
+namespace {
+
+PointSampler probe_points(const ResolvedScene& rs, const ValveGeometry& g, std::size_t& section_points, double& xu,
+                          double& xd) {
+  const auto& s = g.spec();
+  const double h = 0.5 * s.leaflet_thickness, dx = rs.derived.dx, Z = s.half_width;
+  std::vector<double> x, y;
+  for (int k = 0; k < 2; ++k) {  // one spacing beyond the tip cap, along the leaflet
+    const Vec2 r0 = g.leaflet_root(k), r1 = g.leaflet_tip(k);
+    const double L = std::hypot(r1.x - r0.x, r1.y - r0.y);
+    x.push_back(g.wrap_x(r1.x + (h + dx) * (r1.x - r0.x) / L));
+    y.push_back(r1.y + (h + dx) * (r1.y - r0.y) / L);
+  }
+  x.push_back(g.chamber_x());
+  y.push_back(0.0);
+  // Sections one half-width upstream and downstream of the chamber.
+  xu = g.wrap_x(g.chamber_x() - g.junction_half_span() - Z);
+  xd = g.wrap_x(g.chamber_x() + g.junction_half_span() + Z);
+  section_points = static_cast<std::size_t>(rs.derived.particles_across);
+  for (double xs : {xu, xd})
+    for (std::size_t j = 0; j < section_points; ++j) {
+      x.push_back(xs);
+      y.push_back(-Z + (static_cast<double>(j) + 0.5) * 2.0 * Z / static_cast<double>(section_points));
+    }
+  return PointSampler(std::move(x), std::move(y), rs.derived.length, rs.derived.support);
+}
+
+PointSampler fluid_sites(const ResolvedScene& rs, const ParticleSet& ps) {
+  std::vector<double> x, y;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.phase[i] == Phase::fluid) {
+      x.push_back(ps.x[i]);
+      y.push_back(ps.y[i]);
+    }
+  return PointSampler(std::move(x), std::move(y), rs.derived.length, rs.derived.support);
+}
+
+}  // namespace
+
+ValveOutputs::ValveOutputs(const ResolvedScene& rs, const Simulation& sim)
+    : rs_(rs),
+      probes_(probe_points(rs, *sim.geometry().valve(), section_points_, x_up_, x_down_)),
+      field_points_(fluid_sites(rs, sim.particles())),
+      enabled_(rs.scene.averaging.enabled) {
+  const std::size_t n = field_points_.size();
+  for (auto* v : {&su_, &sv_, &sp_, &st_, &suu_, &svv_, &sw_}) v->assign(n, 0.0);
+}
+
+std::vector<std::string> ValveOutputs::probe_columns() const {
+  std::vector<std::string> c;
+  for (const char* p : {"upper_tip", "lower_tip", "chamber_centre"})
+    for (const char* q : {"u_m_per_s", "v_m_per_s", "p_pa"}) c.push_back(std::string(p) + "_" + q);
+  c.insert(c.end(), {"flux_velocity_m_per_s", "driving_pressure_drop_pa", "section_pressure_drop_pa"});
+  return c;
+}
+
+double ValveOutputs::section_pressure(const SampledFields& f, std::size_t first) const {
+  double s = 0;
+  int n = 0;
+  for (std::size_t j = first; j < first + section_points_; ++j)
+    if (f.weight[j] > 0.5) {
+      s += f.p[j];
+      ++n;
+    }
+  return n ? s / n : 0.0;
+}
+
+std::vector<double> ValveOutputs::probe_values(const Simulation& sim) const {
+  const SampledFields f = probes_.sample(sim.particles());
+  std::vector<double> v;
+  for (std::size_t k = 0; k < 3; ++k) v.insert(v.end(), {f.u[k], f.v[k], f.p[k]});
+  const double rho0 = rs_.scene.fluid.density, g = sim.current_gx(), L = rs_.derived.length;
+  double span = x_down_ - x_up_;
+  if (span < 0) span += L;
+  const double dp = section_pressure(f, 3) - section_pressure(f, 3 + section_points_) + rho0 * g * span;
+  v.insert(v.end(), {sim.flux_velocity(), rho0 * g * L, dp});
+  return v;
+}
+
+void ValveOutputs::update(Simulation& sim, const ProbeTable& probes) {
+  if (!enabled_ || done_) return;
+  const auto& a = rs_.scene.averaging;
+  const double t = sim.time(), eps = 1e-9 * rs_.derived.dt;
+  if (!started_) {
+    bool start = false;
+    if (a.start) {
+      start = t >= *a.start - eps;
+    } else if (!probes.rows.empty() && probes.rows.back()[0] >= 2 * rs_.derived.steady_window - eps &&
+               probes.rows.back()[0] >= t - eps) {
+      // Test at each new probe row (the row just recorded at this time).
+      const auto T = probes.series("time_s");
+      const std::vector<std::vector<double>> signals = {probes.series("kinetic_energy_j_per_m"),
+                                                        probes.series("g_x_m_per_s2")};
+      const auto rel = relative_changes_at(T, signals, rs_.derived.steady_window, T.size() - 1);
+      bool ok = true;
+      for (double r : rel) ok = ok && r <= a.steady_tolerance;
+      if (ok) {
+        start = true;
+        steady_time_ = t;
+        steady_changes_ = rel;
+      }
+    }
+    if (!start) return;
+    started_ = true;
+    start_ = t;
+    next_sample_ = t;
+  }
+  if (t < next_sample_ - eps) return;
+  compute_shear_stress(rs_, sim.particles(), sim.neighbors());
+  const SampledFields f = field_points_.sample(sim.particles());
+  for (std::size_t i = 0; i < f.u.size(); ++i) {
+    su_[i] += f.u[i];
+    sv_[i] += f.v[i];
+    sp_[i] += f.p[i];
+    st_[i] += f.tau[i];
+    suu_[i] += f.u[i] * f.u[i];
+    svv_[i] += f.v[i] * f.v[i];
+    sw_[i] += f.weight[i];
+  }
+  ++samples_;
+  next_sample_ += rs_.derived.average_interval;
+  if (t >= start_ + a.window - eps) done_ = true;
+}
+
+nlohmann::json ValveOutputs::state() const {
+  return {{"started", started_}, {"done", done_},          {"start", start_}, {"next_sample", next_sample_},
+          {"steady_time", steady_time_}, {"steady_changes", steady_changes_}, {"samples", samples_},
+          {"su", su_},           {"sv", sv_},              {"sp", sp_},       {"st", st_},
+          {"suu", suu_},         {"svv", svv_},            {"sw", sw_}};
+}
+
+void ValveOutputs::restore(const nlohmann::json& j) {
+  started_ = j.at("started");
+  done_ = j.at("done");
+  start_ = j.at("start");
+  next_sample_ = j.at("next_sample");
+  steady_time_ = j.at("steady_time");
+  steady_changes_ = j.at("steady_changes").get<std::vector<double>>();
+  samples_ = j.at("samples");
+  su_ = j.at("su").get<std::vector<double>>();
+  sv_ = j.at("sv").get<std::vector<double>>();
+  sp_ = j.at("sp").get<std::vector<double>>();
+  st_ = j.at("st").get<std::vector<double>>();
+  suu_ = j.at("suu").get<std::vector<double>>();
+  svv_ = j.at("svv").get<std::vector<double>>();
+  sw_ = j.at("sw").get<std::vector<double>>();
+}
+
+nlohmann::json ValveOutputs::metrics(const ProbeTable& probes) const {
+  using nlohmann::json;
+  const auto& s = rs_.scene;
+  const auto& d = rs_.derived;
+  json m;
+  const double U = s.forcing.kind == ForcingKind::flux_controlled ? s.forcing.mean_velocity : 0.0;
+  // Window over which the time statistics are taken: the averaging window, or the
+  // last quarter of the run when there was none.
+  const auto T = probes.series("time_s");
+  if (T.empty()) return m;
+  const double t_end = T.back();
+  const double t0 = started_ ? start_ : t_end - 0.25 * t_end;
+  auto mean_of = [&](const std::string& col, double* maxdev_from = nullptr, double ref = 0) {
+    const auto v = probes.series(col);
+    double sum = 0, worst = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < T.size(); ++k)
+      if (T[k] >= t0 - 1e-12) {
+        sum += v[k];
+        worst = std::max(worst, std::abs(v[k] - ref));
+        ++n;
+      }
+    if (maxdev_from) *maxdev_from = worst;
+    return n ? sum / n : 0.0;
+  };
+  m["statistics_window_s"] = {t0, t_end};
+  m["steady"] = {{"reached", steady_time_ >= 0 || (s.averaging.start.has_value() && started_)},
+                 {"test", s.averaging.start ? "fixed start" : "two-window means of kinetic energy and g"},
+                 {"time_s", steady_time_},
+                 {"relative_changes", steady_changes_},
+                 {"window_s", d.steady_window},
+                 {"tolerance", s.averaging.steady_tolerance}};
+  m["averaging"] = {{"enabled", enabled_}, {"started", started_}, {"complete", done_},
+                    {"start_s", started_ ? start_ : -1.0}, {"window_s", s.averaging.window}, {"samples", samples_}};
+  double flux_dev = 0;
+  const double flux = mean_of("flux_velocity_m_per_s", &flux_dev, U);
+  m["flux_velocity"] = {{"target_m_per_s", U},
+                        {"mean_m_per_s", flux},
+                        {"mean_rel_error", U != 0 ? flux / U - 1.0 : 0.0},
+                        {"max_abs_deviation_m_per_s", flux_dev}};
+  const double drive = mean_of("driving_pressure_drop_pa");
+  const double poiseuille = 3.0 * s.fluid.viscosity * U * d.length / (s.channel.half_width * s.channel.half_width);
+  m["pressure_drop_pa"] = {{"driving_mean", drive},
+                           {"sections_mean", mean_of("section_pressure_drop_pa")},
+                           {"plane_poiseuille_same_length", poiseuille},
+                           {"valve_loss", drive - poiseuille},
+                           {"sections_x_m", {x_up_, x_down_}}};
+  json probes_mean;
+  for (const char* p : {"upper_tip", "lower_tip", "chamber_centre"})
+    for (const char* q : {"u_m_per_s", "v_m_per_s", "p_pa"})
+      probes_mean[std::string(p) + "_" + q] = mean_of(std::string(p) + "_" + q);
+  m["probe_means"] = probes_mean;
+  return m;
+}
+
+void ValveOutputs::write(const std::filesystem::path& out_dir) const {
+  if (samples_ == 0) return;
+  const std::size_t n = su_.size();
+  const double inv = 1.0 / static_cast<double>(samples_);
+  PointField vel{"mean_velocity", 2, {}}, rms{"velocity_rms", 2, {}};
+  PointField p{"mean_pressure", 1, {}}, tau{"mean_shear_stress", 1, {}}, w{"coverage", 1, {}};
+  for (std::size_t i = 0; i < n; ++i) {
+    const double mu = su_[i] * inv, mv = sv_[i] * inv;
+    vel.values.insert(vel.values.end(), {mu, mv});
+    rms.values.insert(rms.values.end(), {std::sqrt(std::max(0.0, suu_[i] * inv - mu * mu)),
+                                         std::sqrt(std::max(0.0, svv_[i] * inv - mv * mv))});
+    p.values.push_back(sp_[i] * inv);
+    tau.values.push_back(st_[i] * inv);
+    w.values.push_back(sw_[i] * inv);
+  }
+  write_points_vtp(out_dir / "mean_fields.vtp", field_points_.x(), field_points_.y(), {vel, rms, p, tau, w},
+                   start_ + rs_.scene.averaging.window);
+}
+
+}  // namespace dmhs
