@@ -7,7 +7,7 @@ set(OUT ${CMAKE_CURRENT_BINARY_DIR}/out)
 
 add_test(NAME cli_version COMMAND ${DMHS_BIN} --version)
 set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "dmhs [0-9]+\\.[0-9]+")
-foreach(sub "" run check)
+foreach(sub "" run check geometry)
   add_test(NAME cli_help_${sub} COMMAND ${DMHS_BIN} ${sub} --help)
   set_tests_properties(cli_help_${sub} PROPERTIES PASS_REGULAR_EXPRESSION "Usage")
 endforeach()
@@ -31,6 +31,15 @@ add_test(NAME cli_unstable_scene_diagnosed COMMAND ${EXPECT} 3 "sound speed too 
   ${OUT}/unstable ${DMHS_BIN} run ${SC}/base.toml --out ${OUT}/unstable --quiet
   --set numerics.sound_speed=6.25e-7 --set run.end_time=1.0)
 add_test(NAME cli_run_writes_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_run_outputs.sh ${DMHS_BIN} ${SC}/base.toml ${OUT}/outputs)
+# Valve scenes: impossible shapes and under-resolved leaflets are refused by name.
+set(VALVE ${CMAKE_SOURCE_DIR}/reference_cases/valve_fixed_0.2.toml)
+bad_input(valve_small_chamber "valve.chamber_radius = 0.01 m must exceed geometry.half_width" ${VALVE} --set valve.chamber_radius=0.01)
+bad_input(valve_long_leaflet "the leaflet tips must lie inside the chamber" ${VALVE} --set valve.leaflet_length=0.05)
+bad_input(valve_thin_leaflet "valve.leaflet_thickness = 0.001 m is thinner than the kernel support minus one spacing.*allowed resolution.particles_across >= 40" ${VALVE} --set resolution.particles_across=30)
+bad_input(valve_key_in_channel "\\[valve\\]: only allowed with geometry.type" ${SC}/base.toml --set valve.chamber_radius=0.02)
+add_test(NAME cli_geometry_writes_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_geometry_outputs.sh ${DMHS_BIN} ${VALVE} ${OUT}/geometry)
+set_tests_properties(cli_bad_valve_small_chamber cli_bad_valve_long_leaflet cli_bad_valve_thin_leaflet
+  cli_bad_valve_key_in_channel cli_geometry_writes_outputs cli_help_geometry PROPERTIES LABELS cli)
 set_tests_properties(cli_bad_malformed cli_bad_missing_key cli_bad_unknown_key cli_bad_missing_file
   cli_bad_negative_viscosity cli_bad_too_few_particles cli_bad_dt_above_limit cli_bad_wrong_type
   cli_unstable_scene_diagnosed cli_run_writes_outputs cli_version cli_check_prints_derived

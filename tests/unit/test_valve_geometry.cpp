@@ -68,7 +68,7 @@ TEST(ValveGeometry, JunctionCornerIsTheNearestPointInItsFan) {
   EXPECT_NEAR(q.nearest.y, Z, 1e-12);
 }
 
-TEST(ValveGeometry, LeafletsAreCapsulesRootedAtTheUpstreamJunction) {
+TEST(ValveGeometry, LeafletsArePlatesWithFlatRootAndRoundTipAtTheUpstreamJunction) {
   EXPECT_NEAR(g.leaflet_root(0).x, xc - a, tol);
   EXPECT_NEAR(g.leaflet_root(0).y, Z - t / 2, tol);
   EXPECT_NEAR(g.leaflet_tip(1).x, xc - a + 0.016, tol);
@@ -92,6 +92,18 @@ TEST(ValveGeometry, LeafletsAreCapsulesRootedAtTheUpstreamJunction) {
   q = g.query(xc - a + 0.004, -Z + t + 0.0002);
   EXPECT_NEAR(q.distance, 0.0002, tol);
   EXPECT_NEAR(q.normal.y, 1.0, tol);
+  // Upstream of the upper leaflet's flat root face x = xc - a (it spans Z - t < y < Z).
+  q = g.query(xc - a - 0.0003, Z - 0.4 * t);
+  EXPECT_TRUE(q.leaflet);
+  EXPECT_NEAR(q.distance, 0.0003, tol);
+  EXPECT_NEAR(q.normal.x, -1.0, tol);
+  // Below the root face's lower corner (xc - a, Z - t): distance to the corner.
+  q = g.query(xc - a - 0.0003, Z - t - 0.0004);
+  EXPECT_NEAR(q.distance, 0.0005, tol);
+  EXPECT_NEAR(q.normal.x, -0.6, tol);
+  EXPECT_NEAR(q.normal.y, -0.8, tol);
+  EXPECT_NEAR(q.nearest.x, xc - a, tol);
+  EXPECT_NEAR(q.nearest.y, Z - t, tol);
 }
 
 TEST(ValveGeometry, PeriodicInX) {

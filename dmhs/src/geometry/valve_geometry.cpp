@@ -63,13 +63,44 @@ double ValveGeometry::wall_distance(double x, double y) const {
   return inside_domain(x, y) ? d : -d;
 }
 
-double ValveGeometry::leaflet_distance(int k, double x, double y) const {
+ValveGeometry::LeafletPoint ValveGeometry::leaflet_point(int k, double x, double y) const {
+  // Leaflet frame: a along the centre segment from the root, s across (normal n).
   x = wrap_x(x);
   const Vec2 r0 = root_[k], seg = sub(tip_[k], r0);
-  const double L2 = seg.x * seg.x + seg.y * seg.y;
-  const double t = std::clamp(((x - r0.x) * seg.x + (y - r0.y) * seg.y) / L2, 0.0, 1.0);
-  return std::hypot(x - (r0.x + t * seg.x), y - (r0.y + t * seg.y)) - 0.5 * s_.leaflet_thickness;
+  const double L = norm(seg), h = 0.5 * s_.leaflet_thickness;
+  const Vec2 e{seg.x / L, seg.y / L}, n{-e.y, e.x};
+  const double a = (x - r0.x) * e.x + (y - r0.y) * e.y, s = (x - r0.x) * n.x + (y - r0.y) * n.y;
+  LeafletPoint lp;
+  if (a > L) {  // round tip: disc of radius h about the tip
+    const double dx = x - tip_[k].x, dy = y - tip_[k].y, r = std::hypot(dx, dy);
+    lp.distance = r - h;
+    lp.normal = r > 0 ? Vec2{dx / r, dy / r} : e;
+  } else if (a < 0) {  // flat root face a = 0, |s| <= h, and its two corners
+    const double over = std::abs(s) - h;
+    if (over <= 0) {
+      lp.distance = -a;
+      lp.normal = {-e.x, -e.y};
+    } else {
+      lp.distance = std::hypot(a, over);
+      const double sg = s >= 0 ? 1.0 : -1.0;
+      lp.normal = {(a * e.x + sg * over * n.x) / lp.distance, (a * e.y + sg * over * n.y) / lp.distance};
+    }
+  } else {  // the two flat faces
+    const double face = std::abs(s) - h;
+    // Inside, the root face may be nearer than a flat face.
+    if (face < 0 && a < -face) {
+      lp.distance = -a;
+      lp.normal = {-e.x, -e.y};
+    } else {
+      lp.distance = face;
+      lp.normal = s >= 0 ? n : Vec2{-n.x, -n.y};
+    }
+  }
+  lp.nearest = {x - lp.distance * lp.normal.x, y - lp.distance * lp.normal.y};
+  return lp;
 }
+
+double ValveGeometry::leaflet_distance(int k, double x, double y) const { return leaflet_point(k, x, y).distance; }
 
 BoundaryQuery ValveGeometry::query(double x, double y) const {
   x = wrap_x(x);
@@ -103,17 +134,10 @@ BoundaryQuery ValveGeometry::query(double x, double y) const {
     const bool in_leaflet = dl <= 0;
     if (inside && in_leaflet) q.region = Region::leaflet;
     if (inside && dl < q.distance) {
-      const Vec2 r0 = root_[k], seg = sub(tip_[k], r0);
-      const double L2 = seg.x * seg.x + seg.y * seg.y;
-      const double t = std::clamp(((x - r0.x) * seg.x + (y - r0.y) * seg.y) / L2, 0.0, 1.0);
-      const Vec2 c{r0.x + t * seg.x, r0.y + t * seg.y};
-      Vec2 n = sub(p, c);
-      const double nn = norm(n);
-      if (nn > 0) n = {n.x / nn, n.y / nn};
-      else n = {-seg.y / std::sqrt(L2), seg.x / std::sqrt(L2)};
+      const LeafletPoint lp = leaflet_point(k, x, y);
       q.distance = dl;
-      q.normal = n;  // out of the leaflet, into the fluid
-      q.nearest = {c.x + 0.5 * s_.leaflet_thickness * n.x, c.y + 0.5 * s_.leaflet_thickness * n.y};
+      q.normal = lp.normal;  // out of the leaflet, into the fluid
+      q.nearest = lp.nearest;
       q.leaflet = true;
     }
   }
@@ -157,10 +181,9 @@ std::vector<BoundaryCurve> ValveGeometry::boundary_curves(double spacing) const 
       c.points.push_back({r1.x + h * std::cos(phi), r1.y + h * std::sin(phi)});
     }
     for (int i = 0; i < ns; ++i) c.points.push_back({r1.x + h * nrm.x - seg.x * i / ns, r1.y + h * nrm.y - seg.y * i / ns});
-    for (int i = 0; i < nc; ++i) {  // root cap
-      const double phi = ang + 0.5 * std::numbers::pi + std::numbers::pi * i / nc;
-      c.points.push_back({r0.x + h * std::cos(phi), r0.y + h * std::sin(phi)});
-    }
+    const int nr = std::max(1, static_cast<int>(std::ceil(2 * h / spacing)));
+    for (int i = 0; i < nr; ++i)  // flat root face
+      c.points.push_back({r0.x + h * nrm.x - 2 * h * nrm.x * i / nr, r0.y + h * nrm.y - 2 * h * nrm.y * i / nr});
     curves.push_back(std::move(c));
   }
   return curves;

@@ -6,8 +6,9 @@
 //   * a circular chamber (sinus) of radius R > Z centred on the axis at
 //     (x_c, 0), x_c = Lx/2; it meets the channel walls at the junctions
 //     x_c -/+ a, a = sqrt(R^2 - Z^2);
-//   * two rigid leaflets, capsules of length L and thickness t (a segment of
-//     length L swept by a disc of radius t/2), rooted on the walls at the
+//   * two rigid leaflets of length L and thickness t: a plate (the centre segment
+//     of length L widened by t/2 on each side) with a flat root face and a round
+//     tip (a disc of radius t/2 about the segment's end), rooted on the walls at the
 //     upstream junction (x_c - a, +-(Z - t/2)) and pointing downstream, tilted
 //     towards the axis by the opening angle theta (theta = 0: parallel to the
 //     axis, the paper's fixed open membrane).
@@ -16,7 +17,8 @@
 // region, signed distance to the nearest boundary (positive in the fluid) and
 // the unit normal of that boundary pointing into the fluid. Distances to the
 // walls are exact (nearest point on the straight walls and arcs, junction
-// corners included); the leaflet distance is the exact capsule distance.
+// corners included); the leaflet distance is exact as well. (A round root would
+// touch the channel wall tangentially and leave a cusp that traps particles.)
 #include <array>
 #include <vector>
 
@@ -73,6 +75,12 @@ class ValveGeometry {
   double wrap_x(double x) const;
 
  private:
+  struct LeafletPoint {
+    double distance;  // signed, > 0 outside the leaflet
+    Vec2 normal;      // out of the leaflet at the nearest surface point
+    Vec2 nearest;
+  };
+  LeafletPoint leaflet_point(int k, double x, double y) const;
   // Nearest point on the wall of side `side` (+1 upper, -1 lower) for x in [0, Lx).
   Vec2 nearest_wall_point(double x, double y, int side) const;
   bool inside_domain(double x, double y) const;
