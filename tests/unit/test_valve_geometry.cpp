@@ -106,6 +106,35 @@ TEST(ValveGeometry, LeafletsArePlatesWithFlatRootAndRoundTipAtTheUpstreamJunctio
   EXPECT_NEAR(q.nearest.y, Z - t, tol);
 }
 
+TEST(ValveGeometry, RootFilletsSealTheJunctionBelowEachLeaflet) {
+  // Fillet of radius r_f = 1 mm tangent to the line y = -Z and inside the circle:
+  // centre (xc - sqrt((R - r_f)^2 - (Z + r_f)^2), -(Z + r_f)).
+  const double rf = 0.001, cx = xc - std::sqrt((R - rf) * (R - rf) - (Z + rf) * (Z + rf)), cy = -(Z + rf);
+  EXPECT_NEAR(g.fillet_centre(1).x, cx, tol);
+  EXPECT_NEAR(g.fillet_centre(1).y, cy, tol);
+  // The junction point and a point just below it, between leaflet and arc, are solid.
+  EXPECT_NE(g.query(xc - a + 1e-6, -Z - 1e-6).region, Region::fluid);
+  EXPECT_LT(g.wall_distance(xc - a + 0.0003, -Z - 0.0001), 0.0);
+  // In the sinus, 0.4 mm from the fillet centre towards the junction: distance to the
+  // fillet arc r_f - 0.4 mm, normal towards the centre.
+  const double ux = (xc - a - cx), uy = (-Z - cy), un = std::hypot(ux, uy);
+  const auto q = g.query(cx + 0.0004 * ux / un, cy + 0.0004 * uy / un);
+  EXPECT_EQ(q.region, Region::fluid);
+  EXPECT_FALSE(q.leaflet);
+  EXPECT_NEAR(q.distance, rf - 0.0004, tol);
+  EXPECT_NEAR(q.normal.x, -ux / un, 1e-9);
+  EXPECT_NEAR(q.normal.y, -uy / un, 1e-9);
+  // The upper fillet mirrors the lower one.
+  EXPECT_NEAR(g.fillet_centre(0).y, -cy, tol);
+  const auto qu = g.query(cx + 0.0004 * ux / un, -(cy + 0.0004 * uy / un));
+  EXPECT_NEAR(qu.distance, q.distance, tol);
+  // Without a fillet the junction point is where fluid can pass.
+  ValveSpec s;
+  s.root_fillet_radius = 0.0;
+  const ValveGeometry bare(s);
+  EXPECT_EQ(bare.query(xc - a + 0.0003, -Z - 0.0001).region, Region::fluid);
+}
+
 TEST(ValveGeometry, PeriodicInX) {
   for (double y : {-0.012, 0.0, 0.011}) {
     const auto a0 = g.query(0.001, y), a1 = g.query(0.001 + 0.086, y), a2 = g.query(0.001 - 0.086, y);

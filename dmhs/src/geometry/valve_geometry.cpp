@@ -24,6 +24,20 @@ ValveGeometry::ValveGeometry(const ValveSpec& s) : s_(s) {
     root_[k] = {xc_ - a_, side * (Z - h)};
     tip_[k] = {root_[k].x + s.leaflet_length * std::cos(s.opening_angle),
                root_[k].y - side * s.leaflet_length * std::sin(s.opening_angle)};
+    // Root fillet on this side: a circle of radius r_f tangent to the channel line
+    // y = side Z (at T1, from the chamber side) and internally to the chamber circle
+    // (at T2), upstream half of the chamber.
+    const double rf = s.root_fillet_radius;
+    if (rf > 0) {
+      Fillet& f = fillet_[k];
+      const double cy = side * (Z + rf), cx = xc_ - std::sqrt((R - rf) * (R - rf) - (Z + rf) * (Z + rf));
+      f.centre = {cx, cy};
+      f.t1 = {cx, side * Z};
+      const double dn = std::hypot(cx - xc_, cy);
+      f.t2 = {xc_ + R * (cx - xc_) / dn, R * cy / dn};
+      f.u1 = {0.0, -side * 1.0};  // from the centre towards T1
+      f.u2 = {(f.t2.x - cx) / rf, (f.t2.y - cy) / rf};
+    }
   }
 }
 
@@ -32,10 +46,24 @@ double ValveGeometry::wrap_x(double x) const {
   return x < 0 ? x + s_.length : x;
 }
 
+bool ValveGeometry::in_fillet(double x, double y, int side) const {
+  // The curvilinear triangle J - T1 - T2 beyond the channel line on this side,
+  // inside the chamber circle, outside the fillet circle, in the fillet's sector.
+  const Fillet& f = fillet_[side > 0 ? 0 : 1];
+  if (!(s_.root_fillet_radius > 0) || side * y <= s_.half_width) return false;
+  const double dx = x - f.centre.x, dy = y - f.centre.y;
+  if (dx * dx + dy * dy <= s_.root_fillet_radius * s_.root_fillet_radius) return false;
+  // Sector from the direction of T1 (towards the channel line) round through the
+  // direction of J to the direction of T2.
+  const double c1 = f.u1.x * dy - f.u1.y * dx, c2 = dx * f.u2.y - dy * f.u2.x;  // cross products
+  return -side * c1 >= 0 && -side * c2 >= 0 && x <= f.t1.x;
+}
+
 bool ValveGeometry::inside_domain(double x, double y) const {
   x = wrap_x(x);
   const double R = s_.chamber_radius;
-  return std::abs(y) < s_.half_width || (x - xc_) * (x - xc_) + y * y < R * R;
+  const bool open = std::abs(y) < s_.half_width || (x - xc_) * (x - xc_) + y * y < R * R;
+  return open && !in_fillet(x, y, y > 0 ? 1 : -1);
 }
 
 Vec2 ValveGeometry::nearest_wall_point(double x, double y, int side) const {
@@ -46,14 +74,52 @@ Vec2 ValveGeometry::nearest_wall_point(double x, double y, int side) const {
   Vec2 flat;
   if (x <= ju.x || x >= jd.x) flat = {x, side * Z};
   else flat = (x - ju.x < jd.x - x) ? ju : jd;
-  // Chamber arc on this side: angles with side * sin(phi) >= Z / R.
+  // Chamber arc on this side, from the upstream end (the fillet's T2, or the
+  // junction without a fillet) to the downstream junction.
+  const bool fillet = s_.root_fillet_radius > 0;
+  const Fillet& f = fillet_[side > 0 ? 0 : 1];
+  const Vec2 arc_start = fillet ? f.t2 : ju;
   Vec2 arc;
   const Vec2 d = sub(p, {xc_, 0.0});
   const double r = norm(d);
-  if (r > 0 && side * d.y / r >= Z / R) arc = {xc_ + R * d.x / r, R * d.y / r};
+  // Inside the arc's angular range: beyond the channel line, and downstream of the
+  // start point's ray (cross product of the start direction and d has the side's sign).
+  const Vec2 s0 = sub(arc_start, {xc_, 0.0});
+  const bool beyond_start = side * (s0.x * d.y - s0.y * d.x) <= 0;
+  if (r > 0 && side * d.y / r >= Z / R && beyond_start) arc = {xc_ + R * d.x / r, R * d.y / r};
   else if (r == 0) arc = {xc_, side * R};
-  else arc = norm(sub(p, ju)) < norm(sub(p, jd)) ? ju : jd;
-  return norm(sub(p, flat)) <= norm(sub(p, arc)) ? flat : arc;
+  else arc = norm(sub(p, arc_start)) < norm(sub(p, jd)) ? arc_start : jd;
+  Vec2 best = norm(sub(p, flat)) <= norm(sub(p, arc)) ? flat : arc;
+  if (fillet) {
+    // Fillet arc from T1 to T2 about its centre: the radial projection when it falls
+    // inside the arc's sector, else the nearer end.
+    const Vec2 q = sub(p, f.centre);
+    const double rq = norm(q);
+    Vec2 on;
+    const bool in_sector =
+        rq > 0 && -side * (f.u1.x * q.y - f.u1.y * q.x) >= 0 && -side * (q.x * f.u2.y - q.y * f.u2.x) >= 0;
+    if (in_sector) on = {f.centre.x + s_.root_fillet_radius * q.x / rq, f.centre.y + s_.root_fillet_radius * q.y / rq};
+    else on = norm(sub(p, f.t1)) < norm(sub(p, f.t2)) ? f.t1 : f.t2;
+    if (norm(sub(p, on)) < norm(sub(p, best))) best = on;
+  }
+  return best;
+}
+
+WallPiece ValveGeometry::nearest_wall_piece(double x, double y) const {
+  x = wrap_x(x);
+  const Vec2 p{x, y};
+  const Vec2 up = nearest_wall_point(x, y, 1), lo = nearest_wall_point(x, y, -1);
+  const Vec2 w = norm(sub(p, up)) <= norm(sub(p, lo)) ? up : lo;
+  const double Z = s_.half_width, R = s_.chamber_radius, eps = 1e-9 * R;
+  const bool on_line = std::abs(std::abs(w.y) - Z) < eps;
+  const bool on_circle = std::abs(std::hypot(w.x - xc_, w.y) - R) < eps;
+  bool on_fillet = false;
+  if (s_.root_fillet_radius > 0)
+    for (const Fillet& f : fillet_) on_fillet = on_fillet || std::abs(norm(sub(w, f.centre)) - s_.root_fillet_radius) < eps;
+  const int n = int(on_line) + int(on_circle) + int(on_fillet);
+  if (n != 1) return WallPiece::corner;  // a junction or a tangent point
+  if (on_line) return std::abs(std::abs(w.x - xc_) - a_) < eps ? WallPiece::corner : WallPiece::flat;
+  return on_circle ? WallPiece::chamber : WallPiece::fillet;
 }
 
 double ValveGeometry::wall_distance(double x, double y) const {
@@ -115,14 +181,22 @@ BoundaryQuery ValveGeometry::query(double x, double y) const {
   const double dw = norm(sub(p, w));
   const double side = upper ? 1.0 : -1.0;
   Vec2 nw;  // wall normal into the fluid
-  const bool corner = std::abs(std::abs(w.y) - Z) < 1e-12 * R && std::abs(std::abs(w.x - xc_) - a_) < 1e-12 * R;
-  if (corner && dw > 0) {
+  // Which piece the nearest point lies on: a junction corner, the flat channel wall,
+  // the chamber arc, or else a fillet arc or its end.
+  const bool on_line = std::abs(std::abs(w.y) - Z) < 1e-12 * R;
+  const bool corner = on_line && std::abs(std::abs(w.x - xc_) - a_) < 1e-12 * R;
+  const bool flat = on_line && !corner && (w.x <= xc_ - a_ || w.x >= xc_ + a_);
+  const bool on_arc = !on_line && std::abs(std::hypot(w.x - xc_, w.y) - R) < 1e-9 * R;
+  if (flat) {
+    nw = {0.0, -side};
+  } else if (on_arc) {
+    nw = {(xc_ - w.x) / R, -w.y / R};  // towards the chamber centre
+  } else if (dw > 0) {
+    // Corner, fillet arc or its ends: along p - w, into the fluid.
     const double sgn = inside ? 1.0 : -1.0;
     nw = {sgn * (p.x - w.x) / dw, sgn * (p.y - w.y) / dw};
-  } else if (std::abs(std::abs(w.y) - Z) < 1e-12 * R && (w.x <= xc_ - a_ || w.x >= xc_ + a_)) {
-    nw = {0.0, -side};  // flat wall
   } else {
-    nw = {(xc_ - w.x) / R, -w.y / R};  // arc: towards the chamber centre
+    nw = {0.0, -side};
   }
   q.distance = inside ? dw : -dw;
   q.normal = nw;
@@ -155,9 +229,27 @@ std::vector<BoundaryCurve> ValveGeometry::boundary_curves(double spacing) const 
       for (int i = 0; i < n; ++i) c.points.push_back({x0 + (x1 - x0) * i / n, side * Z});
     };
     line(0.0, xc_ - a_);
-    // Arc from the upstream junction (angle pi - phi0 mirrored by side) to the downstream one.
-    const double a0 = side > 0 ? std::numbers::pi - phi0 : -std::numbers::pi + phi0;
+    // Arc from the upstream junction (angle pi - phi0 mirrored by side) to the
+    // downstream one; with a root fillet: the seam J - T1 along the leaflet's outer
+    // face, the fillet arc T1 - T2, then the chamber arc from T2.
+    double a0 = side > 0 ? std::numbers::pi - phi0 : -std::numbers::pi + phi0;
     const double a1 = side > 0 ? phi0 : -phi0;
+    if (s_.root_fillet_radius > 0) {
+      const Fillet& f = fillet_[side > 0 ? 0 : 1];
+      line(xc_ - a_, f.t1.x);
+      const double b0 = std::atan2(f.u1.y, f.u1.x);
+      double b1 = std::atan2(f.u2.y, f.u2.x);
+      // Turn from T1 towards T2 through the side of J (counter-clockwise on the lower side).
+      if (side < 0 && b1 < b0) b1 += 2 * std::numbers::pi;
+      if (side > 0 && b1 > b0) b1 -= 2 * std::numbers::pi;
+      const int nf = std::max(2, static_cast<int>(std::ceil(std::abs(b1 - b0) * s_.root_fillet_radius / spacing)));
+      for (int i = 0; i < nf; ++i) {
+        const double phi = b0 + (b1 - b0) * i / nf;
+        c.points.push_back({f.centre.x + s_.root_fillet_radius * std::cos(phi),
+                            f.centre.y + s_.root_fillet_radius * std::sin(phi)});
+      }
+      a0 = std::atan2(f.t2.y, f.t2.x - xc_);
+    }
     const int n = std::max(2, static_cast<int>(std::ceil(std::abs(a1 - a0) * R / spacing)));
     for (int i = 0; i < n; ++i) {
       const double phi = a0 + (a1 - a0) * i / n;

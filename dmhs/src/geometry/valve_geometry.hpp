@@ -11,7 +11,11 @@
 //     tip (a disc of radius t/2 about the segment's end), rooted on the walls at the
 //     upstream junction (x_c - a, +-(Z - t/2)) and pointing downstream, tilted
 //     towards the axis by the opening angle theta (theta = 0: parallel to the
-//     axis, the paper's fixed open membrane).
+//     axis, the paper's fixed open membrane);
+//   * at each leaflet root, a fillet of radius r_f (default 1 mm) filling the
+//     wedge between the leaflet's outer face (the channel line y = +-Z) and the
+//     chamber wall: without it the wall and the leaflet meet only at the junction
+//     point, and particles squeeze through that point.
 //
 // The fluid is the union of channel and chamber minus the leaflets. Queries:
 // region, signed distance to the nearest boundary (positive in the fluid) and
@@ -28,6 +32,8 @@ namespace dmhs {
 
 
 enum class Region { fluid, wall, leaflet };
+/// The piece of the channel-and-chamber wall a point is nearest to.
+enum class WallPiece { flat, chamber, fillet, corner };
 
 struct Vec2 {
   double x = 0, y = 0;
@@ -60,8 +66,15 @@ class ValveGeometry {
   Vec2 leaflet_root(int k) const { return root_[k]; }
   Vec2 leaflet_tip(int k) const { return tip_[k]; }
 
+  /// Centre of the root fillet of leaflet k (0: upper, 1: lower); meaningful when
+  /// spec().root_fillet_radius > 0.
+  Vec2 fillet_centre(int k) const { return fillet_[k].centre; }
+
   BoundaryQuery query(double x, double y) const;
   Region region(double x, double y) const { return query(x, y).region; }
+  /// Which wall piece the nearest wall point (leaflets ignored) lies on; `corner` for
+  /// the ends of the pieces (junctions, fillet tangent points).
+  WallPiece nearest_wall_piece(double x, double y) const;
   /// Signed distance to the channel-and-chamber walls alone (leaflets ignored): > 0 inside.
   double wall_distance(double x, double y) const;
   /// Signed distance to leaflet k's surface: > 0 outside the leaflet.
@@ -81,6 +94,11 @@ class ValveGeometry {
     Vec2 nearest;
   };
   LeafletPoint leaflet_point(int k, double x, double y) const;
+  struct Fillet {
+    Vec2 centre, t1, t2;  // fillet circle centre; tangent points on the channel line and the chamber circle
+    Vec2 u1, u2;          // unit vectors from the centre to T1 and to T2
+  };
+  bool in_fillet(double x, double y, int side) const;
   // Nearest point on the wall of side `side` (+1 upper, -1 lower) for x in [0, Lx).
   Vec2 nearest_wall_point(double x, double y, int side) const;
   bool inside_domain(double x, double y) const;
@@ -88,6 +106,7 @@ class ValveGeometry {
   ValveSpec s_;
   double xc_ = 0, a_ = 0;
   std::array<Vec2, 2> root_{}, tip_{};
+  std::array<Fillet, 2> fillet_{};  // upper, lower
 };
 
 }  // namespace dmhs

@@ -18,7 +18,7 @@ ParticleSet make_channel_lattice(const ResolvedScene& rs, const std::function<do
     ps.vx[k] = ps.ux[k] = ps.wx[k] = u;
     ps.rho[k] = rho0;
     ps.m[k] = d.particle_mass;
-    ps.p[k] = rs.scene.numerics.background_pressure;
+    ps.p[k] = rs.derived.background_pressure;
     ps.moment[k] = rs.scene.numerics.gradient_normalization ? d.lattice_moment : 1.0;
     ps.phase[k] = ph;
     ps.id[k] = static_cast<std::int32_t>(k);

@@ -27,7 +27,7 @@ ParticleSet make_initial_particles(const ResolvedScene& rs, const DomainShape& s
         relax_fluid_lattice(ps, *shape.valve(), d.dx, d.support, d.relaxation_steps);
   const double C = rs.scene.numerics.gradient_normalization ? d.lattice_moment : 1.0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    ps.p[i] = rs.scene.numerics.background_pressure;
+    ps.p[i] = rs.derived.background_pressure;
     ps.moment[i] = C;
     if (ps.phase[i] != Phase::fluid) continue;
     const double u = std::abs(ps.y[i]) < Z ? initial_u(ps.y[i]) : 0.0;

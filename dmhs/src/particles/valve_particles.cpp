@@ -111,12 +111,34 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
     for (int k = 0; k < n; ++k) {
       const double phi = 2 * std::numbers::pi * (k + 0.5) / n;
       const double x = xc + r * std::cos(phi), y = r * std::sin(phi);
-      // Only where the arc is the nearest wall at the layer's own depth (not past the
-      // junctions, where the flat wall is nearer).
-      if (std::abs(y) > Z && std::abs(g.wall_distance(x, y) + (l + 0.5) * dx) < 0.25 * dx)
+      // Only where the arc is the nearest wall, at the layer's own depth (not past the
+      // junctions or the fillets, where another piece is nearer).
+      if (std::abs(y) > Z && g.nearest_wall_piece(x, y) == WallPiece::chamber &&
+          std::abs(g.wall_distance(x, y) + (l + 0.5) * dx) < 0.25 * dx)
         arc_wall.push_back({g.wrap_x(x), y});
     }
   }
+  // Root fillets: arcs about each fillet centre at r_f + (l + 1/2) dx, where the
+  // fillet is the nearest wall at the layer's depth.
+  if (s.root_fillet_radius > 0)
+    for (int k = 0; k < 2; ++k) {
+      const Vec2 c0 = g.fillet_centre(k);
+      for (int l = 0; l < layers; ++l) {
+        const double r = s.root_fillet_radius + (l + 0.5) * dx;
+        const int n = static_cast<int>(std::lround(2 * std::numbers::pi * r / dx));
+        for (int m = 0; m < n; ++m) {
+          const double phi = 2 * std::numbers::pi * (m + 0.5) / n;
+          const double x = c0.x + r * std::cos(phi), y = c0.y + r * std::sin(phi);
+          const auto q = g.query(x, y);
+          if (q.region != Region::wall || q.leaflet) continue;
+          if (g.nearest_wall_piece(x, y) != WallPiece::fillet) continue;
+          if (std::abs(g.wall_distance(x, y) + (l + 0.5) * dx) >= 0.25 * dx) continue;
+          bool clash = false;
+          for (const Vec2& p : arc_wall) clash = clash || std::hypot(p.x - x, p.y - y) < 0.75 * dx;
+          if (!clash) arc_wall.push_back({g.wrap_x(x), y});
+        }
+      }
+    }
   for (const Vec2& p : arc_wall) add_wall(p.x, p.y);
   // Elsewhere the lattice continued into the walls, `layers` spacings deep: the
   // channel walls' rows and the fill of the junction corners, without the sites that
@@ -134,7 +156,9 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
       const double x = (i + 0.5) * dx, y = -Z + (j + 0.5) * dx;
       const double d = g.wall_distance(x, y);
       if (d >= 0 || d < -layers * dx) continue;
-      if (std::abs(y) > Z && std::abs(x - xc) < R + (layers + 1) * dx && near_arc_wall(x, y)) continue;
+      // Flat-wall rows stay whole; elsewhere (chamber, fillets, corners) the lattice
+      // only fills what the arcs leave open.
+      if (g.nearest_wall_piece(x, y) != WallPiece::flat && near_arc_wall(x, y)) continue;
       add_wall(x, y);
     }
   // Leaflets: lattice in the leaflet frame (a along the centre segment, tt across),
@@ -238,7 +262,7 @@ double relax_fluid_lattice(ParticleSet& ps, const ValveGeometry& g, double dx, d
       if (ps.phase[i] != Phase::fluid) continue;
       const double x = g.wrap_x(ps.x[i] + sx[i]), y = ps.y[i] + sy[i];
       const auto q = g.query(x, y);
-      if (q.region == Region::fluid && q.distance >= 0.25 * dx) {
+      if (q.region == Region::fluid && q.distance >= 0.4 * dx) {
         ps.x[i] = x;
         ps.y[i] = y;
       }

@@ -37,7 +37,7 @@ double lattice_summation_density(double rho0, double dx, double support);
 /// Relax the fluid particles towards a uniform distribution with the walls and
 /// leaflets held fixed: `iterations` steps of the shifting
 ///   dr_i = -beta r_c^2 sum_j V_j grad W_ij   (Lind et al. 2012, with beta = 0.02),
-/// each step's displacement capped at dx/10 and kept at least dx/4 inside the fluid.
+/// each step's displacement capped at dx/10 and kept at least 0.4 dx inside the fluid.
 /// It smooths the seams where the body-fitted layers meet the square lattice and the
 /// junction corners (at the price of some drift of the fitted layers; see the tests).
 /// Returns the largest |rho/rho_lattice - 1| of the fluid particles within one

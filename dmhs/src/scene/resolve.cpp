@@ -222,6 +222,15 @@ ResolvedScene resolve(const Scene& scene) {
                                             : "viscous limit sqrt(nu u_max / (Z Mach^2))";
   }
   d.eos_B = s.fluid.density * d.sound_speed * d.sound_speed / num.eos_exponent;
+  // Pressure level. In the plane channel the pressure is uniform across the flow and
+  // any level only feeds the SPH gradient's zero-order error (so 0). Past the valve's
+  // leaflets the flow separates, and the suction in the shear layers and jets reaches
+  // about rho0 u_max^2 / 2 below the mean: without a positive level the weakly
+  // compressible fluid goes into tension there and pulls off the leaflet faces
+  // (measured at 0.9 m/s: a void along the leaflet and a stop at 0.06 s).
+  // p_b = rho0 u_max^2 keeps it positive with a margin of two.
+  d.background_pressure = num.background_pressure.value_or(
+      s.geometry == GeometryKind::valve ? s.fluid.density * d.u_max * d.u_max : 0.0);
 
   // Particle regularisation: needed once the viscous diffusion over one particle
   // spacing is slower than advection across it (cell Reynolds number > 1), where

@@ -88,7 +88,7 @@ struct NumericsSpec {
   double cfl_acoustic = 0.25;            // dt <= cfl_acoustic h / (c0 + u_max)
   double cfl_viscous = 0.125;            // dt <= cfl_viscous h^2 / nu
   double cfl_force = 0.25;               // dt <= cfl_force sqrt(h / |g|max)
-  double background_pressure = 0;       // p_b [Pa] added to the Tait equation
+  std::optional<double> background_pressure;  // p_b [Pa] added to the Tait equation; derived when absent
   WallVelocity wall_velocity = WallVelocity::quadratic;
   PressureGauge pressure_gauge = PressureGauge::mean;
   // Transport-velocity background pressure / (rho0 c0^2); 0 = off. Derived when absent:

@@ -53,7 +53,9 @@ void read_geometry(const toml::table& root, Scene& s) {
   s.channel.half_width = sec.number("half_width", Range::open_closed(0, 10), "m");
   auto valve = section(root, "valve", false);
   if (s.geometry == GeometryKind::valve) {
-    // Defaults: the paper's valve (Z = 12.5 mm, R = 21.5 mm, L = 16 mm). The leaflet
+    // Defaults: the paper's valve (Z = 12.5 mm, R = 21.5 mm, L = 16 mm). The root
+    // fillet (default radius = leaflet thickness) joins each leaflet to the chamber
+    // wall, which otherwise meet at a single point. The leaflet
     // thickness (1 mm, the scale of a native leaflet) must exceed the kernel support
     // minus one spacing so that the two faces of a leaflet do not see each other's
     // fluid; the periodic length (default 4 R) keeps the chamber's periodic images at
@@ -65,6 +67,7 @@ void read_geometry(const toml::table& root, Scene& s) {
     v.leaflet_thickness = valve.number("leaflet_thickness", Range::open_closed(0, 1), "m", 0.001);
     v.opening_angle =
         valve.number("opening_angle", Range::closed(-90, 90), "degrees", 0.0) * std::numbers::pi / 180.0;
+    v.root_fillet_radius = valve.number("root_fillet_radius", Range::non_negative(), "m", v.leaflet_thickness);
     s.channel.length = sec.number("length", Range::open_closed(0, 1000), "m", 4.0 * v.chamber_radius);
     v.length = s.channel.length;
     try {
@@ -143,7 +146,7 @@ void read_numerics(const toml::table& root, Scene& s) {
   n.cfl_acoustic = sec.number("cfl_acoustic", Range::open_closed(0, 0.4), "", 0.25);
   n.cfl_viscous = sec.number("cfl_viscous", Range::open_closed(0, 0.125), "", 0.125);
   n.cfl_force = sec.number("cfl_force", Range::open_closed(0, 0.25), "", 0.25);
-  n.background_pressure = sec.number("background_pressure", Range::non_negative(), "Pa", 0.0);
+  n.background_pressure = sec.optional_number("background_pressure", Range::non_negative(), "Pa");
   n.wall_velocity = sec.choice("wall_velocity", {"quadratic", "adami"}, "quadratic") == "adami"
                         ? WallVelocity::adami
                         : WallVelocity::quadratic;

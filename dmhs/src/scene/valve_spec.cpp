@@ -36,6 +36,16 @@ void check_valve_spec(const ValveSpec& s) {
                     "valve.opening_angle = {:g} degrees",
                     s.leaflet_length, s.opening_angle * 180 / std::numbers::pi));
   if (tip_y - h < h) bad("valve.opening_angle closes the leaflets onto each other");
+  if (!(s.root_fillet_radius >= 0 && s.root_fillet_radius <= 0.25 * (R - Z)))
+    bad(fmt::format("valve.root_fillet_radius = {:g} m: allowed [0, {:g}] m (a quarter of chamber_radius - "
+                    "half_width)",
+                    s.root_fillet_radius, 0.25 * (R - Z)));
+  if (s.root_fillet_radius > 0) {
+    const double xf = std::sqrt((R - s.root_fillet_radius) * (R - s.root_fillet_radius) -
+                                (Z + s.root_fillet_radius) * (Z + s.root_fillet_radius));
+    if (a - xf > s.leaflet_length * std::cos(s.opening_angle))
+      bad("valve.root_fillet_radius: the fillet reaches beyond the leaflet; allowed a smaller radius");
+  }
 }
 
 }  // namespace dmhs

@@ -10,6 +10,7 @@ struct ValveSpec {
   double leaflet_length = 0.016;    // L [m]
   double leaflet_thickness = 0.001; // t [m]
   double opening_angle = 0.0;       // theta [rad], tilt of the leaflets towards the axis
+  double root_fillet_radius = 0.001; // r_f [m]: fillet between a leaflet's outer face and the chamber wall (0: none)
   double length = 0.086;            // periodic length Lx [m] (default 4 R)
 };
 

@@ -22,7 +22,8 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
     root.insert("valve", toml::table{{"chamber_radius", s.valve.chamber_radius},
                                      {"leaflet_length", s.valve.leaflet_length},
                                      {"leaflet_thickness", s.valve.leaflet_thickness},
-                                     {"opening_angle", s.valve.opening_angle * 180.0 / std::numbers::pi}});
+                                     {"opening_angle", s.valve.opening_angle * 180.0 / std::numbers::pi},
+                                     {"root_fillet_radius", s.valve.root_fillet_radius}});
   toml::table forcing{{"type", to_string(s.forcing.kind)}};
   switch (s.forcing.kind) {
     case ForcingKind::constant: forcing.insert("acceleration", d.g0); break;
@@ -52,7 +53,7 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                       {"cfl_acoustic", n.cfl_acoustic},
                                       {"cfl_viscous", n.cfl_viscous},
                                       {"cfl_force", n.cfl_force},
-                                      {"background_pressure", n.background_pressure},
+                                      {"background_pressure", d.background_pressure},
                                       {"transport_velocity", d.transport_factor},
                                       {"wall_velocity", n.wall_velocity == WallVelocity::adami ? "adami" : "quadratic"},
                                       {"pressure_gauge", n.pressure_gauge == PressureGauge::mean ? "mean" : "absolute"},
@@ -161,7 +162,7 @@ std::string describe(const ResolvedScene& rs) {
                    s.numerics.density == DensityMethod::continuity && s.numerics.density_diffusion > 0
                        ? fmt::format(" with delta-SPH diffusion, delta = {:g}", s.numerics.density_diffusion)
                        : std::string(),
-                   s.numerics.eos_exponent, d.eos_B, s.numerics.background_pressure));
+                   s.numerics.eos_exponent, d.eos_B, d.background_pressure));
   if (d.transport_factor > 0)
     line(fmt::format("  regularisation  transport velocity (Adami et al. 2013), background pressure {:.6g} Pa "
                      "= {:g} rho0 c0^2; cell Reynolds number u_max dx/nu = {:.3g}",

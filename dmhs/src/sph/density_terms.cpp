@@ -13,7 +13,10 @@
 //                 the fluid is subtracted (only differences matter in a closed periodic
 //                 domain, and a uniform level p0 would act through the zero-order error of
 //                 the symmetric SPH gradient, p0 sum_j m_j (1/rho_i^2 + 1/rho_j^2) grad W_ij,
-//                 which is not zero when particle rows slide past each other).
+//                 which is not zero when particle rows slide past each other) and replaced by
+//                 numerics.background_pressure (0 by default; a positive level keeps the
+//                 pressure positive where a separating flow would otherwise pull the fluid
+//                 off a wall).
 // Both density terms also measure the kernel second moment
 //   C_i = -(1/2) sum_j V_j r_ij^2 F_ij,
 // which the momentum terms use to normalise their operators.
@@ -120,10 +123,11 @@ class TaitEosTerm final : public PhysicsTerm {
     if (mean_gauge_) {
       const double sp = deterministic_sum(n, [&](std::size_t i) { return ps.phase[i] == Phase::fluid ? ps.p[i] : 0.0; });
       const double nf = deterministic_sum(n, [&](std::size_t i) { return ps.phase[i] == Phase::fluid ? 1.0 : 0.0; });
-      const double mean = sp / nf;
+      // The mean is set to the background pressure (0 unless the scene adds one).
+      const double shift = sp / nf - eos_.p_background;
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i)
-        if (ps.phase[i] == Phase::fluid) ps.p[i] -= mean;
+        if (ps.phase[i] == Phase::fluid) ps.p[i] -= shift;
     }
   }
 

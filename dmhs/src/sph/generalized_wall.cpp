@@ -96,7 +96,7 @@ class GeneralizedWall final : public PhysicsTerm {
 
 TaitEos eos_of(const ResolvedScene& rs) {
   return {rs.scene.fluid.density, rs.derived.eos_B, rs.scene.numerics.eos_exponent,
-          rs.scene.numerics.background_pressure};
+          rs.derived.background_pressure};
 }
 
 std::unique_ptr<PhysicsTerm> make_generalized_wall(const ResolvedScene& rs) {
