@@ -4,6 +4,7 @@
 
 #include "analysis/shear_stress.hpp"
 #include "analysis/steadiness.hpp"
+#include "core/deterministic_reduce.hpp"
 #include "io/vtk_snapshot.hpp"
 
 namespace dmhs {
@@ -60,7 +61,8 @@ std::vector<std::string> ValveOutputs::probe_columns() const {
   std::vector<std::string> c;
   for (const char* p : {"upper_tip", "lower_tip", "chamber_centre"})
     for (const char* q : {"u_m_per_s", "v_m_per_s", "p_pa"}) c.push_back(std::string(p) + "_" + q);
-  c.insert(c.end(), {"flux_velocity_m_per_s", "driving_pressure_drop_pa", "section_pressure_drop_pa"});
+  c.insert(c.end(), {"flux_velocity_m_per_s", "driving_pressure_drop_pa", "section_pressure_drop_pa",
+                     "sinus_kinetic_energy_j_per_m"});
   return c;
 }
 
@@ -83,7 +85,16 @@ std::vector<double> ValveOutputs::probe_values(const Simulation& sim) const {
   double span = x_down_ - x_up_;
   if (span < 0) span += L;
   const double dp = section_pressure(f, 3) - section_pressure(f, 3 + section_points_) + rho0 * g * span;
-  v.insert(v.end(), {sim.flux_velocity(), rho0 * g * L, dp});
+  // Kinetic energy of the fluid in the chamber's caps beyond the channel strip: the
+  // slowest part of the flow to settle (the sinus vortices spin up viscously).
+  const ParticleSet& ps = sim.particles();
+  const double Z = rs_.scene.channel.half_width;
+  const double ke_sinus = deterministic_sum(ps.size(), [&](std::size_t i) {
+    return ps.phase[i] == Phase::fluid && std::abs(ps.y[i]) > Z
+               ? 0.5 * ps.m[i] * (ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i])
+               : 0.0;
+  });
+  v.insert(v.end(), {sim.flux_velocity(), rho0 * g * L, dp, ke_sinus});
   return v;
 }
 
@@ -100,6 +111,7 @@ void ValveOutputs::update(Simulation& sim, const ProbeTable& probes) {
       // Test at each new probe row (the row just recorded at this time).
       const auto T = probes.series("time_s");
       const std::vector<std::vector<double>> signals = {probes.series("kinetic_energy_j_per_m"),
+                                                        probes.series("sinus_kinetic_energy_j_per_m"),
                                                         probes.series("g_x_m_per_s2")};
       const auto rel = relative_changes_at(T, signals, rs_.derived.steady_window, T.size() - 1);
       bool ok = true;
@@ -183,7 +195,8 @@ nlohmann::json ValveOutputs::metrics(const ProbeTable& probes) const {
   };
   m["statistics_window_s"] = {t0, t_end};
   m["steady"] = {{"reached", steady_time_ >= 0 || (s.averaging.start.has_value() && started_)},
-                 {"test", s.averaging.start ? "fixed start" : "two-window means of kinetic energy and g"},
+                 {"test", s.averaging.start ? "fixed start"
+                                            : "two-window means of the kinetic energy, the sinus kinetic energy and g"},
                  {"time_s", steady_time_},
                  {"relative_changes", steady_changes_},
                  {"window_s", d.steady_window},

@@ -8,8 +8,9 @@
 //      dp_sections = <p>(x_u) - <p>(x_d) + rho0 g (x_d - x_u),
 //    with <p> the mean over the section; the valve's loss is the driving drop less
 //    the plane-Poiseuille drop 3 mu U Lx / Z^2 of a valve-free channel;
-//  * statistical steadiness (analysis/steadiness.hpp) of the kinetic energy and the
-//    driving body force, then an Eulerian time average over the scene's window of
+//  * statistical steadiness (analysis/steadiness.hpp) of the kinetic energy, the
+//    kinetic energy in the chamber caps (the slowest part) and the driving body
+//    force, then an Eulerian time average over the scene's window of
 //    velocity, pressure and shear stress at the initial fluid lattice sites, with
 //    the rms velocity fluctuations (mean_fields.vtp).
 #include <filesystem>
