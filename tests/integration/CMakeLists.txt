@@ -44,3 +44,5 @@ set_tests_properties(cli_bad_malformed cli_bad_missing_key cli_bad_unknown_key c
   cli_bad_negative_viscosity cli_bad_too_few_particles cli_bad_dt_above_limit cli_bad_wrong_type
   cli_unstable_scene_diagnosed cli_run_writes_outputs cli_version cli_check_prints_derived
   PROPERTIES LABELS cli)
+bad_input(initial_file_missing "initial.file: cannot open" ${VALVE} --set initial.velocity=\"file\" --set initial.file=\"/no/such/file.vtp\")
+set_tests_properties(cli_bad_initial_file_missing PROPERTIES LABELS cli)

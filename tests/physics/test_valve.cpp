@@ -12,7 +12,10 @@
 #include "integrator/stability_guard.hpp"
 #include "particles/initial_particles.hpp"
 #include "analysis/channel_reference.hpp"
+#include "run/run_scene.hpp"
 #include "scene_paths.hpp"
+
+#include <filesystem>
 
 using namespace dmhs;
 
@@ -50,4 +53,35 @@ TEST(Valve, CoarseFixedValveRunIsCleanAndHoldsTheFlux) {
   EXPECT_NEAR(flux_sum / static_cast<double>(flux_samples) / U, 1.0, 0.01);
   RecordProperty("worst_flux_deviation", std::to_string(worst_flux));
   RecordProperty("worst_penetration_over_dx", std::to_string(worst_penetration / dx));
+}
+
+// A coarser run mapped onto a finer one (initial.velocity = "file"): the mapped
+// state carries the same flow rate (Shepard interpolation conserves it to the
+// interpolation error, here bounded by the 1 % flux tolerance of issue 3).
+TEST(Valve, CoarseRunMappedOntoAFinerOneKeepsTheFlowRate) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "dmhs_test_valve_map";
+  std::filesystem::remove_all(dir);
+  RunOptions o;
+  o.quiet = true;
+  o.out_dir = dir / "coarse";
+  const RunResult a = run_scene(with_counted_particles(load_scene(
+                                    "valve_fixed_0.2.toml", {"run.end_time=0.01", "averaging.window=0.005",
+                                                             "run.checkpoint_interval=0", "output.snapshots=1"})),
+                                o);
+  ASSERT_TRUE(a.ok);
+  const double flux_a = a.probes.series("flux_velocity_m_per_s").back();
+  o.out_dir = dir / "fine";
+  const std::string file = (dir / "coarse" / "snapshots" / "particles_00001.vtp").string();
+  const RunResult b = run_scene(
+      with_counted_particles(load_scene("valve_fixed_0.2.toml",
+                                        {"resolution.particles_across=75", "initial.velocity=\"file\"",
+                                         "initial.file=\"" + file + "\"", "run.end_time=2e-4",
+                                         "averaging.window=1e-4", "run.checkpoint_interval=0"})),
+      o);
+  ASSERT_TRUE(b.ok);
+  ASSERT_TRUE(b.metrics.contains("initial_state"));
+  EXPECT_GT(b.metrics["initial_state"]["min_coverage"].get<double>(), 0.3);
+  const double flux_b = b.probes.series("flux_velocity_m_per_s").front();
+  EXPECT_NEAR(flux_b / flux_a, 1.0, 0.01);
+  std::filesystem::remove_all(dir);
 }

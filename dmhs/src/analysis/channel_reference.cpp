@@ -44,7 +44,8 @@ std::optional<ChannelReference> channel_reference(const ResolvedScene& rs) {
 }
 
 std::function<double(double)> initial_profile(const ResolvedScene& rs) {
-  if (rs.scene.initial.velocity == InitialVelocity::rest) return [](double) { return 0.0; };
+  // At rest; and for a file, which the run applies after building the particles.
+  if (rs.scene.initial.velocity != InitialVelocity::developed) return [](double) { return 0.0; };
   auto ref = channel_reference(rs);
   auto v = ref->velocity;
   return [v](double y) { return v(y, 0.0); };

@@ -122,6 +122,16 @@ double Simulation::flux_velocity() const {
   return mv / (rs_.scene.fluid.density * rs_.derived.channel_area);
 }
 
+void Simulation::set_fluid_velocity(const std::vector<double>& u, const std::vector<double>& v) {
+  for (std::size_t i = 0; i < ps_.size(); ++i) {
+    if (ps_.phase[i] != Phase::fluid) continue;
+    ps_.vx[i] = ps_.ux[i] = ps_.wx[i] = u[i];
+    ps_.vy[i] = ps_.uy[i] = ps_.wy[i] = v[i];
+  }
+  density_stage(rs_.derived.dt, false);
+  force_stage(rs_.derived.dt);
+}
+
 void Simulation::restore(ParticleSet ps, double t, long long step) {
   ps_ = std::move(ps);
   t_ = t;

@@ -52,6 +52,11 @@ class Simulation {
   double flux_velocity() const;
   std::vector<std::string> term_names() const;
 
+  /// Give fluid particle i the velocity (u[i], v[i]) (arrays over all particles, in
+  /// storage order: an initial state mapped from an earlier run) and re-evaluate the
+  /// forces; only before the first step.
+  void set_fluid_velocity(const std::vector<double>& u, const std::vector<double>& v);
+
   /// Restore a state (from a checkpoint): particles, time, step count.
   void restore(ParticleSet ps, double t, long long step);
 

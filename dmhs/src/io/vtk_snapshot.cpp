@@ -174,6 +174,7 @@ ParticleSet read_particles_vtp(const std::filesystem::path& path) {
     return a;
   };
   auto *vel = need("velocity"), *rho = need("density"), *p = need("pressure"), *ph = need("phase"), *id = need("id");
+  auto* mass = pd->GetArray("mass");  // optional (0 when absent)
   for (std::size_t i = 0; i < n; ++i) {
     double xyz[3];
     poly->GetPoint(static_cast<vtkIdType>(i), xyz);
@@ -186,6 +187,7 @@ ParticleSet read_particles_vtp(const std::filesystem::path& path) {
     ps.p[i] = p->GetComponent(k, 0);
     ps.phase[i] = static_cast<Phase>(static_cast<int>(ph->GetComponent(k, 0)));
     ps.id[i] = static_cast<std::int32_t>(id->GetComponent(k, 0));
+    ps.m[i] = mass ? mass->GetComponent(k, 0) : 0.0;
   }
   return ps;
 }

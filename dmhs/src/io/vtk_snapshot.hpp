@@ -31,7 +31,8 @@ void write_polylines_vtp(const std::filesystem::path& path,
                          const std::vector<std::vector<std::pair<double, double>>>& lines,
                          const std::vector<bool>& closed);
 
-/// Read a .vtp particle snapshot back (positions, velocity, density, pressure, phase, id).
+/// Read a .vtp particle snapshot back (positions, velocity, density, pressure, phase,
+/// id, and mass when present).
 ParticleSet read_particles_vtp(const std::filesystem::path& path);
 
 class PvdSeries {

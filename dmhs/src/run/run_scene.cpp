@@ -19,6 +19,7 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/vtk_snapshot.hpp"
+#include "run/initial_state.hpp"
 #include "run/progress.hpp"
 #include "run/valve_outputs.hpp"
 
@@ -88,6 +89,8 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   const auto reference = s.reference.exact ? channel_reference(rs) : std::nullopt;
 
   Simulation sim(rs, initial_profile(rs));
+  std::optional<InitialStateReport> mapped;
+  if (s.initial.velocity == InitialVelocity::file && !opt.resume) mapped = apply_initial_file(sim, s.initial.file);
   StabilityGuard guard(rs, sim.geometry());
 
   RunResult result;
@@ -280,6 +283,11 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   m["simulated_time_s"] = sim.time();
   m["threads"] = omp_get_max_threads();
   m["particles"] = {{"fluid", d.n_fluid}, {"wall", d.n_wall}, {"leaflet", d.n_leaflet}, {"total", rs.n_particles()}};
+  if (mapped)
+    m["initial_state"] = {{"file", s.initial.file},
+                          {"source_fluid_particles", mapped->source_fluid_particles},
+                          {"source_spacing_m", mapped->source_spacing},
+                          {"min_coverage", mapped->min_coverage}};
   if (valve)
     m["setup"] = {{"relaxation_steps", d.relaxation_steps},
                   {"max_density_deviation_near_boundaries", sim.setup_report().worst_density_near_curved_wall}};

@@ -37,10 +37,14 @@ struct ForcingSpec {
   std::optional<double> response_time;     // flux_controlled: controller time constant [s]
 };
 
-enum class InitialVelocity { rest, developed };
+/// rest; developed (the exact channel solution of the forcing in the channel strip);
+/// file (the velocity of an earlier run's particle snapshot, interpolated onto the
+/// new particles: a coarser converged run mapped onto a finer one).
+enum class InitialVelocity { rest, developed, file };
 
 struct InitialSpec {
   InitialVelocity velocity = InitialVelocity::rest;
+  std::string file;  // velocity = file: a .vtp particle snapshot written by dmhs run
 };
 
 /// Time averaging of statistically steady flows (valve scenes). The run is

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <stdexcept>
@@ -20,7 +21,9 @@ std::string to_string(ForcingKind k) {
   }
   return "?";
 }
-std::string to_string(InitialVelocity v) { return v == InitialVelocity::rest ? "rest" : "developed"; }
+std::string to_string(InitialVelocity v) {
+  return v == InitialVelocity::rest ? "rest" : v == InitialVelocity::developed ? "developed" : "file";
+}
 std::string to_string(KernelKind k) { return k == KernelKind::wendland_c2 ? "wendland_c2" : "lucy"; }
 std::string to_string(DensityMethod d) { return d == DensityMethod::continuity ? "continuity" : "summation"; }
 
@@ -111,8 +114,18 @@ void read_forcing(const toml::table& root, Scene& s) {
 
 void read_initial(const toml::table& root, Scene& s) {
   auto sec = section(root, "initial", false);
-  const std::string v = sec.choice("velocity", {"rest", "developed"}, "rest");
-  s.initial.velocity = v == "rest" ? InitialVelocity::rest : InitialVelocity::developed;
+  const std::string v = sec.choice("velocity", {"rest", "developed", "file"}, "rest");
+  s.initial.velocity = v == "rest" ? InitialVelocity::rest
+                       : v == "developed" ? InitialVelocity::developed
+                                          : InitialVelocity::file;
+  if (s.initial.velocity == InitialVelocity::file) {
+    s.initial.file = sec.string("file", "");
+    if (s.initial.file.empty())
+      throw SceneError("initial.file: missing required key with initial.velocity = \"file\" (a .vtp particle "
+                       "snapshot of an earlier run)");
+    if (!std::filesystem::is_regular_file(s.initial.file))
+      throw SceneError(fmt::format("initial.file: cannot open '{}' (missing or not a file)", s.initial.file));
+  }
   sec.finish();
 }
 
@@ -214,6 +227,9 @@ void read_reference(const toml::table& root, Scene& s) {
     if (t > s.run.end_time)
       throw SceneError(fmt::format("reference.times: entry {:g} s is after run.end_time = {:g} s; allowed [0, {:g}] s",
                                    t, s.run.end_time, s.run.end_time));
+  if (s.reference.exact && s.initial.velocity == InitialVelocity::file)
+    throw SceneError("reference.exact: the exact solutions start from rest or the developed state; allowed with "
+                     "initial.velocity = \"rest\" or \"developed\"");
   if (s.reference.exact && s.geometry != GeometryKind::channel)
     throw SceneError("reference.exact: exact solutions exist only for geometry.type = \"channel\"");
   if (s.reference.exact && s.forcing.kind == ForcingKind::flux_controlled)
@@ -296,7 +312,17 @@ Scene read_scene_file(const std::string& path, const std::vector<std::string>& o
   if (!in) throw SceneError(fmt::format("{}: cannot open scene file (missing or unreadable)", path));
   std::stringstream ss;
   ss << in.rdbuf();
-  return read_scene_string(ss.str(), overrides, path);
+  toml::table root = parse_toml(ss.str(), path);
+  // A relative initial.file in the scene file is relative to the scene file's folder
+  // (one given with --set, to the current folder).
+  if (auto* init = root.get("initial"); init && init->is_table())
+    if (auto* f = init->as_table()->get("file"); f && f->is_string()) {
+      const std::filesystem::path p = f->value<std::string>().value();
+      if (p.is_relative())
+        init->as_table()->insert_or_assign("file", (std::filesystem::path(path).parent_path() / p).string());
+    }
+  for (const auto& o : overrides) apply_override(root, o);
+  return build_scene(root);
 }
 
 }  // namespace dmhs

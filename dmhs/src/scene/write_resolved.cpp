@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <filesystem>
 #include <numbers>
 #include <sstream>
 
@@ -38,7 +39,10 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
       break;
   }
   root.insert("forcing", forcing);
-  root.insert("initial", toml::table{{"velocity", to_string(s.initial.velocity)}});
+  toml::table initial{{"velocity", to_string(s.initial.velocity)}};
+  if (s.initial.velocity == InitialVelocity::file)
+    initial.insert("file", std::filesystem::absolute(s.initial.file).string());
+  root.insert("initial", initial);
   root.insert("resolution", toml::table{{"particles_across", d.particles_across}});
   const auto& n = s.numerics;
   root.insert("numerics", toml::table{{"kernel", to_string(n.kernel)},
