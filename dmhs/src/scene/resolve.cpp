@@ -224,13 +224,16 @@ ResolvedScene resolve(const Scene& scene) {
   d.eos_B = s.fluid.density * d.sound_speed * d.sound_speed / num.eos_exponent;
   // Pressure level. In the plane channel the pressure is uniform across the flow and
   // any level only feeds the SPH gradient's zero-order error (so 0). Past the valve's
-  // leaflets the flow separates, and the suction in the shear layers and jets reaches
-  // about rho0 u_max^2 / 2 below the mean: without a positive level the weakly
-  // compressible fluid goes into tension there and pulls off the leaflet faces
-  // (measured at 0.9 m/s: a void along the leaflet and a stop at 0.06 s).
-  // p_b = rho0 u_max^2 keeps it positive with a margin of two.
+  // leaflets the flow separates and the shear layers and jets pull the pressure
+  // down by up to about rho0 u_max^2 / 2; with no positive level the weakly
+  // compressible fluid goes into tension there and tears off the leaflet faces
+  // (measured at 0.9 m/s, 50 across: a void along the leaflet, stop at 0.06 s).
+  // But the level also acts through the zero-order error as lattice-scale noise,
+  // i.e. numerical dissipation (measured at 0.2 m/s, 50 across, 0.2-0.3 s: driving
+  // pressure drop 1.87 / 2.12 / 3.74 Pa for p_b = 0 / 28 / 112 Pa). The default is
+  // the smallest measured level that kept 0.9 m/s stable, a quarter of rho0 u_max^2.
   d.background_pressure = num.background_pressure.value_or(
-      s.geometry == GeometryKind::valve ? s.fluid.density * d.u_max * d.u_max : 0.0);
+      s.geometry == GeometryKind::valve ? 0.25 * s.fluid.density * d.u_max * d.u_max : 0.0);
 
   // Particle regularisation: needed once the viscous diffusion over one particle
   // spacing is slower than advection across it (cell Reynolds number > 1), where
