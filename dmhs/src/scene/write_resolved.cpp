@@ -135,10 +135,11 @@ std::string describe(const ResolvedScene& rs) {
   line(fmt::format("  channel         Z = {:g} m, periodic length = {:.6g} m ({} columns)", s.channel.half_width,
                    d.length, d.columns));
   if (s.geometry == GeometryKind::valve)
-    line(fmt::format("  valve           chamber R = {:g} m, leaflets L = {:g} m, t = {:g} m, opening angle {:g} deg; "
-                     "set-up relaxation {} steps",
+    line(fmt::format("  valve           chamber R = {:g} m, leaflets L = {:g} m, t = {:g} m, opening angle {:g} deg, "
+                     "root fillet {:g} m; set-up relaxation {} steps",
                      s.valve.chamber_radius, s.valve.leaflet_length, s.valve.leaflet_thickness,
-                     s.valve.opening_angle * 180.0 / std::numbers::pi, d.relaxation_steps));
+                     s.valve.opening_angle * 180.0 / std::numbers::pi, s.valve.root_fillet_radius,
+                     d.relaxation_steps));
   switch (s.forcing.kind) {
     case ForcingKind::constant: line(fmt::format("  forcing         constant g = {:g} m/s^2", d.g0)); break;
     case ForcingKind::sinusoidal:
