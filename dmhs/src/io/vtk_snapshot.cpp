@@ -28,6 +28,21 @@ vtkNew<vtkDoubleArray> scalar(const char* name, const std::vector<double>& v) {
   for (std::size_t i = 0; i < v.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), v[i]);
   return a;
 }
+
+void write_poly_atomic(const std::filesystem::path& path, vtkPolyData* poly) {
+  const auto tmp = temporary_path_for(path);
+  vtkNew<vtkXMLPolyDataWriter> w;
+  w->SetFileName(tmp.string().c_str());
+  w->SetInputData(poly);
+  w->SetDataModeToAppended();
+  w->SetCompressorTypeToZLib();
+  if (w->Write() != 1) {
+    std::filesystem::remove(tmp);
+    throw std::runtime_error(fmt::format("VTK writer failed on {}", path.string()));
+  }
+  commit_file(tmp, path);
+}
+
 }  // namespace
 
 void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& ps, double time) {
@@ -72,34 +87,9 @@ void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& p
   t->InsertNextValue(time);
   poly->GetFieldData()->AddArray(t);
 
-  const auto tmp = temporary_path_for(path);
-  vtkNew<vtkXMLPolyDataWriter> w;
-  w->SetFileName(tmp.string().c_str());
-  w->SetInputData(poly);
-  w->SetDataModeToAppended();
-  w->SetCompressorTypeToZLib();
-  if (w->Write() != 1) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error(fmt::format("VTK writer failed on {}", path.string()));
-  }
-  commit_file(tmp, path);
+  write_poly_atomic(path, poly);
 }
 
-namespace {
-void write_poly_atomic(const std::filesystem::path& path, vtkPolyData* poly) {
-  const auto tmp = temporary_path_for(path);
-  vtkNew<vtkXMLPolyDataWriter> w;
-  w->SetFileName(tmp.string().c_str());
-  w->SetInputData(poly);
-  w->SetDataModeToAppended();
-  w->SetCompressorTypeToZLib();
-  if (w->Write() != 1) {
-    std::filesystem::remove(tmp);
-    throw std::runtime_error(fmt::format("VTK writer failed on {}", path.string()));
-  }
-  commit_file(tmp, path);
-}
-}  // namespace
 
 void write_points_vtp(const std::filesystem::path& path, const std::vector<double>& x, const std::vector<double>& y,
                       const std::vector<PointField>& fields, double time) {

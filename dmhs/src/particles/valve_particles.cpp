@@ -30,6 +30,17 @@ struct Builder {
   }
 };
 
+/// True if some point of `pts` lies closer than `radius` to (x, y), x periodic with period Lx.
+bool clashes(const std::vector<Vec2>& pts, double x, double y, double radius, double Lx) {
+  x = std::fmod(std::fmod(x, Lx) + Lx, Lx);
+  for (const Vec2& p : pts) {
+    double ddx = std::abs(p.x - x);
+    ddx = std::min(ddx, Lx - ddx);
+    if (ddx < radius && std::hypot(ddx, p.y - y) < radius) return true;
+  }
+  return false;
+}
+
 /// A neighbour list (no skin) whose cell grid covers every particle of the set.
 NeighborList list_covering(const ParticleSet& ps, double length, double support,
                            std::vector<LeafletFrame> leaflets) {
@@ -69,14 +80,7 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
       arc_fluid.push_back({g.wrap_x(x), y});
     }
   }
-  auto near_arc_fluid = [&](double x, double y) {
-    for (const Vec2& p : arc_fluid) {
-      double ddx = std::abs(p.x - x);
-      ddx = std::min(ddx, Lx - ddx);
-      if (ddx < 0.75 * dx && std::hypot(ddx, p.y - y) < 0.75 * dx) return true;
-    }
-    return false;
-  };
+  auto near_arc_fluid = [&](double x, double y) { return clashes(arc_fluid, x, y, 0.75 * dx, Lx); };
   // Elsewhere the square lattice aligned with the channel walls, rows
   // y = -Z + (j + 1/2) dx spanning the chamber, -R < y < R, without the sites that
   // clash (closer than 0.75 dx) with the body-fitted arcs.
@@ -133,9 +137,7 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
           if (q.region != Region::wall || q.leaflet) continue;
           if (g.nearest_wall_piece(x, y) != WallPiece::fillet) continue;
           if (std::abs(g.wall_distance(x, y) + (l + 0.5) * dx) >= 0.25 * dx) continue;
-          bool clash = false;
-          for (const Vec2& p : arc_wall) clash = clash || std::hypot(p.x - x, p.y - y) < 0.75 * dx;
-          if (!clash) arc_wall.push_back({g.wrap_x(x), y});
+          if (!clashes(arc_wall, x, y, 0.75 * dx, Lx)) arc_wall.push_back({g.wrap_x(x), y});
         }
       }
     }
@@ -143,14 +145,7 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
   // Elsewhere the lattice continued into the walls, `layers` spacings deep: the
   // channel walls' rows and the fill of the junction corners, without the sites that
   // clash (closer than 0.75 dx) with the arcs.
-  auto near_arc_wall = [&](double x, double y) {
-    for (const Vec2& p : arc_wall) {
-      double ddx = std::abs(p.x - x);
-      ddx = std::min(ddx, Lx - ddx);
-      if (ddx < 0.75 * dx && std::hypot(ddx, p.y - y) < 0.75 * dx) return true;
-    }
-    return false;
-  };
+  auto near_arc_wall = [&](double x, double y) { return clashes(arc_wall, x, y, 0.75 * dx, Lx); };
   for (int j = j_lo - layers - 1; j <= j_hi + layers + 1; ++j)
     for (int i = 0; i < columns; ++i) {
       const double x = (i + 0.5) * dx, y = -Z + (j + 0.5) * dx;
