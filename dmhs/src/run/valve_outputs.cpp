@@ -194,6 +194,14 @@ nlohmann::json ValveOutputs::metrics(const ProbeTable& probes) const {
     return n ? sum / n : 0.0;
   };
   m["statistics_window_s"] = {t0, t_end};
+  // When the test passes first over the whole record (also for runs with a fixed
+  // averaging start or none): -1 if it never does.
+  const auto first = first_steady_time(T,
+                                       {probes.series("kinetic_energy_j_per_m"),
+                                        probes.series("sinus_kinetic_energy_j_per_m"), probes.series("g_x_m_per_s2")},
+                                       d.steady_window > 0 ? d.steady_window : 0.25 * t_end,
+                                       s.averaging.steady_tolerance);
+  m["first_steady_time_s"] = first ? first->time : -1.0;
   m["steady"] = {{"reached", steady_time_ >= 0 || (s.averaging.start.has_value() && started_)},
                  {"test", s.averaging.start ? "fixed start"
                                             : "two-window means of the kinetic energy, the sinus kinetic energy and g"},
