@@ -157,10 +157,10 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
       add_wall(x, y);
     }
   // Leaflets: lattice in the leaflet frame (a along the centre segment, tt across),
-  // filling the capsule, caps included. Every site carries one copy per face it is
+  // filling the plate and its round tip. Every site carries one copy per face it is
   // within reach of (neighbors/leaflet_faces.hpp): upper and lower always, the tip
-  // and root caps within `layers` spacings of them. The face copies carry the face
-  // normal and the depth below it (quadratic ghost velocity); the cap copies use the
+  // and the root face within `layers` spacings of them. The face copies carry the face
+  // normal and the depth below it (quadratic ghost velocity); the tip and root copies use the
   // Shepard ghost (depth -1).
   const double h = 0.5 * s.leaflet_thickness, reach = layers * dx;
   for (int k = 0; k < 2; ++k) {
@@ -175,7 +175,7 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
       for (int j = 0; j < nt; ++j) {
         const double a = (i + 0.5) * ds, t = -h + (j + 0.5) * dt;
         const double x = r0.x + a * e.x + t * n.x, y = r0.y + a * e.y + t * n.y;
-        if (g.leaflet_distance(k, x, y) >= 0) continue;  // outside the capsule (cap corners)
+        if (g.leaflet_distance(k, x, y) >= 0) continue;  // outside the leaflet (corners of the tip)
         if (g.wall_distance(x, y) <= 0) continue;        // the root inside the wall is wall already
         auto add_copy = [&](LeafletFace f, Vec2 nrm, double depth) {
           b.add(g.wrap_x(x), y, Phase::wall, depth, nrm, ds * dt);  // mass of the area it stands for

@@ -108,10 +108,10 @@ void resolve_valve(const Scene& s, DerivedParameters& d) {
         t, d.support - d.dx, d.dx, n_min, d.support - d.dx));
   }
   // Fluid area: channel strip, plus the two circular caps of the chamber beyond it,
-  // minus the leaflets (capsules, all of their area counted).
+  // minus the leaflets (plate plus round tip, all of their area counted).
   const double Z = v.half_width, R = v.chamber_radius;
   const double in_strip = 2.0 * (Z * std::sqrt(R * R - Z * Z) + R * R * std::asin(Z / R));
-  const double leaflets = 2.0 * (v.leaflet_length * t + std::numbers::pi * t * t / 4.0);
+  const double leaflets = 2.0 * (v.leaflet_length * t + std::numbers::pi * t * t / 8.0);
   const double area = 2.0 * Z * d.length + (std::numbers::pi * R * R - in_strip) - leaflets;
   d.n_fluid = std::llround(area / (d.dx * d.dx));
   const double wall_len = 2.0 * (d.length - 2.0 * std::sqrt(R * R - Z * Z)) + 2.0 * R * (std::numbers::pi - 2.0 * std::asin(Z / R));
