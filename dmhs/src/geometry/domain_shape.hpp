@@ -28,9 +28,7 @@ class DomainShape {
   double signed_distance(double x, double y) const {
     return valve_ ? valve_->query(x, y).distance : channel_.signed_distance(x, y);
   }
-  bool in_fluid(double x, double y) const { return signed_distance(x, y) > 0.0; }
   double wrap_x(double x) const { return channel_.wrap_x(x); }
-  const ChannelGeometry& channel() const { return channel_; }
   /// The valve geometry, or null for the plane channel.
   const ValveGeometry* valve() const { return valve_ ? &*valve_ : nullptr; }
 

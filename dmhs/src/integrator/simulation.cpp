@@ -9,11 +9,10 @@ namespace dmhs {
 
 namespace {
 /// Neighbour list whose cell grid spans every particle (walls included) plus a cell.
-NeighborList neighbor_list_for(const ResolvedScene& rs, const ParticleSet& ps) {
+NeighborList neighbor_list_for(const ResolvedScene& rs, const DomainShape& shape, const ParticleSet& ps) {
   double ymax = rs.scene.channel.half_width;
   for (double y : ps.y) ymax = std::max(ymax, std::abs(y));
   ymax += rs.derived.dx + rs.derived.support;
-  const DomainShape shape(rs);
   return NeighborList(rs.derived.length, -ymax, ymax, rs.derived.support, rs.derived.skin,
                       shape.valve() ? leaflet_frames(*shape.valve()) : std::vector<LeafletFrame>{});
 }
@@ -23,7 +22,7 @@ Simulation::Simulation(const ResolvedScene& rs, const std::function<double(doubl
     : rs_(rs),
       shape_(rs),
       ps_(make_initial_particles(rs, shape_, initial_u, &setup_)),
-      nl_(neighbor_list_for(rs, ps_)),
+      nl_(neighbor_list_for(rs, shape_, ps_)),
       forcing_(rs),
       continuity_(rs.scene.numerics.density == DensityMethod::continuity) {
   const TermRegistry registry = builtin_terms();
