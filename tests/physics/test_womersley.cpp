@@ -2,16 +2,21 @@
 // resolution that `dmhs check` reports. Requirements (issue 2): centreline amplitude
 // within 2 %, phase within 2 degrees, wall shear stress amplitude within 5 %.
 //
-// NOT MET YET. Session 2 (2026-12-14) added the mean pressure gauge, the quadratic
-// no-slip wall extension and the transport-velocity regularisation. With them the
-// periodic-state start is accurate while the particle rows stay ordered (profile
-// rms/peak 0.04 % at 0.05 s, 0.07 % at 0.1 s, 0.31 % at 0.2 s, 0.35 % at 0.3 s;
-// first-row velocity within 1.5 %), but a perturbation seeded by round-off grows at
-// 70-150 /s (measured from the spread of the particle rows, at 98 and at 196 across,
-// so not a resolution effect; dominant wavelengths 1-4 mm, largest 1-2 mm from the
-// wall), and the run stops with a diagnosis at t = 0.36 s (periodic start) or
-// t = 0.24 s (start from rest). The two full-cycle accuracy tests therefore stay
-// DISABLED_; the accuracy while the rows are ordered is enforced below.
+// Periodic-state start: MET since session 4 (2026-12-14). Sessions 2-3 found that a
+// disturbance seeded by round-off grows at 70-150 /s in the Stokes layers (98 and 196
+// across alike) and stopped the run at t = 0.36 s. The linearised Navier-Stokes
+// equations about the same flow damp every wavelength that fits the box (measured:
+// amplitude decays at 10 /s for 4 mm, 3 /s for 8 mm), so the growth is numerical; it is
+// fed by lattice-scale density noise and removed by a stronger delta-SPH diffusion
+// (numerics.density_diffusion derived = 1 where the cell Reynolds number exceeds 1;
+// 0.1 stopped at 0.36 s, 0.3 at 0.86 s). Measured over two cycles (2 s, 143 s wall on
+// 2 threads, 2.97e6 particle-steps/s): centreline amplitude +2e-6, phase -2e-5 deg,
+// wall shear amplitude -0.31 %, phase -0.34 deg.
+//
+// Start from rest: NOT MET. The start-up transient peaks at 1.8 m/s (c0 = 18 m/s, cell
+// Reynolds number 140, wall shear 5.8 Pa); with delta = 1 the run stops at 0.53 s (was
+// 0.24 s with 0.1). Transport-velocity factor 2 stopped at 0.42 s, 0.5 at 0.40 s, 0 at
+// 0.21 s. That test stays DISABLED_.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -41,7 +46,7 @@ TEST(Womersley, DISABLED_StartupFromRestMatchesExactSeries) {
   for (const auto& p : ref["profiles"]) EXPECT_LE(p["rms_over_peak"].get<double>(), 0.02) << p.dump();
 }
 
-TEST(Womersley, DISABLED_PeriodicStateMatchesPlaneWomersleyFlow) {
+TEST(Womersley, PeriodicStateMatchesPlaneWomersleyFlow) {
   const ResolvedScene rs =
       load_scene("womersley.toml", {"initial.velocity=\"developed\"", "run.end_time=1.0", "reference.times=[0.25, 0.5, 1.0]"});
   const RunResult r = run_scene(rs, RunOptions{});

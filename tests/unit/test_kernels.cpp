@@ -57,3 +57,41 @@ TEST(LatticeMoment, WendlandAtUsualSupportIsLow) {
   // error the plain Morris operator makes on a lattice (and the one we normalise away).
   EXPECT_NEAR(lattice_moment(WendlandC2(2.6), 1.0), 0.9739, 1e-3);
 }
+
+TYPED_TEST(KernelTest, LaplacianEigenvalueBoundsExplicitDiffusion) {
+  // The time-step limit of the delta-SPH density diffusion rests on lambda_max, the
+  // largest eigenvalue of the normalised Morris Laplacian on the lattice: forward Euler
+  // f <- f - dt D L f is stable for dt D lambda_max <= 2 and unstable above. Check it by
+  // iterating a random field on a periodic 24 x 24 lattice, 5 % either side of the bound.
+  const double dx = 1.0, rc = 2.6;
+  const TypeParam k(rc);
+  const double C0 = lattice_moment(k, dx);
+  const double lambda = lattice_laplacian_max_eigenvalue(k, dx, C0);
+  ASSERT_GT(lambda, 0.0);
+  const int n = 24, reach = 3;
+  auto grow = [&](double dt_lambda) {
+    std::vector<double> f(n * n), g(n * n);
+    std::uint64_t s = 12345;
+    for (auto& v : f) v = static_cast<double>((s = s * 6364136223846793005ULL + 1442695040888963407ULL) >> 11) * 0x1.0p-53 - 0.5;
+    const double dt = dt_lambda / lambda;  // D = 1
+    for (int step = 0; step < 3000; ++step) {
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b) {
+          double lap = 0;  // (2 / C0) sum_j V_j (f_i - f_j) F, V_j = dx^2 (F < 0: L f = -laplacian)
+          for (int i = -reach; i <= reach; ++i)
+            for (int j = -reach; j <= reach; ++j) {
+              const double r = dx * std::hypot(i, j);
+              if ((i == 0 && j == 0) || r >= rc) continue;
+              lap += 2.0 / C0 * dx * dx * k.F(r) * (f[a * n + b] - f[((a + i + n) % n) * n + (b + j + n) % n]);
+            }
+          g[a * n + b] = f[a * n + b] + dt * lap;  // f + dt * laplacian(f)
+        }
+      f.swap(g);
+    }
+    double m = 0;
+    for (double v : f) m = std::max(m, std::abs(v));
+    return m;
+  };
+  EXPECT_LT(grow(0.95 * 2.0), 1.0);  // stays bounded (initial |f| <= 0.5)
+  EXPECT_GT(grow(1.05 * 2.0), 1e3);  // blows up
+}

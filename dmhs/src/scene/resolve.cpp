@@ -242,12 +242,34 @@ ResolvedScene resolve(const Scene& scene) {
   d.transport_factor = num.transport_velocity ? *num.transport_velocity : (d.cell_reynolds > 1.0 ? 1.0 : 0.0);
   d.transport_pressure = d.transport_factor * s.fluid.density * d.sound_speed * d.sound_speed;
 
-  // Time step limits (Morris, Fox & Zhu 1997).
+  // Density diffusion (delta-SPH, D = delta h c0). Sliding particle rows make lattice-
+  // scale density (acoustic) noise; where the cell Reynolds number exceeds 1 viscosity
+  // no longer damps it, and in the Stokes layers of Womersley flow (alpha 17, 98
+  // across, periodic start) it seeded a growing disturbance that stopped the run at
+  // t = 0.36 s with the usual delta = 0.1, at 0.86 s with 0.3, while delta = 0.6 and 1
+  // ran cleanly (1 and 2 cycles; the linearised Navier-Stokes equations about the same
+  // flow damp every wavelength that fits the box, so that growth is numerical). The
+  // diffusion only acts on density differences at the particle scale: with delta = 1
+  // the two-cycle profile errors were 0.15-0.22 % at the velocity peaks.
+  const bool continuity = num.density == DensityMethod::continuity;
+  d.density_diffusion = continuity ? num.density_diffusion.value_or(d.cell_reynolds > 1.0 ? 1.0 : 0.1) : 0.0;
+  d.laplacian_eigenvalue = with_kernel(num.kernel, d.support, [&](auto k) {
+    return lattice_laplacian_max_eigenvalue(k, d.dx, num.gradient_normalization ? d.lattice_moment : 1.0);
+  });
+  const double diffusivity = d.density_diffusion * d.h * d.sound_speed;  // D [m^2/s]
+
+  // Time step limits (Morris, Fox & Zhu 1997), and for the explicit density diffusion
+  // 80 % of the forward-Euler bound dt <= 2 / (D lambda_max) of the lattice Laplacian
+  // (for delta = 1, Wendland C2 at 2.6 dx: 0.25 h / c0, just above the acoustic limit).
   d.dt_acoustic = num.cfl_acoustic * d.h / (d.sound_speed + d.u_max);
   d.dt_viscous = num.cfl_viscous * d.h * d.h / d.nu;
   d.dt_force = d.max_acceleration > 0 ? num.cfl_force * std::sqrt(d.h / d.max_acceleration) : kInf;
-  d.dt_limit = std::min({d.dt_acoustic, d.dt_viscous, d.dt_force});
-  d.dt_limited_by = d.dt_limit == d.dt_acoustic ? "acoustic" : d.dt_limit == d.dt_viscous ? "viscous" : "force";
+  d.dt_diffusion = diffusivity > 0 ? 1.6 / (diffusivity * d.laplacian_eigenvalue) : kInf;
+  d.dt_limit = std::min({d.dt_acoustic, d.dt_viscous, d.dt_force, d.dt_diffusion});
+  d.dt_limited_by = d.dt_limit == d.dt_acoustic   ? "acoustic"
+                    : d.dt_limit == d.dt_viscous  ? "viscous"
+                    : d.dt_limit == d.dt_force    ? "force"
+                                                  : "density diffusion";
   if (num.dt) {
     if (*num.dt > d.dt_limit * (1.0 + 1e-12))
       throw SceneError(fmt::format("numerics.dt = {:g} s exceeds the stability limit {:g} s set by the {} "

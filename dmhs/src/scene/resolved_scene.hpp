@@ -48,10 +48,15 @@ struct DerivedParameters {
   double transport_factor = 0;   // p_b / (rho0 c0^2); 0 = off
   double transport_pressure = 0; // background pressure p_b of the transport velocity [Pa]
 
+  // Density diffusion (delta-SPH)
+  double density_diffusion = 0;  // delta; D = delta h c0
+  double laplacian_eigenvalue = 0; // largest eigenvalue of the normalised Morris Laplacian on the lattice [1/m^2]
+
   // Time step
   double dt_acoustic = 0, dt_viscous = 0, dt_force = 0;  // [s]
-  double dt_limit = 0;           // min of the three [s]
-  std::string dt_limited_by;     // "acoustic", "viscous" or "force"
+  double dt_diffusion = 0;       // explicit density-diffusion limit [s] (inf when delta = 0)
+  double dt_limit = 0;           // min of the four [s]
+  std::string dt_limited_by;     // "acoustic", "viscous", "force" or "density diffusion"
   double dt = 0;                 // time step used [s]
   long long steps = 0;
   long long n_fluid = 0, n_wall = 0;

@@ -83,7 +83,7 @@ struct NumericsSpec {
   double support_factor = 2.6;           // kernel support radius / dx
   bool gradient_normalization = true;    // normalise operators by the local kernel second moment
   DensityMethod density = DensityMethod::continuity;
-  double density_diffusion = 0.1;        // delta-SPH coefficient delta (0 = off)
+  std::optional<double> density_diffusion;  // delta-SPH coefficient delta (0 = off); derived when absent
   std::optional<double> sound_speed;     // c0 [m/s]; derived when absent
   std::optional<double> max_velocity;    // expected |u|max [m/s]; derived when absent
   double mach = 0.1;                     // target Mach number u_max / c0
@@ -98,6 +98,9 @@ struct NumericsSpec {
   // Transport-velocity background pressure / (rho0 c0^2); 0 = off. Derived when absent:
   // 1 where the cell Reynolds number u_max dx / nu exceeds 1, else 0.
   std::optional<double> transport_velocity;
+  // Monaghan (2000) artificial stress coefficient epsilon for particles in tension
+  // (p < 0); 0 = off.
+  double artificial_stress = 0;
   double eos_exponent = 7;               // Tait gamma
   std::optional<int> wall_layers;        // layers of wall particles; derived (support) when absent
   double skin_factor = 0.15;             // Verlet skin / support radius

@@ -150,7 +150,7 @@ void read_numerics(const toml::table& root, Scene& s) {
   n.density = sec.choice("density", {"continuity", "summation"}, "continuity") == "summation"
                   ? DensityMethod::summation
                   : DensityMethod::continuity;
-  n.density_diffusion = sec.number("density_diffusion", Range::closed(0, 1), "(delta-SPH delta)", 0.1);
+  n.density_diffusion = sec.optional_number("density_diffusion", Range::closed(0, 2), "(delta-SPH delta)");
   n.sound_speed = sec.optional_number("sound_speed", Range::positive(), "m/s");
   n.max_velocity = sec.optional_number("max_velocity", Range::positive(), "m/s");
   n.mach = sec.number("mach", Range::open_closed(0, 0.3), "", 0.1);
@@ -168,6 +168,8 @@ void read_numerics(const toml::table& root, Scene& s) {
                          : PressureGauge::mean;
   n.transport_velocity =
       sec.optional_number("transport_velocity", Range::closed(0, 10), "(background pressure / (rho0 c0^2); 0 = off)");
+  n.artificial_stress =
+      sec.number("artificial_stress", Range::closed(0, 1), "(Monaghan epsilon for p < 0; 0 = off)", 0.0);
   n.eos_exponent = sec.number("eos_exponent", Range::closed(1, 7), "", 7.0);
   if (auto w = sec.optional_integer("wall_layers", 1, 10)) n.wall_layers = static_cast<int>(*w);
   n.skin_factor = sec.number("skin_factor", Range::closed(0, 0.5), "(skin / support radius)", 0.15);

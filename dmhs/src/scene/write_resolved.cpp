@@ -49,7 +49,7 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                       {"support_factor", n.support_factor},
                                       {"gradient_normalization", n.gradient_normalization},
                                       {"density", to_string(n.density)},
-                                      {"density_diffusion", n.density_diffusion},
+                                      {"density_diffusion", d.density_diffusion},
                                       {"sound_speed", d.sound_speed},
                                       {"max_velocity", d.u_max},
                                       {"mach", n.mach},
@@ -61,6 +61,7 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                       {"transport_velocity", d.transport_factor},
                                       {"wall_velocity", n.wall_velocity == WallVelocity::adami ? "adami" : "quadratic"},
                                       {"pressure_gauge", n.pressure_gauge == PressureGauge::mean ? "mean" : "absolute"},
+                                      {"artificial_stress", n.artificial_stress},
                                       {"eos_exponent", n.eos_exponent},
                                       {"wall_layers", d.wall_layers},
                                       {"skin_factor", n.skin_factor},
@@ -110,6 +111,8 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                      {"dt_acoustic", d.dt_acoustic},
                                      {"dt_viscous", d.dt_viscous},
                                      {"dt_force", std::isinf(d.dt_force) ? -1.0 : d.dt_force},
+                                     {"dt_density_diffusion", std::isinf(d.dt_diffusion) ? -1.0 : d.dt_diffusion},
+                                     {"laplacian_max_eigenvalue", d.laplacian_eigenvalue},
                                      {"dt_limit", d.dt_limit},
                                      {"dt_limited_by", d.dt_limited_by},
                                      {"steps", d.steps},
@@ -164,8 +167,8 @@ std::string describe(const ResolvedScene& rs) {
                                                          d.lattice_moment)));
   line(fmt::format("  density         {}{}; Tait gamma = {:g}, B = {:.6g} Pa, background p = {:g} Pa",
                    to_string(s.numerics.density),
-                   s.numerics.density == DensityMethod::continuity && s.numerics.density_diffusion > 0
-                       ? fmt::format(" with delta-SPH diffusion, delta = {:g}", s.numerics.density_diffusion)
+                   s.numerics.density == DensityMethod::continuity && d.density_diffusion > 0
+                       ? fmt::format(" with delta-SPH diffusion, delta = {:g}", d.density_diffusion)
                        : std::string(),
                    s.numerics.eos_exponent, d.eos_B, d.background_pressure));
   if (d.transport_factor > 0)
@@ -178,8 +181,9 @@ std::string describe(const ResolvedScene& rs) {
   line(fmt::format("  sound speed     c0 = {:.6g} m/s ({}), Mach = {:.3g}", d.sound_speed, d.sound_speed_source,
                    d.u_max / d.sound_speed));
   line(fmt::format("  time step       dt = {:.6g} s, limited by the {} criterion", d.dt, d.dt_limited_by));
-  line(fmt::format("                  acoustic {:.4g} s, viscous {:.4g} s, force {} s", d.dt_acoustic, d.dt_viscous,
-                   std::isinf(d.dt_force) ? std::string("inf") : fmt::format("{:.4g}", d.dt_force)));
+  const auto finite = [](double v) { return std::isinf(v) ? std::string("inf") : fmt::format("{:.4g}", v); };
+  line(fmt::format("                  acoustic {:.4g} s, viscous {:.4g} s, force {} s, density diffusion {} s",
+                   d.dt_acoustic, d.dt_viscous, finite(d.dt_force), finite(d.dt_diffusion)));
   line(fmt::format("  particles       {} fluid + {} wall ({} layers{}) = {}{}", d.n_fluid, d.n_wall, d.wall_layers,
                    d.n_leaflet > 0 ? fmt::format(", {} in the leaflets", d.n_leaflet) : std::string(),
                    d.n_fluid + d.n_wall, d.exact_counts ? "" : " (estimated from the areas)"));

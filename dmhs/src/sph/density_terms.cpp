@@ -156,7 +156,7 @@ std::unique_ptr<PhysicsTerm> make_continuity(const ResolvedScene& rs) {
   return with_kernel(rs.scene.numerics.kernel, rs.derived.support, [&](auto k) -> std::unique_ptr<PhysicsTerm> {
     return std::make_unique<Continuity<decltype(k)>>(
         k, rs.scene.numerics.gradient_normalization,
-        rs.scene.numerics.density_diffusion * rs.derived.h * rs.derived.sound_speed);
+        rs.derived.density_diffusion * rs.derived.h * rs.derived.sound_speed);
   });
 }
 std::unique_ptr<PhysicsTerm> make_summation_density(const ResolvedScene& rs) {

@@ -5,7 +5,9 @@
 // continuous integral is exactly 1; on the lattice it differs by a few per cent
 // (0.974 for Wendland C2 at r_c = 2.6 dx), which is the relative error of the
 // plain Morris Laplacian and of the pressure gradient on that lattice.
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace dmhs {
 
@@ -20,6 +22,32 @@ double lattice_moment(const Kernel& k, double dx) {
       if (r < k.rc) s += dx * dx * r * r * k.F(r);
     }
   return -0.5 * s;
+}
+
+/// Largest eigenvalue [1/m^2] of the (normalised) Morris Laplacian
+///   L f_i = (2 / C0) sum_j V_j (f_i - f_j) F(r_ij)
+/// on the full square lattice: for a Fourier mode f = exp(i k.r) it is the symbol
+///   lambda(k) = -(2 / C0) sum_j dx^2 F(r_j) (1 - cos(k . r_j)) >= 0,
+/// maximised over the Brillouin zone |k_x|, |k_y| <= pi / dx. An explicit (forward
+/// Euler) diffusion step D dt L is stable for dt <= 2 / (D lambda_max).
+template <class Kernel>
+double lattice_laplacian_max_eigenvalue(const Kernel& k, double dx, double C0) {
+  const int n = static_cast<int>(std::ceil(k.rc / dx)) + 1;
+  constexpr int kSamples = 32;
+  double best = 0;
+  for (int a = 0; a <= kSamples; ++a)
+    for (int b = 0; b <= a; ++b) {  // the symbol is symmetric in k_x <-> k_y
+      const double kx = std::numbers::pi * a / kSamples, ky = std::numbers::pi * b / kSamples;  // times 1/dx
+      double s = 0;
+      for (int i = -n; i <= n; ++i)
+        for (int j = -n; j <= n; ++j) {
+          if (i == 0 && j == 0) continue;
+          const double r = dx * std::hypot(i, j);
+          if (r < k.rc) s += dx * dx * k.F(r) * (1.0 - std::cos(kx * i + ky * j));
+        }
+      best = std::max(best, -2.0 * s / C0);
+    }
+  return best;
 }
 
 }  // namespace dmhs
