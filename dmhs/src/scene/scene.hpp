@@ -98,9 +98,6 @@ struct NumericsSpec {
   // Transport-velocity background pressure / (rho0 c0^2); 0 = off. Derived when absent:
   // 1 where the cell Reynolds number u_max dx / nu exceeds 1, else 0.
   std::optional<double> transport_velocity;
-  // Monaghan (2000) artificial stress coefficient epsilon for particles in tension
-  // (p < 0); 0 = off.
-  double artificial_stress = 0;
   double eos_exponent = 7;               // Tait gamma
   std::optional<int> wall_layers;        // layers of wall particles; derived (support) when absent
   double skin_factor = 0.15;             // Verlet skin / support radius

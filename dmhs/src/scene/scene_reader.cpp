@@ -168,8 +168,6 @@ void read_numerics(const toml::table& root, Scene& s) {
                          : PressureGauge::mean;
   n.transport_velocity =
       sec.optional_number("transport_velocity", Range::closed(0, 10), "(background pressure / (rho0 c0^2); 0 = off)");
-  n.artificial_stress =
-      sec.number("artificial_stress", Range::closed(0, 1), "(Monaghan epsilon for p < 0; 0 = off)", 0.0);
   n.eos_exponent = sec.number("eos_exponent", Range::closed(1, 7), "", 7.0);
   if (auto w = sec.optional_integer("wall_layers", 1, 10)) n.wall_layers = static_cast<int>(*w);
   n.skin_factor = sec.number("skin_factor", Range::closed(0, 0.5), "(skin / support radius)", 0.15);

@@ -61,7 +61,6 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                       {"transport_velocity", d.transport_factor},
                                       {"wall_velocity", n.wall_velocity == WallVelocity::adami ? "adami" : "quadratic"},
                                       {"pressure_gauge", n.pressure_gauge == PressureGauge::mean ? "mean" : "absolute"},
-                                      {"artificial_stress", n.artificial_stress},
                                       {"eos_exponent", n.eos_exponent},
                                       {"wall_layers", d.wall_layers},
                                       {"skin_factor", n.skin_factor},

@@ -5,12 +5,6 @@
 // the gradient exact for quadratic / linear fields on a full lattice (the plain
 // operators are off by C0 - 1, -2.6 % for Wendland C2 at 2.6 dx) and, being
 // symmetric in i and j, keeps momentum exactly conserved.
-//
-// Optional artificial stress (Monaghan, JCP 159, 2000) against the tensile
-// instability: a particle in tension (p_i < 0) gets R_i = eps |p_i| / rho_i^2 and the
-// pair's pressure coefficient p_i/rho_i^2 + p_j/rho_j^2 gains (R_i + R_j) f_ij^4 with
-// f_ij = W(r_ij) / W(dx): a short-range repulsion that acts only between close
-// particles in tension and vanishes on a uniform lattice by symmetry.
 #include "neighbors/pair_visitor.hpp"
 #include "sph/pair_momentum.hpp"
 #include "sph/terms.hpp"
@@ -23,8 +17,7 @@ namespace {
 template <class Kernel>
 class SphFluid final : public PhysicsTerm {
  public:
-  SphFluid(Kernel k, double mu, bool normalize, double eps_stress, double dx)
-      : k_(k), mu_(mu), normalize_(normalize), eps_(eps_stress), inv_w_dx_(1.0 / k.W(dx)) {}
+  SphFluid(Kernel k, double mu, bool normalize) : k_(k), mu_(mu), normalize_(normalize) {}
   std::string name() const override { return "sph_fluid"; }
 
   void apply(ParticleSet& ps, const StepContext& ctx) override {
@@ -41,22 +34,12 @@ class SphFluid final : public PhysicsTerm {
       if (ps.phase[i] != Phase::fluid) continue;
       const double rhoi = rho[i];
       const double p_rho2_i = p[i] / (rhoi * rhoi);
-      const double Ri = p[i] < 0 ? -eps_ * p_rho2_i : 0.0;
       double ax = 0, ay = 0;
       for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
         const double F0 = k_.F(std::sqrt(r2));
         const double F = normalize_ ? 2.0 * F0 / (C[i] + C[j]) : F0;
         const double rhoj = rho[j];
-        const double p_rho2_j = p[j] / (rhoj * rhoj);
-        double stress = 0;
-        if (eps_ > 0) {
-          const double Rij = Ri + (p[j] < 0 ? -eps_ * p_rho2_j : 0.0);
-          if (Rij > 0) {
-            const double f = k_.W(std::sqrt(r2)) * inv_w_dx_, f2 = f * f;
-            stress = Rij * f2 * f2;
-          }
-        }
-        const auto a = pair_momentum(F, dx, dy, p_rho2_i + stress, p_rho2_j, m[j], rhoi, rhoj, ux[i] - ux[j],
+        const auto a = pair_momentum(F, dx, dy, p_rho2_i, p[j] / (rhoj * rhoj), m[j], rhoi, rhoj, ux[i] - ux[j],
                                      uy[i] - uy[j], mu_);
         ax += a.ax;
         ay += a.ay;
@@ -70,8 +53,6 @@ class SphFluid final : public PhysicsTerm {
   Kernel k_;
   double mu_;
   bool normalize_;
-  double eps_;       // artificial stress coefficient epsilon (0 = off)
-  double inv_w_dx_;  // 1 / W(dx)
 };
 
 }  // namespace
@@ -79,8 +60,7 @@ class SphFluid final : public PhysicsTerm {
 std::unique_ptr<PhysicsTerm> make_sph_fluid(const ResolvedScene& rs) {
   return with_kernel(rs.scene.numerics.kernel, rs.derived.support, [&](auto k) -> std::unique_ptr<PhysicsTerm> {
     return std::make_unique<SphFluid<decltype(k)>>(k, rs.scene.fluid.viscosity,
-                                                   rs.scene.numerics.gradient_normalization,
-                                                   rs.scene.numerics.artificial_stress, rs.derived.dx);
+                                                   rs.scene.numerics.gradient_normalization);
   });
 }
 
