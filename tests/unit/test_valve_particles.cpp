@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 #include <cstdio>
 #include <limits>
 
@@ -36,7 +37,7 @@ double distance_to_curves(const std::vector<BoundaryCurve>& curves, double x, do
 
 TEST(ValveParticles, FirstWallLayerLiesHalfASpacingBehindTheExportedCurves) {
   ValveParticleCounts c;
-  const ParticleSet ps = make_valve_particles(g, dx, layers, 1056.0, &c);
+  const ParticleSet ps = make_valve_particles(g, dx, layers, support, 1056.0, &c);
   EXPECT_GT(c.fluid, 1000);
   EXPECT_GT(c.wall, 100);
   EXPECT_GT(c.leaflet, 10);
@@ -54,7 +55,7 @@ TEST(ValveParticles, FirstWallLayerLiesHalfASpacingBehindTheExportedCurves) {
 }
 
 TEST(ValveParticles, LeafletFaceCopiesLieTheirDepthBehindTheExportedOutline) {
-  const ParticleSet ps = make_valve_particles(g, dx, layers, 1056.0);
+  const ParticleSet ps = make_valve_particles(g, dx, layers, support, 1056.0);
   const auto curves = g.boundary_curves(dx / 20);
   const double h = 0.5 * g.spec().leaflet_thickness;
   int checked = 0;
@@ -75,7 +76,7 @@ TEST(ValveParticles, LeafletFaceCopiesLieTheirDepthBehindTheExportedOutline) {
 }
 
 TEST(ValveParticles, NoFluidParticleInsideAWallOrLeaflet) {
-  const ParticleSet ps = make_valve_particles(g, dx, layers, 1056.0);
+  const ParticleSet ps = make_valve_particles(g, dx, layers, support, 1056.0);
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.phase[i] == Phase::fluid) {
       const auto q = g.query(ps.x[i], ps.y[i]);
@@ -88,7 +89,7 @@ TEST(ValveParticles, NoFluidParticleInsideAWallOrLeaflet) {
 // the complete square lattice (what a fluid particle next to a flat wall has, and
 // what the bulk has: Wendland C2 at 2.6 dx sums to 1.0105 rho0 there), so that the
 // kernel's own lattice error (1 %) is not counted as a defect of the set-up.
-double worst_next_to_arc(const ParticleSet& p, bool corners) {
+double worst_next_to_arc(const ParticleSet& p, bool corners, std::string* where = nullptr) {
   const auto rho = summation_density(p, g, support);
   const WendlandC2 k(support);
   double lattice = 0;
@@ -108,6 +109,9 @@ double worst_next_to_arc(const ParticleSet& p, bool corners) {
         std::abs(std::abs(p.x[i] - g.chamber_x()) - g.junction_half_span()) < 2 * support;
     if (near_arc && !near_leaflet && near_corner == corners && std::abs(rho[i] / lattice - 1.0) > worst) {
       worst = std::abs(rho[i] / lattice - 1.0);
+      if (where)
+        *where = "fluid particle at (" + std::to_string(p.x[i] - g.chamber_x()) + ", " + std::to_string(p.y[i]) +
+                 ") m from the chamber centre, rho/lattice - 1 = " + std::to_string(rho[i] / lattice - 1.0);
     }
   }
   return worst;
@@ -118,22 +122,22 @@ double worst_next_to_arc(const ParticleSet& p, bool corners) {
 // 2026-12-14 at 50 across: 0.17 % worst deviation from the lattice density,
 // without any relaxation.
 TEST(ValveParticles, BodyFittedFluidHasLatticeDensityAlongTheCurvedWall) {
-  const ParticleSet ps = make_valve_particles(g, dx, layers, 1056.0);
+  const ParticleSet ps = make_valve_particles(g, dx, layers, support, 1056.0);
   EXPECT_LE(worst_next_to_arc(ps, false), 0.01);
 }
 
-// NOT MET YET (issue 3): at the four junction corners, where the chamber arc meets
-// the flat channel wall at a sharp convex edge, measured 2026-12-14 at 50 across,
-// relative to the lattice density: 9.1 % unrelaxed. Shifting relaxation (the
-// default 500 steps) brings the corners to 3.5 % but lets the fitted layers along
-// the arc drift (0.2 % -> 2.5 / 3.5 / 4.6 % after 10 / 20 / 80 steps); relaxing only
-// the corner fluid by density diffusion gave 3.7 % at best. The acute wedge between
-// a leaflet's outer face and the arc at the root holds one fluid particle 19.5 %
-// over-dense (it sees wall on both sides). Next: a rounded junction (a fillet in
-// the shared geometry) and removing fluid sites that cannot fit a wedge apex.
-TEST(ValveParticles, DISABLED_RelaxedFluidHasLatticeDensityAtTheJunctionCorners) {
-  ParticleSet ps = make_valve_particles(g, dx, layers, 1056.0);
+// At the four junction corners and in the pockets between the leaflets' outer faces
+// and the chamber arc the seams of the set-up (arcs meeting the square lattice) left
+// the chamber 1.9 % short of particles on average (19 % holes): 9.1 % at the corners
+// unrelaxed, and the relaxation spread the shortage along the arc (4.1 %). The gap
+// filling (fill_chamber_gaps) brings the count right; then the default 500 shifting
+// steps give, measured 2026-12-14 at 50 across: corners 6.6 / 2.1 / 1.4 / 0.85 % and
+// arc 0.17 / 1.6 / 1.1 / 0.88 % after 0 / 50 / 200 / 500 steps (the worst particle sits
+// in the pocket under the upper leaflet). Asserted: the issue's 1 %.
+TEST(ValveParticles, RelaxedFluidHasLatticeDensityAtTheJunctionCorners) {
+  ParticleSet ps = make_valve_particles(g, dx, layers, support, 1056.0);
   relax_fluid_lattice(ps, g, dx, support, 500);
-  EXPECT_LE(worst_next_to_arc(ps, true), 0.01);
-  EXPECT_LE(worst_next_to_arc(ps, false), 0.01);
+  std::string where;
+  EXPECT_LE(worst_next_to_arc(ps, true, &where), 0.01) << where;
+  EXPECT_LE(worst_next_to_arc(ps, false, &where), 0.01) << where;
 }

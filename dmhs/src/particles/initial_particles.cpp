@@ -18,7 +18,7 @@ ParticleSet make_initial_particles(const ResolvedScene& rs, const DomainShape& s
   const auto& d = rs.derived;
   const double rho0 = rs.scene.fluid.density, Z = shape.half_width();
   ValveParticleCounts c;
-  ParticleSet ps = make_valve_particles(*shape.valve(), d.dx, d.wall_layers, rho0, &c);
+  ParticleSet ps = make_valve_particles(*shape.valve(), d.dx, d.wall_layers, d.support, rho0, &c);
   r.fluid = c.fluid;
   r.wall = c.wall;
   r.leaflet = c.leaflet;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "neighbors/leaflet_faces.hpp"
 #include "neighbors/pair_visitor.hpp"
@@ -49,9 +50,78 @@ NeighborList list_covering(const ParticleSet& ps, double length, double support,
   return NeighborList(length, -ymax - support, ymax + support, support, 0.0, std::move(leaflets));
 }
 
+/// Fill the gaps the seams leave in the chamber (where the body-fitted arcs meet the
+/// square lattice, and in the pockets under the leaflets): probe points on a grid of
+/// spacing dx/4 over the chamber disc, each with the summation density
+///   rho_c = sum_j m_j W(|x_c - x_j|)        (leaflet copies through their faces only)
+/// of the particles around it. Repeatedly insert a fluid particle at the emptiest
+/// probe while at least half a particle is missing there,
+///   rho_c + m W(0) / 2 <= rho_lattice,
+/// i.e. the gap is rounded to the nearest whole particle, so the count converges on
+/// the area / dx^2 the relaxation then spreads evenly. Returns the insertions.
+long long fill_chamber_gaps(Builder& b, const ValveGeometry& g, double dx, double support,
+                            const std::function<bool(double, double)>& fluid_site) {
+  const auto& s = g.spec();
+  const double R = s.chamber_radius, xc = g.chamber_x(), Lx = s.length;
+  const WendlandC2 k(support);
+  const double m = b.rho0 * dx * dx, lattice = lattice_summation_density(b.rho0, dx, support);
+  const auto frames = leaflet_frames(g);
+  // Probe grid over the chamber's bounding box.
+  const double step = 0.25 * dx, x0 = xc - R, y0 = -R;
+  const int n = static_cast<int>(std::ceil(2 * R / step)) + 1;
+  std::vector<Vec2> probe;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double x = x0 + i * step, y = y0 + j * step;
+      if (std::hypot(x - xc, y) < R && fluid_site(x, y)) probe.push_back({x, y});
+    }
+  // Buckets of the probes (cell = support) so that an insertion updates only its neighbourhood.
+  const int nc = static_cast<int>(std::ceil(2 * R / support)) + 1;
+  auto cell_of = [&](double x, double y) {
+    const int cx = std::clamp(static_cast<int>((x - x0) / support), 0, nc - 1);
+    const int cy = std::clamp(static_cast<int>((y - y0) / support), 0, nc - 1);
+    return cx * nc + cy;
+  };
+  std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nc * nc));
+  for (std::uint32_t p = 0; p < probe.size(); ++p) cells[static_cast<std::size_t>(cell_of(probe[p].x, probe[p].y))].push_back(p);
+  std::vector<double> rho(probe.size(), 0.0);
+  auto deposit = [&](double x, double y, double mass, double code) {
+    const double px = x;  // particles near the chamber: no periodic image needed (L >= 2 (R + Z))
+    const int cx = static_cast<int>(std::floor((px - x0) / support)), cy = static_cast<int>(std::floor((y - y0) / support));
+    for (int a = cx - 1; a <= cx + 1; ++a)
+      for (int c = cy - 1; c <= cy + 1; ++c) {
+        if (a < 0 || c < 0 || a >= nc || c >= nc) continue;
+        for (std::uint32_t p : cells[static_cast<std::size_t>(a * nc + c)]) {
+          const double r = std::hypot(probe[p].x - px, probe[p].y - y);
+          if (r >= support) continue;
+          if (code > 0 && !sees_leaflet_copy(frames, code, probe[p].x, probe[p].y, Lx)) continue;
+          rho[p] += mass * k.W(r);
+        }
+      }
+  };
+  for (std::size_t j = 0; j < b.ps.size(); ++j) {
+    double x = b.ps.x[j];
+    if (x - xc > 0.5 * Lx) x -= Lx;
+    else if (xc - x > 0.5 * Lx) x += Lx;
+    if (std::abs(x - xc) > R + support) continue;
+    deposit(x, b.ps.y[j], b.ps.m[j], b.ps.face[j]);
+  }
+  long long inserted = 0;
+  for (;;) {
+    const auto it = std::min_element(rho.begin(), rho.end());
+    if (it == rho.end() || *it + 0.5 * m * k.W(0.0) > lattice) break;
+    const Vec2 p = probe[static_cast<std::size_t>(it - rho.begin())];
+    b.add(p.x, p.y, Phase::fluid, 0.0, {});
+    deposit(p.x, p.y, m, 0.0);
+    ++inserted;
+  }
+  return inserted;
+}
+
 }  // namespace
 
-ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, double rho0, ValveParticleCounts* counts) {
+ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, double support, double rho0,
+                                 ValveParticleCounts* counts) {
   const auto& s = g.spec();
   const double Z = s.half_width, R = s.chamber_radius, Lx = s.length, xc = g.chamber_x();
   const int columns = static_cast<int>(std::lround(Lx / dx));
@@ -189,6 +259,7 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
         if (a < reach) add_copy(LeafletFace::root, {}, -1.0);
       }
   }
+  c.fluid += fill_chamber_gaps(b, g, dx, support, fluid_site);
   if (counts) *counts = c;
   return std::move(b.ps);
 }

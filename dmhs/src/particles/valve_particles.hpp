@@ -25,8 +25,9 @@ struct ValveParticleCounts {
   long long fluid = 0, wall = 0, leaflet = 0;
 };
 
-/// dx must divide the periodic length (the caller rounds the length).
-ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, double rho0,
+/// dx must divide the periodic length (the caller rounds the length). `support` is the
+/// kernel support radius the gaps of the chamber fill are judged with (fill_chamber_gaps).
+ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, double support, double rho0,
                                  ValveParticleCounts* counts = nullptr);
 
 /// Summation density of a particle inside the complete square lattice of spacing
