@@ -5,18 +5,20 @@
 // Periodic-state start: MET since session 4 (2026-12-14). Sessions 2-3 found that a
 // disturbance seeded by round-off grows at 70-150 /s in the Stokes layers (98 and 196
 // across alike) and stopped the run at t = 0.36 s. The linearised Navier-Stokes
-// equations about the same flow damp every wavelength that fits the box (measured:
-// amplitude decays at 10 /s for 4 mm, 3 /s for 8 mm), so the growth is numerical; it is
-// fed by lattice-scale density noise and removed by a stronger delta-SPH diffusion
-// (numerics.density_diffusion derived = 1 where the cell Reynolds number exceeds 1;
-// 0.1 stopped at 0.36 s, 0.3 at 0.86 s). Measured over two cycles (2 s, 143 s wall on
-// 2 threads, 2.97e6 particle-steps/s): centreline amplitude +2e-6, phase -2e-5 deg,
-// wall shear amplitude -0.31 %, phase -0.34 deg.
+// equations about the same flow damp every wavelength that fits the box (measured with
+// reports/womersley_linear_stability.py: amplitude decays at 10 /s for 4 mm, 3 /s for
+// 8 mm), so the growth is numerical; it is fed by lattice-scale density noise and
+// removed by a stronger delta-SPH diffusion (numerics.density_diffusion derived as
+// Re_cell / 70, here 1.06; 0.1 stopped at 0.36 s, 0.3 at 0.86 s). Measured over two
+// cycles (2 s, 146 s wall on 2 threads, 2.92e6 particle-steps/s): centreline
+// amplitude +2e-6, phase 0.000 deg, wall shear amplitude -0.07 %, phase -0.30 deg.
 //
 // Start from rest: NOT MET. The start-up transient peaks at 1.8 m/s (c0 = 18 m/s, cell
-// Reynolds number 140, wall shear 5.8 Pa); with delta = 1 the run stops at 0.53 s (was
-// 0.24 s with 0.1). Transport-velocity factor 2 stopped at 0.42 s, 0.5 at 0.40 s, 0 at
-// 0.21 s. That test stays DISABLED_.
+// Reynolds number 139, wall shear 5.8 Pa). Measured stop times: delta 0.1: 0.24 s;
+// delta 1: 0.53 s; delta 1.98 (derived now; dt then set by the diffusion bound, 0.55 of
+// the acoustic one, and the transport-velocity pressure scaled by dt_acoustic/dt):
+// 1.46 s, near the second velocity peak, with wall shear within ~3 % of the exact
+// series until then. That test stays DISABLED_.
 #include <gtest/gtest.h>
 
 #include <cmath>

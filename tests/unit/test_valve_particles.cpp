@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <cstdio>
 #include <limits>
@@ -52,6 +53,36 @@ TEST(ValveParticles, FirstWallLayerLiesHalfASpacingBehindTheExportedCurves) {
     EXPECT_NEAR(distance_to_curves(curves, ps.x[i], ps.y[i]), 0.5 * dx, 0.1 * dx) << ps.x[i] << " " << ps.y[i];
   }
   EXPECT_GT(checked, 200);
+}
+
+// The first wall layer is the one that stops the fluid. At 100 across the seam where
+// a root fillet meets the chamber arc had a hole in it (first-layer neighbours 1.6 dx
+// apart, the nearest wall particles 0.79 dx from its centre, 0.44 dx behind the arc),
+// and at 0.9 m/s a fluid particle went through it within 200 steps. Walk the chamber
+// circle 0.45 dx behind its surface, wherever that is wall, and require a wall particle
+// within 0.75 dx of every point.
+TEST(ValveParticles, FirstWallLayerHasNoHolesAlongTheChamberAtLevelTwo) {
+  const double dxf = 0.025 / 100;
+  const ParticleSet ps = make_valve_particles(g, dxf, layers, 2.6 * dxf, 1056.0);
+  std::vector<Vec2> walls;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.phase[i] == Phase::wall && ps.face[i] == 0) walls.push_back({ps.x[i], ps.y[i]});
+  const double r = g.spec().chamber_radius + 0.45 * dxf;
+  int checked = 0;
+  double worst = 0, worst_angle = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double phi = 2 * std::numbers::pi * k / 20000;
+    const double x = g.chamber_x() + r * std::cos(phi), y = r * std::sin(phi);
+    const auto q = g.query(x, y);
+    if (q.region != Region::wall || q.distance < -0.5 * dxf) continue;  // behind the arc's first layer only
+    double nearest = 1.0;
+    for (const Vec2& w : walls) nearest = std::min(nearest, std::hypot(w.x - x, w.y - y));
+    ++checked;
+    if (nearest > worst) worst = nearest, worst_angle = phi;
+  }
+  EXPECT_GT(checked, 5000);
+  EXPECT_LE(worst, 0.75 * dxf) << "largest gap " << worst / dxf << " dx at " << worst_angle * 180 / std::numbers::pi
+                               << " deg";
 }
 
 TEST(ValveParticles, LeafletFaceCopiesLieTheirDepthBehindTheExportedOutline) {

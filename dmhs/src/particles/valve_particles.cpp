@@ -50,67 +50,133 @@ NeighborList list_covering(const ParticleSet& ps, double length, double support,
   return NeighborList(length, -ymax - support, ymax + support, support, 0.0, std::move(leaflets));
 }
 
-/// Fill the gaps the seams leave in the chamber (where the body-fitted arcs meet the
-/// square lattice, and in the pockets under the leaflets): probe points on a grid of
-/// spacing dx/4 over the chamber disc, each with the summation density
-///   rho_c = sum_j m_j W(|x_c - x_j|)        (leaflet copies through their faces only)
-/// of the particles around it. Repeatedly insert a fluid particle at the emptiest
-/// probe while at least half a particle is missing there,
-///   rho_c + m W(0) / 2 <= rho_lattice,
-/// i.e. the gap is rounded to the nearest whole particle, so the count converges on
-/// the area / dx^2 the relaxation then spreads evenly. Returns the insertions.
-long long fill_chamber_gaps(Builder& b, const ValveGeometry& g, double dx, double support,
-                            const std::function<bool(double, double)>& fluid_site) {
-  const auto& s = g.spec();
-  const double R = s.chamber_radius, xc = g.chamber_x(), Lx = s.length;
-  const WendlandC2 k(support);
-  const double m = b.rho0 * dx * dx, lattice = lattice_summation_density(b.rho0, dx, support);
-  const auto frames = leaflet_frames(g);
-  // Probe grid over the chamber's bounding box.
-  const double step = 0.25 * dx, x0 = xc - R, y0 = -R;
-  const int n = static_cast<int>(std::ceil(2 * R / step)) + 1;
-  std::vector<Vec2> probe;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double x = x0 + i * step, y = y0 + j * step;
-      if (std::hypot(x - xc, y) < R && fluid_site(x, y)) probe.push_back({x, y});
+/// Probe points on a square grid of spacing dx/4 over the chamber's bounding box
+/// (grown by `margin`), bucketed by cells of size `reach` so that a particle updates
+/// only the probes within `reach` of it. The chamber never touches the periodic ends
+/// (L >= 2 (R + Z)), so no periodic images are needed.
+struct ProbeGrid {
+  std::vector<Vec2> at;
+  double x0 = 0, y0 = 0, reach = 0;
+  int nc = 0;
+  std::vector<std::vector<std::uint32_t>> cells;
+
+  ProbeGrid(const ValveGeometry& g, double dx, double margin, double reach_m,
+            const std::function<bool(double, double)>& keep)
+      : reach(reach_m) {
+    const double R = g.spec().chamber_radius + margin, xc = g.chamber_x();
+    x0 = xc - R;
+    y0 = -R;
+    const double step = 0.25 * dx;
+    const int n = static_cast<int>(std::ceil(2 * R / step)) + 1;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const double x = x0 + i * step, y = y0 + j * step;
+        if (keep(x, y)) at.push_back({x, y});
+      }
+    nc = static_cast<int>(std::ceil(2 * R / reach)) + 1;
+    cells.resize(static_cast<std::size_t>(nc * nc));
+    for (std::uint32_t p = 0; p < at.size(); ++p) {
+      const int cx = std::clamp(static_cast<int>((at[p].x - x0) / reach), 0, nc - 1);
+      const int cy = std::clamp(static_cast<int>((at[p].y - y0) / reach), 0, nc - 1);
+      cells[static_cast<std::size_t>(cx * nc + cy)].push_back(p);
     }
-  // Buckets of the probes (cell = support) so that an insertion updates only its neighbourhood.
-  const int nc = static_cast<int>(std::ceil(2 * R / support)) + 1;
-  auto cell_of = [&](double x, double y) {
-    const int cx = std::clamp(static_cast<int>((x - x0) / support), 0, nc - 1);
-    const int cy = std::clamp(static_cast<int>((y - y0) / support), 0, nc - 1);
-    return cx * nc + cy;
-  };
-  std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nc * nc));
-  for (std::uint32_t p = 0; p < probe.size(); ++p) cells[static_cast<std::size_t>(cell_of(probe[p].x, probe[p].y))].push_back(p);
-  std::vector<double> rho(probe.size(), 0.0);
-  auto deposit = [&](double x, double y, double mass, double code) {
-    const double px = x;  // particles near the chamber: no periodic image needed (L >= 2 (R + Z))
-    const int cx = static_cast<int>(std::floor((px - x0) / support)), cy = static_cast<int>(std::floor((y - y0) / support));
+  }
+  /// f(probe index, distance) for every probe closer than `reach` to (x, y).
+  template <class F>
+  void near(double x, double y, F&& f) const {
+    const int cx = static_cast<int>(std::floor((x - x0) / reach)), cy = static_cast<int>(std::floor((y - y0) / reach));
     for (int a = cx - 1; a <= cx + 1; ++a)
       for (int c = cy - 1; c <= cy + 1; ++c) {
         if (a < 0 || c < 0 || a >= nc || c >= nc) continue;
         for (std::uint32_t p : cells[static_cast<std::size_t>(a * nc + c)]) {
-          const double r = std::hypot(probe[p].x - px, probe[p].y - y);
-          if (r >= support) continue;
-          if (code > 0 && !sees_leaflet_copy(frames, code, probe[p].x, probe[p].y, Lx)) continue;
-          rho[p] += mass * k.W(r);
+          const double r = std::hypot(at[p].x - x, at[p].y - y);
+          if (r < reach) f(p, r);
         }
       }
-  };
-  for (std::size_t j = 0; j < b.ps.size(); ++j) {
-    double x = b.ps.x[j];
-    if (x - xc > 0.5 * Lx) x -= Lx;
-    else if (xc - x > 0.5 * Lx) x += Lx;
-    if (std::abs(x - xc) > R + support) continue;
-    deposit(x, b.ps.y[j], b.ps.m[j], b.ps.face[j]);
   }
+};
+
+/// x of particle j as the minimum image next to the chamber.
+double near_chamber_x(const ParticleSet& ps, std::size_t j, const ValveGeometry& g) {
+  const double xc = g.chamber_x(), Lx = g.spec().length;
+  double x = ps.x[j];
+  if (x - xc > 0.5 * Lx) x -= Lx;
+  else if (xc - x > 0.5 * Lx) x += Lx;
+  return x;
+}
+
+/// Close the holes the seams leave in the chamber wall (where the chamber arcs, the
+/// fillet arcs and the lattice fill meet and the sites closer than 0.75 dx to an arc
+/// were dropped) in the first wall layer, the one that stops the fluid: probes in the
+/// band 0.4 - 0.6 dx behind the wall surface; repeatedly add a wall particle at the
+/// probe farthest from every wall particle while that distance is at least 0.75 dx.
+/// Without this, at 100 across a 1.6 dx gap in the first layer at the seam between a
+/// root fillet and the chamber arc let a fluid particle into the wall within 200 steps
+/// at 0.9 m/s. Returns the insertions.
+long long fill_wall_gaps(Builder& b, const ValveGeometry& g, double dx, int layers,
+                         const std::function<bool(double, double)>& add_wall) {
+  const double min_gap = 0.75 * dx;
+  const ProbeGrid probes(g, dx, layers * dx, dx, [&](double x, double y) {
+    // Behind the fluid boundary (not just behind the walls' own surface, which
+    // continues under the leaflet roots), and away from the leaflets.
+    const auto q = g.query(x, y);
+    return q.region == Region::wall && q.distance <= -0.4 * dx && q.distance >= -0.6 * dx &&
+           g.leaflet_distance(0, x, y) > 0.5 * dx && g.leaflet_distance(1, x, y) > 0.5 * dx;
+  });
+  std::vector<double> nearest(probes.at.size(), dx);
+  for (std::size_t j = 0; j < b.ps.size(); ++j)
+    if (b.ps.phase[j] == Phase::wall)
+      probes.near(near_chamber_x(b.ps, j, g), b.ps.y[j], [&](std::uint32_t p, double r) {
+        nearest[p] = std::min(nearest[p], r);
+      });
   long long inserted = 0;
   for (;;) {
-    const auto it = std::min_element(rho.begin(), rho.end());
-    if (it == rho.end() || *it + 0.5 * m * k.W(0.0) > lattice) break;
-    const Vec2 p = probe[static_cast<std::size_t>(it - rho.begin())];
+    const auto it = std::max_element(nearest.begin(), nearest.end());
+    if (it == nearest.end() || *it < min_gap) break;
+    const Vec2 q = probes.at[static_cast<std::size_t>(it - nearest.begin())];
+    if (!add_wall(g.wrap_x(q.x), q.y)) break;
+    probes.near(q.x, q.y, [&](std::uint32_t p, double r) { nearest[p] = std::min(nearest[p], r); });
+    ++inserted;
+  }
+  return inserted;
+}
+
+/// Fill the gaps the seams leave in the chamber fluid (where the body-fitted arcs meet
+/// the square lattice, and in the pockets under the leaflets): probes over the chamber
+/// disc, each with the summation density
+///   rho_c = sum_j m_j W(|x_c - x_j|)        (leaflet copies through their faces only)
+/// of the particles around it. Repeatedly insert a fluid particle at the emptiest
+/// probe while at least half a particle is missing there,
+///   rho_c + m W(0) / 2 <= rho_lattice,
+/// and no particle lies within 0.6 dx of it (a real gap, not a point between close
+/// neighbours), i.e. the gap is rounded to the nearest whole particle, so the count
+/// converges on the area / dx^2 the relaxation then spreads evenly. Returns the insertions.
+long long fill_chamber_gaps(Builder& b, const ValveGeometry& g, double dx, double support,
+                            const std::function<bool(double, double)>& fluid_site) {
+  const double R = g.spec().chamber_radius, xc = g.chamber_x(), Lx = g.spec().length;
+  const WendlandC2 k(support);
+  const double m = b.rho0 * dx * dx, lattice = lattice_summation_density(b.rho0, dx, support);
+  const auto frames = leaflet_frames(g);
+  const ProbeGrid probes(g, dx, 0.0, support,
+                         [&](double x, double y) { return std::hypot(x - xc, y) < R && fluid_site(x, y); });
+  std::vector<double> rho(probes.at.size(), 0.0);
+  std::vector<double> nearest(probes.at.size(), support);  // distance to the nearest particle of any kind
+  auto deposit = [&](double x, double y, double mass, double code) {
+    probes.near(x, y, [&](std::uint32_t p, double r) {
+      nearest[p] = std::min(nearest[p], r);
+      if (code > 0 && !sees_leaflet_copy(frames, code, probes.at[p].x, probes.at[p].y, Lx)) return;
+      rho[p] += mass * k.W(r);
+    });
+  };
+  for (std::size_t j = 0; j < b.ps.size(); ++j) deposit(near_chamber_x(b.ps, j, g), b.ps.y[j], b.ps.m[j], b.ps.face[j]);
+  const double min_gap = 0.6 * dx;
+  long long inserted = 0;
+  for (;;) {
+    std::size_t best = probes.at.size();
+    for (std::size_t p = 0; p < probes.at.size(); ++p)
+      if (nearest[p] >= min_gap && (best == probes.at.size() || rho[p] < rho[best])) best = p;
+    if (best == probes.at.size() || rho[best] + 0.5 * m * k.W(0.0) > lattice) break;
+    const Vec2 p = probes.at[best];
     b.add(p.x, p.y, Phase::fluid, 0.0, {});
     deposit(p.x, p.y, m, 0.0);
     ++inserted;
@@ -226,6 +292,7 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
       if (g.nearest_wall_piece(x, y) != WallPiece::flat && near_arc_wall(x, y)) continue;
       add_wall(x, y);
     }
+  fill_wall_gaps(b, g, dx, layers, add_wall);
   // Leaflets: lattice in the leaflet frame (a along the centre segment, tt across),
   // filling the plate and its round tip. Every site carries one copy per face it is
   // within reach of (neighbors/leaflet_faces.hpp): upper and lower always, the tip

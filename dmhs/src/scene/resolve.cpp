@@ -240,7 +240,6 @@ ResolvedScene resolve(const Scene& scene) {
   // lattice-scale disorder is no longer damped by viscosity.
   d.cell_reynolds = d.u_max * d.dx / d.nu;
   d.transport_factor = num.transport_velocity ? *num.transport_velocity : (d.cell_reynolds > 1.0 ? 1.0 : 0.0);
-  d.transport_pressure = d.transport_factor * s.fluid.density * d.sound_speed * d.sound_speed;
 
   // Density diffusion (delta-SPH, D = delta h c0). Sliding particle rows make lattice-
   // scale density (acoustic) noise; where the cell Reynolds number exceeds 1 viscosity
@@ -251,8 +250,14 @@ ResolvedScene resolve(const Scene& scene) {
   // flow damp every wavelength that fits the box, so that growth is numerical). The
   // diffusion only acts on density differences at the particle scale: with delta = 1
   // the two-cycle profile errors were 0.15-0.22 % at the velocity peaks.
+  // Needed was delta > 0.3 (<= 0.6) there, and for the start from rest (peak 1.8 m/s,
+  // cell Reynolds number 140) delta > 1.2 (<= 2; 1 stopped at 0.53 s): the delta
+  // needed grows with the cell Reynolds number, so delta = Re_cell / 70, at least the
+  // usual 0.1 and at most 2 (the explicit bound below then takes dt to 0.55 of the
+  // acoustic limit).
   const bool continuity = num.density == DensityMethod::continuity;
-  d.density_diffusion = continuity ? num.density_diffusion.value_or(d.cell_reynolds > 1.0 ? 1.0 : 0.1) : 0.0;
+  d.density_diffusion =
+      continuity ? num.density_diffusion.value_or(std::clamp(d.cell_reynolds / 70.0, 0.1, 2.0)) : 0.0;
   d.laplacian_eigenvalue = with_kernel(num.kernel, d.support, [&](auto k) {
     return lattice_laplacian_max_eigenvalue(k, d.dx, num.gradient_normalization ? d.lattice_moment : 1.0);
   });
@@ -279,6 +284,13 @@ ResolvedScene resolve(const Scene& scene) {
   } else {
     d.dt = num.dt_factor * d.dt_limit;
   }
+  // The transport velocity shifts a particle by dt^2/2 b per step, i.e. it regularises
+  // at a rate proportional to dt: scale its background pressure by dt_acoustic / dt so
+  // that a smaller step (dt_factor, or the density-diffusion bound) does not weaken it
+  // (measured: halving dt at the same p_b made the Womersley start from rest stop at
+  // 0.41 s instead of 0.53 s, like halving p_b).
+  d.transport_pressure = d.transport_factor * s.fluid.density * d.sound_speed * d.sound_speed *
+                         std::max(1.0, d.dt_acoustic / d.dt);
   d.steps = static_cast<long long>(std::ceil(s.run.end_time / d.dt - 1e-9));
   d.cost_particle_steps = static_cast<double>(d.steps) * static_cast<double>(d.n_fluid + d.n_wall);
   d.probe_interval = s.output.probe_interval > 0 ? s.output.probe_interval : s.run.end_time / 1000.0;

@@ -172,8 +172,11 @@ std::string describe(const ResolvedScene& rs) {
                    s.numerics.eos_exponent, d.eos_B, d.background_pressure));
   if (d.transport_factor > 0)
     line(fmt::format("  regularisation  transport velocity (Adami et al. 2013), background pressure {:.6g} Pa "
-                     "= {:g} rho0 c0^2; cell Reynolds number u_max dx/nu = {:.3g}",
-                     d.transport_pressure, d.transport_factor, d.cell_reynolds));
+                     "= {:g} rho0 c0^2{}; cell Reynolds number u_max dx/nu = {:.3g}",
+                     d.transport_pressure, d.transport_factor,
+                     d.dt < d.dt_acoustic ? fmt::format(" x dt_acoustic/dt = {:.3g}", d.dt_acoustic / d.dt)
+                                          : std::string(),
+                     d.cell_reynolds));
   else
     line(fmt::format("  regularisation  none (cell Reynolds number u_max dx/nu = {:.3g} <= 1)", d.cell_reynolds));
   line(fmt::format("  velocity scale  u_max = {:.6g} m/s ({}), Re(Z) = {:.4g}", d.u_max, d.u_max_source, d.reynolds));
