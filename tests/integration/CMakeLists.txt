@@ -46,3 +46,7 @@ set_tests_properties(cli_bad_malformed cli_bad_missing_key cli_bad_unknown_key c
   PROPERTIES LABELS cli)
 bad_input(initial_file_missing "initial.file: cannot open" ${VALVE} --set initial.velocity=\"file\" --set initial.file=\"/no/such/file.vtp\")
 set_tests_properties(cli_bad_initial_file_missing PROPERTIES LABELS cli)
+# Analysis scripts of reports/ against synthetic series and a known decay bound.
+add_test(NAME reports_tools_known_answers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report_tools.py
+  ${CMAKE_SOURCE_DIR}/reports)
+set_tests_properties(reports_tools_known_answers PROPERTIES LABELS cli)

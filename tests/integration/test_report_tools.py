@@ -1,0 +1,54 @@
+#!/usr/bin/python3
+"""Checks of the analysis scripts in reports/ against cases with known answers.
+
+1. probe_spectrum.py on synthetic probe series (seeded): a 37 Hz tone in noise must be
+   found within one frequency bin and carry most of the power; white noise must not.
+2. womersley_linear_stability.py with no base flow: the disturbance obeys the Stokes
+   equations, whose decay rate with no-slip walls exceeds nu k^2 (the Laplacian's
+   lowest eigenvalue with clamped walls is above k^2), so ln(amplitude) must fall by
+   at least nu k^2 t.
+"""
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+reports = sys.argv[1]
+tmp = tempfile.mkdtemp()
+rng = np.random.default_rng(7)
+t = np.arange(0, 4.0, 0.002)
+tone = 0.05 * np.sin(2 * np.pi * 37.0 * t) + 0.01 * rng.standard_normal(t.size)
+noise = 0.05 * rng.standard_normal(t.size)
+csv = os.path.join(tmp, "probes.csv")
+np.savetxt(csv, np.c_[t, tone, noise], delimiter=",", header="time_s,tone,noise", comments="")
+out = os.path.join(tmp, "spectrum.json")
+subprocess.run([sys.executable, os.path.join(reports, "probe_spectrum.py"), csv, "--columns", "tone", "noise",
+                "--start", "0.5", "--json", out], check=True)
+r = json.load(open(out))["columns"]
+ok = True
+df = r["tone"]["frequency_resolution_hz"]
+if abs(r["tone"]["peak_frequency_hz"] - 37.0) > df:
+    print(f"FAIL: tone peak {r['tone']['peak_frequency_hz']} Hz, expected 37 +- {df}"); ok = False
+if r["tone"]["peak_power_share"] < 0.8:
+    print(f"FAIL: tone carries only {r['tone']['peak_power_share']:.2f} of the power"); ok = False
+if r["noise"]["peak_power_share"] > 0.2:
+    print(f"FAIL: white noise shows a peak with {r['noise']['peak_power_share']:.2f} of the power"); ok = False
+
+nu = 0.0035 / 1056.0
+lx = 0.004
+k = 2 * math.pi / lx
+res = subprocess.run([sys.executable, os.path.join(reports, "womersley_linear_stability.py"), "--core-amplitude", "0",
+                      "--points", "120", "--end-time", "0.1", "--dt", "1e-4", "--wavelength", str(lx)],
+                     check=True, capture_output=True, text=True).stdout.strip().splitlines()
+last = res[-1]
+tt = float(last.split("t = ")[1].split(" s")[0])
+growth = float(last.split("=")[-1])
+bound = -nu * k * k * (tt - 0.025)
+print(f"no base flow: ln amplitude {growth:+.3f} over {tt - 0.025:.3f} s; Stokes bound <= {bound:+.3f}")
+if growth > bound:
+    print("FAIL: decays slower than nu k^2"); ok = False
+sys.exit(0 if ok else 1)
