@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 
+#include "neighbors/cell_grid.hpp"
 #include "neighbors/leaflet_faces.hpp"
 #include "neighbors/pair_visitor.hpp"
 #include "sph/kernels.hpp"
@@ -51,59 +52,47 @@ NeighborList list_covering(const ParticleSet& ps, double length, double support,
 }
 
 /// Probe points on a square grid of spacing dx/4 over the chamber's bounding box
-/// (grown by `margin`), bucketed by cells of size `reach` so that a particle updates
-/// only the probes within `reach` of it. The chamber never touches the periodic ends
-/// (L >= 2 (R + Z)), so no periodic images are needed.
+/// (grown by `margin`), bucketed in the periodic CellGrid of the neighbour search
+/// (cells at least `reach` wide) so that a particle updates only the probes within
+/// `reach` of it (minimum image along x).
 struct ProbeGrid {
   std::vector<Vec2> at;
-  double x0 = 0, y0 = 0, reach = 0;
-  int nc = 0;
+  double reach = 0;
+  CellGrid grid;
   std::vector<std::vector<std::uint32_t>> cells;
 
   ProbeGrid(const ValveGeometry& g, double dx, double margin, double reach_m,
             const std::function<bool(double, double)>& keep)
       : reach(reach_m) {
     const double R = g.spec().chamber_radius + margin, xc = g.chamber_x();
-    x0 = xc - R;
-    y0 = -R;
     const double step = 0.25 * dx;
     const int n = static_cast<int>(std::ceil(2 * R / step)) + 1;
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
-        const double x = x0 + i * step, y = y0 + j * step;
-        if (keep(x, y)) at.push_back({x, y});
+        const double x = xc - R + i * step, y = -R + j * step;
+        if (keep(x, y)) at.push_back({g.wrap_x(x), y});
       }
-    nc = static_cast<int>(std::ceil(2 * R / reach)) + 1;
-    cells.resize(static_cast<std::size_t>(nc * nc));
-    for (std::uint32_t p = 0; p < at.size(); ++p) {
-      const int cx = std::clamp(static_cast<int>((at[p].x - x0) / reach), 0, nc - 1);
-      const int cy = std::clamp(static_cast<int>((at[p].y - y0) / reach), 0, nc - 1);
-      cells[static_cast<std::size_t>(cx * nc + cy)].push_back(p);
-    }
+    grid = CellGrid(g.spec().length, -R, R, reach);
+    cells.resize(grid.cells());
+    for (std::uint32_t p = 0; p < at.size(); ++p) cells[grid.cell(at[p].x, at[p].y)].push_back(p);
   }
   /// f(probe index, distance) for every probe closer than `reach` to (x, y).
   template <class F>
   void near(double x, double y, F&& f) const {
-    const int cx = static_cast<int>(std::floor((x - x0) / reach)), cy = static_cast<int>(std::floor((y - y0) / reach));
+    const int cx = grid.cx(x), cy = static_cast<int>(std::floor((y - grid.y_min) * grid.inv_wy));
     for (int a = cx - 1; a <= cx + 1; ++a)
       for (int c = cy - 1; c <= cy + 1; ++c) {
-        if (a < 0 || c < 0 || a >= nc || c >= nc) continue;
-        for (std::uint32_t p : cells[static_cast<std::size_t>(a * nc + c)]) {
-          const double r = std::hypot(at[p].x - x, at[p].y - y);
+        if (c < 0 || c >= grid.ncy) continue;
+        const int aw = (a + grid.ncx) % grid.ncx;
+        for (std::uint32_t p : cells[static_cast<std::size_t>(c * grid.ncx + aw)]) {
+          double ddx = std::abs(at[p].x - x);
+          ddx = std::min(ddx, grid.length - ddx);
+          const double r = std::hypot(ddx, at[p].y - y);
           if (r < reach) f(p, r);
         }
       }
   }
 };
-
-/// x of particle j as the minimum image next to the chamber.
-double near_chamber_x(const ParticleSet& ps, std::size_t j, const ValveGeometry& g) {
-  const double xc = g.chamber_x(), Lx = g.spec().length;
-  double x = ps.x[j];
-  if (x - xc > 0.5 * Lx) x -= Lx;
-  else if (xc - x > 0.5 * Lx) x += Lx;
-  return x;
-}
 
 /// Close the holes the seams leave in the chamber wall (where the chamber arcs, the
 /// fillet arcs and the lattice fill meet and the sites closer than 0.75 dx to an arc
@@ -126,7 +115,7 @@ long long fill_wall_gaps(Builder& b, const ValveGeometry& g, double dx, int laye
   std::vector<double> nearest(probes.at.size(), dx);
   for (std::size_t j = 0; j < b.ps.size(); ++j)
     if (b.ps.phase[j] == Phase::wall)
-      probes.near(near_chamber_x(b.ps, j, g), b.ps.y[j], [&](std::uint32_t p, double r) {
+      probes.near(b.ps.x[j], b.ps.y[j], [&](std::uint32_t p, double r) {
         nearest[p] = std::min(nearest[p], r);
       });
   long long inserted = 0;
@@ -134,7 +123,7 @@ long long fill_wall_gaps(Builder& b, const ValveGeometry& g, double dx, int laye
     const auto it = std::max_element(nearest.begin(), nearest.end());
     if (it == nearest.end() || *it < min_gap) break;
     const Vec2 q = probes.at[static_cast<std::size_t>(it - nearest.begin())];
-    if (!add_wall(g.wrap_x(q.x), q.y)) break;
+    if (!add_wall(q.x, q.y)) break;
     probes.near(q.x, q.y, [&](std::uint32_t p, double r) { nearest[p] = std::min(nearest[p], r); });
     ++inserted;
   }
@@ -168,7 +157,7 @@ long long fill_chamber_gaps(Builder& b, const ValveGeometry& g, double dx, doubl
       rho[p] += mass * k.W(r);
     });
   };
-  for (std::size_t j = 0; j < b.ps.size(); ++j) deposit(near_chamber_x(b.ps, j, g), b.ps.y[j], b.ps.m[j], b.ps.face[j]);
+  for (std::size_t j = 0; j < b.ps.size(); ++j) deposit(b.ps.x[j], b.ps.y[j], b.ps.m[j], b.ps.face[j]);
   const double min_gap = 0.6 * dx;
   long long inserted = 0;
   for (;;) {
