@@ -33,6 +33,9 @@ def main():
     ap.add_argument("--end-time", type=float, default=0.5)
     ap.add_argument("--dt", type=float, default=2e-5)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--start", choices=["periodic", "rest"], default="periodic",
+                    help="base flow: the periodic state, or the start from rest (dU/dt = g0 sin(omega t) + nu U'', "
+                         "U(y, 0) = 0, integrated on the same grid)")
     a = ap.parse_args()
 
     nu = a.viscosity / a.density
@@ -60,8 +63,22 @@ def main():
     M = (D2 - k * k * I).tocsc()
     visc = nu * (D4 - 2 * k * k * D2 + k**4 * I)
 
+    # Base flow started from rest: Crank-Nicolson for dU/dt = g0 sin(omega t) + nu D2 U.
+    rest = {"t": 0.0, "U": np.zeros(n)}
+    heat_lhs = splu((I - 0.5 * a.dt * nu * D2).tocsc())
+    heat_rhs = (I + 0.5 * a.dt * nu * D2).tocsr()
+
+    def rest_flow(t):
+        while rest["t"] < t - 0.5 * a.dt:
+            t0 = rest["t"]
+            force = 0.5 * a.dt * g0 * (np.sin(w * t0) + np.sin(w * (t0 + a.dt)))
+            rest["U"] = heat_lhs.solve(heat_rhs @ rest["U"] + force)
+            rest["t"] = t0 + a.dt
+        U = rest["U"]
+        return U, D2 @ U
+
     def operator(t):
-        U, Upp = base_flow(t)
+        U, Upp = base_flow(t) if a.start == "periodic" else rest_flow(t)
         return -1j * k * diags(U) @ M + 1j * k * diags(Upp) + visc
 
     def energy(p):

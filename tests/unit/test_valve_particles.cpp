@@ -3,10 +3,10 @@
 // summation density of the complete lattice.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
-#include <cstdio>
 #include <limits>
 
 #include "geometry/valve_geometry.hpp"
@@ -171,4 +171,37 @@ TEST(ValveParticles, RelaxedFluidHasLatticeDensityAtTheJunctionCorners) {
   std::string where;
   EXPECT_LE(worst_next_to_arc(ps, true, &where), 0.01) << where;
   EXPECT_LE(worst_next_to_arc(ps, false, &where), 0.01) << where;
+}
+
+// Every fluid particle within one support of any boundary -- flat walls, chamber arc,
+// junction corners, root fillets (concave, radius 2 / 3 / 4 dx at 50 / 75 / 100
+// across), the leaflets' faces and round tips (convex, radius 1 / 1.5 / 2 dx) --
+// against the complete-lattice summation density, after the default 500 relaxation
+// steps. Before the fillet seam point and the body-fitted tip arcs the worst were
+// -2.6 % (fillet seam, 50 across), -3.7 % and -1.8 % (front of the tip, 75 and 100
+// across). Measured 2026-12-15 with both: +1.14 / +1.03 / +1.11 % (worst at 50 and 75
+// across in the fillet pocket, a pocket narrower than the kernel support at 50), so
+// the 1 % holds along the chamber arc and the corners (tests above) but not
+// yet in the fillet pockets. Asserted: half the stability guard's 3 % density limit,
+// so that no set-up starts within reach of the guard.
+TEST(ValveParticles, RelaxedFluidNextToEveryBoundaryIsWithinHalfTheGuardLimit) {
+  for (const int across : {50, 75}) {  // 100 across: 1.11 %, 18 s of set-up, left to scripts/validate
+    const double d = 0.025 / across, rc = 2.6 * d;
+    ParticleSet ps = make_valve_particles(g, d, layers, rc, 1056.0);
+    relax_fluid_lattice(ps, g, d, rc, 500);
+    const auto rho = summation_density(ps, g, rc);
+    const double lattice = lattice_summation_density(1056.0, d, rc);
+    double worst = 0;
+    std::string where;
+    int checked = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (ps.phase[i] != Phase::fluid || g.query(ps.x[i], ps.y[i]).distance >= rc) continue;
+      ++checked;
+      const double dev = rho[i] / lattice - 1.0;
+      if (std::abs(dev) > worst)
+        worst = std::abs(dev), where = std::to_string(ps.x[i]) + ", " + std::to_string(ps.y[i]);
+    }
+    EXPECT_GT(checked, 25 * across);  // about two kernel supports of wall per side, 2 sides, 2 leaflets
+    EXPECT_LE(worst, 0.015) << across << " across: worst at (" << where << ")";
+  }
 }

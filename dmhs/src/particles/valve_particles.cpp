@@ -248,7 +248,20 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
     }
   }
   // Root fillets: arcs about each fillet centre at r_f + (l + 1/2) dx, where the
-  // fillet is the nearest wall at the layer's depth.
+  // fillet is the nearest wall at the layer's depth. Where the fillet meets the
+  // leaflet's outer face tangentially, the first arc dips just under that face (less
+  // than dx/4, closer to the face than the leaflet's first row at dx/2): that point
+  // is kept, as a copy of the leaflet's pocket-side face (seen only through that
+  // face, with its normal and its depth below it; fillet_seam). Without it the solid
+  // behind the seam was 16 % short of particles (kernel-weighted, half a spacing
+  // behind the surface) and the pocket fluid next to it 2.6 % short of the lattice
+  // summation density at 50 across.
+  struct SeamPoint {
+    Vec2 at, normal;  // normal of the leaflet face, into the fluid
+    double depth, face;
+  };
+  std::vector<SeamPoint> fillet_seam;
+  const auto frames = leaflet_frames(g);
   if (s.root_fillet_radius > 0)
     for (int k = 0; k < 2; ++k) {
       const Vec2 c0 = g.fillet_centre(k);
@@ -259,14 +272,26 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
           const double phi = 2 * std::numbers::pi * (m + 0.5) / n;
           const double x = c0.x + r * std::cos(phi), y = c0.y + r * std::sin(phi);
           const auto q = g.query(x, y);
-          if (q.region != Region::wall || q.leaflet) continue;
           if (g.nearest_wall_piece(x, y) != WallPiece::fillet) continue;
+          if (l == 0 && q.region == Region::leaflet) {
+            for (int kl = 0; kl < 2; ++kl)
+              if (g.leaflet_distance(kl, x, y) < 0 && g.leaflet_distance(kl, x, y) > -0.25 * dx)
+                fillet_seam.push_back({{g.wrap_x(x), y}, q.normal, -g.leaflet_distance(kl, x, y),
+                                       leaflet_face_code(kl, nearest_leaflet_face(frames[kl], c0.x, c0.y, Lx))});
+            continue;
+          }
+          if (q.region != Region::wall || q.leaflet) continue;
           if (std::abs(g.wall_distance(x, y) + (l + 0.5) * dx) >= 0.25 * dx) continue;
           if (!clashes(arc_wall, x, y, 0.75 * dx, Lx)) arc_wall.push_back({g.wrap_x(x), y});
         }
       }
     }
   for (const Vec2& p : arc_wall) add_wall(p.x, p.y);
+  for (const SeamPoint& p : fillet_seam) {
+    b.add(p.at.x, p.at.y, Phase::wall, p.depth, p.normal);
+    b.ps.face.back() = p.face;
+    ++c.wall;
+  }
   // Elsewhere the lattice continued into the walls, `layers` spacings deep: the
   // channel walls' rows and the fill of the junction corners, without the sites that
   // clash (closer than 0.75 dx) with the arcs.
@@ -282,13 +307,21 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
       add_wall(x, y);
     }
   fill_wall_gaps(b, g, dx, layers, add_wall);
-  // Leaflets: lattice in the leaflet frame (a along the centre segment, tt across),
-  // filling the plate and its round tip. Every site carries one copy per face it is
-  // within reach of (neighbors/leaflet_faces.hpp): upper and lower always, the tip
-  // and the root face within `layers` spacings of them. The face copies carry the face
-  // normal and the depth below it (quadratic ghost velocity); the tip and root copies use the
+  // Leaflets: in the leaflet frame (a along the centre segment, t across), a lattice
+  // of columns a = (i + 1/2) ds and rows t = -h + (j + 1/2) dt over the plate 0 < a < L,
+  // and body-fitted half arcs over the round tip, radii h - (l + 1/2) dt about the
+  // tip centre (continuing the plate's rows), points ~ds apart. (The lattice
+  // continued into the cap left the front of the tip a spacing deep without solid at
+  // odd row counts: the fluid there was 3.7 % short of the lattice summation density
+  // at 75 across.) Every site carries one copy per face it is within reach of
+  // (neighbors/leaflet_faces.hpp): upper and lower always, the tip and the root face
+  // within `layers` spacings of them. The face copies carry the face normal and the
+  // depth below it (quadratic ghost velocity); the tip and root copies use the
   // Shepard ghost (depth -1).
   const double h = 0.5 * s.leaflet_thickness, reach = layers * dx;
+  struct Site {
+    double a, t, area;
+  };
   for (int k = 0; k < 2; ++k) {
     const Vec2 r0 = g.leaflet_root(k), r1 = g.leaflet_tip(k);
     const double L = std::hypot(r1.x - r0.x, r1.y - r0.y);
@@ -296,24 +329,33 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
     const int ns = std::max(1, static_cast<int>(std::lround(L / dx)));
     const int nt = std::max(1, static_cast<int>(std::lround(s.leaflet_thickness / dx)));
     const double ds = L / ns, dt = s.leaflet_thickness / nt;
-    const int ncap = static_cast<int>(std::ceil(h / ds));
-    for (int i = -ncap; i < ns + ncap; ++i)
-      for (int j = 0; j < nt; ++j) {
-        const double a = (i + 0.5) * ds, t = -h + (j + 0.5) * dt;
-        const double x = r0.x + a * e.x + t * n.x, y = r0.y + a * e.y + t * n.y;
-        if (g.leaflet_distance(k, x, y) >= 0) continue;  // outside the leaflet (corners of the tip)
-        if (g.wall_distance(x, y) <= 0) continue;        // the root inside the wall is wall already
-        auto add_copy = [&](LeafletFace f, Vec2 nrm, double depth) {
-          b.add(g.wrap_x(x), y, Phase::wall, depth, nrm, ds * dt);  // mass of the area it stands for
-          b.ps.face.back() = leaflet_face_code(k, f);
-          ++c.leaflet;
-          ++c.wall;
-        };
-        add_copy(LeafletFace::upper, n, h - t);
-        add_copy(LeafletFace::lower, {-n.x, -n.y}, h + t);
-        if (a > L - reach) add_copy(LeafletFace::tip, {}, -1.0);
-        if (a < reach) add_copy(LeafletFace::root, {}, -1.0);
+    std::vector<Site> sites;
+    for (int i = 0; i < ns; ++i)
+      for (int j = 0; j < nt; ++j) sites.push_back({(i + 0.5) * ds, -h + (j + 0.5) * dt, ds * dt});
+    for (int l = 0;; ++l) {
+      const double r = h - (l + 0.5) * dt;
+      if (r < 0.25 * dt) break;  // odd row count: the centre row ends at the plate's last column
+      const int na = std::max(1, static_cast<int>(std::lround(std::numbers::pi * r / ds)));
+      for (int m = 0; m < na; ++m) {
+        const double phi = std::numbers::pi * ((m + 0.5) / na - 0.5);
+        sites.push_back({L + r * std::cos(phi), r * std::sin(phi), dt * std::numbers::pi * r / na});
       }
+    }
+    for (const Site& st : sites) {
+      const double a = st.a, t = st.t;
+      const double x = r0.x + a * e.x + t * n.x, y = r0.y + a * e.y + t * n.y;
+      if (g.wall_distance(x, y) <= 0) continue;  // the root inside the wall is wall already
+      auto add_copy = [&](LeafletFace f, Vec2 nrm, double depth) {
+        b.add(g.wrap_x(x), y, Phase::wall, depth, nrm, st.area);  // mass of the area it stands for
+        b.ps.face.back() = leaflet_face_code(k, f);
+        ++c.leaflet;
+        ++c.wall;
+      };
+      add_copy(LeafletFace::upper, n, h - t);
+      add_copy(LeafletFace::lower, {-n.x, -n.y}, h + t);
+      if (a > L - reach) add_copy(LeafletFace::tip, {}, -1.0);
+      if (a < reach) add_copy(LeafletFace::root, {}, -1.0);
+    }
   }
   c.fluid += fill_chamber_gaps(b, g, dx, support, fluid_site);
   if (counts) *counts = c;
