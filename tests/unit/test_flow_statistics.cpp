@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include "analysis/point_sampler.hpp"
 #include "analysis/steadiness.hpp"
@@ -19,7 +20,7 @@ TEST(Steadiness, PeriodicSignalIsSteadyOnceTwoWindowsSpanWholePeriods) {
   }
   const auto r = first_steady_time(t, {s}, 0.5, 1e-3);
   ASSERT_TRUE(r.has_value());
-  EXPECT_NEAR(r->time, 1.0, 1e-9);  // the first time two full windows exist
+  EXPECT_NEAR(r->time, 1.5, 1e-9);  // two full windows exist at 1 s, then the test holds for one window
 }
 
 TEST(Steadiness, DriftingSignalIsNotSteadyUntilTheDriftIsBelowTolerance) {
@@ -39,9 +40,64 @@ TEST(Steadiness, DriftingSignalIsNotSteadyUntilTheDriftIsBelowTolerance) {
     const double m1 = 2 - mean_exp(tt - 2 * w, tt - w), m2 = 2 - mean_exp(tt - w, tt);
     return std::abs(m2 - m1) / m2;
   };
-  EXPECT_GT(rel(r->time - 0.002), tol);
-  EXPECT_LE(rel(r->time), tol * (1 + 1e-6));
+  // It first passes at t* (the smooth drift is always significant, so only the size
+  // clause can pass it) and holds from then on: steady at t* + w.
+  EXPECT_GT(rel(r->time - w - 0.002), tol);
+  EXPECT_LE(rel(r->time - w), tol * (1 + 1e-6));
   EXPECT_FALSE(first_steady_time(t, {s}, w, 1e-9).has_value());
+}
+
+TEST(Steadiness, BatchMeansStandardErrorOfWhiteNoiseIsSigmaOverRootN) {
+  // Independent N(0, sigma^2) samples: the window mean has standard error sigma / sqrt(n)
+  // and the 8-batch estimate of it scatters by ~1 / sqrt(2 * 7) = 27 % (chi, 7 dof);
+  // averaged over 200 windows the ratio is 1 within 3 * 0.27 / sqrt(200) ~ 6 %.
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  const int n = 4001;  // samples per window, dt = 1 ms
+  double ratio = 0;
+  for (int rep = 0; rep < 200; ++rep) {
+    std::vector<double> t, s;
+    for (int k = 0; k < n; ++k) {
+      t.push_back(1e-3 * k);
+      s.push_back(1.0 + noise(rng));
+    }
+    ratio += window_statistics(t, s, 0.0, t.back()).standard_error / (0.3 / std::sqrt(n - 1.0));
+  }
+  // The trapezoidal mean weights the two end samples by half: negligible at n = 4001.
+  EXPECT_NEAR(ratio / 200, 1.0, 0.06);
+}
+
+TEST(Steadiness, FluctuatingStationarySignalPassesAndANoisyDriftDoesNot) {
+  // A stationary AR(1) signal (correlation time 50 ms, 10 % fluctuation) around 1 never
+  // settles to a 0.1 % change between 1 s windows, but its change is not significant:
+  // the test passes (and holds for a window) within a few windows. The same signal with
+  // a drift of 20 %/s -- a change between windows of 0.2 against sqrt(2) times the
+  // standard error of a 1 s window mean, 0.1 sqrt(2 tc / w) = 0.032, i.e. 4.5 -- is
+  // never steady.
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const double dt = 1e-3, tc = 0.05, phi = std::exp(-dt / tc), amp = 0.1;
+  std::vector<double> t, still, drift;
+  double x = 0;
+  for (int k = 0; k <= 10000; ++k) {
+    x = phi * x + std::sqrt(1 - phi * phi) * gauss(rng);
+    t.push_back(k * dt);
+    still.push_back(1.0 + amp * x);
+    drift.push_back(1.0 + 0.2 * t.back() + amp * x);
+  }
+  const auto r = first_steady_time(t, {still}, 1.0, 1e-3);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_GE(r->time, 3.0);  // two windows to compare, then one to hold
+  EXPECT_LT(r->time, 6.0);
+  EXPECT_GT(r->changes[0].relative, 1e-3);  // passed on significance, not on size
+  EXPECT_FALSE(first_steady_time(t, {drift}, 1.0, 1e-3).has_value());
+  // A smooth drift with no noise at all: the batch spread inside the windows comes from
+  // the trend itself. Batch means of a ramp a t deviate by (a w / 8)(i - 3.5), so
+  // SE = (a w / 8) sqrt(42 / (7 * 8)) and change / (sqrt 2 SE) = 8 / (sqrt 2 sqrt(0.75)) = 6.53.
+  std::vector<double> ramp;
+  for (double tt : t) ramp.push_back(1.0 + 0.05 * tt);
+  const auto c = window_changes_at(t, {ramp}, 1.0, t.size() - 1);
+  EXPECT_NEAR(c[0].significance, 8.0 / (std::sqrt(2.0) * std::sqrt(0.75)), 0.01);
 }
 
 TEST(PointSampler, ShepardInterpolationIsExactForLinearFieldsInsideALattice) {

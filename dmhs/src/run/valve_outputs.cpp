@@ -113,13 +113,19 @@ void ValveOutputs::update(Simulation& sim, const ProbeTable& probes) {
       const std::vector<std::vector<double>> signals = {probes.series("kinetic_energy_j_per_m"),
                                                         probes.series("sinus_kinetic_energy_j_per_m"),
                                                         probes.series("g_x_m_per_s2")};
-      const auto rel = relative_changes_at(T, signals, rs_.derived.steady_window, T.size() - 1);
-      bool ok = true;
-      for (double r : rel) ok = ok && r <= a.steady_tolerance;
-      if (ok) {
+      const auto changes = window_changes_at(T, signals, rs_.derived.steady_window, T.size() - 1);
+      // Steady once the test has held at every probe row for one window.
+      if (!all_pass(changes, a.steady_tolerance)) passing_since_ = -1;
+      else if (passing_since_ < 0) passing_since_ = t;
+      if (passing_since_ >= 0 && t - passing_since_ >= rs_.derived.steady_window - eps) {
         start = true;
         steady_time_ = t;
-        steady_changes_ = rel;
+        steady_changes_.clear();
+        steady_significance_.clear();
+        for (const auto& c : changes) {
+          steady_changes_.push_back(c.relative);
+          steady_significance_.push_back(c.significance);
+        }
       }
     }
     if (!start) return;
@@ -146,7 +152,9 @@ void ValveOutputs::update(Simulation& sim, const ProbeTable& probes) {
 
 nlohmann::json ValveOutputs::state() const {
   return {{"started", started_}, {"done", done_},          {"start", start_}, {"next_sample", next_sample_},
-          {"steady_time", steady_time_}, {"steady_changes", steady_changes_}, {"samples", samples_},
+          {"steady_time", steady_time_}, {"steady_changes", steady_changes_},
+          {"steady_significance", steady_significance_}, {"passing_since", passing_since_},
+          {"samples", samples_},
           {"su", su_},           {"sv", sv_},              {"sp", sp_},       {"st", st_},
           {"suu", suu_},         {"svv", svv_},            {"sw", sw_}};
 }
@@ -158,6 +166,8 @@ void ValveOutputs::restore(const nlohmann::json& j) {
   next_sample_ = j.at("next_sample");
   steady_time_ = j.at("steady_time");
   steady_changes_ = j.at("steady_changes").get<std::vector<double>>();
+  steady_significance_ = j.value("steady_significance", std::vector<double>{});
+  passing_since_ = j.value("passing_since", -1.0);
   samples_ = j.at("samples");
   su_ = j.at("su").get<std::vector<double>>();
   sv_ = j.at("sv").get<std::vector<double>>();
@@ -193,6 +203,11 @@ nlohmann::json ValveOutputs::metrics(const ProbeTable& probes) const {
     if (maxdev_from) *maxdev_from = worst;
     return n ? sum / n : 0.0;
   };
+  // Batch-means standard error of a time average over the statistics window (8
+  // batches; an underestimate when the batches are correlated).
+  auto standard_error_of = [&](const std::string& col) {
+    return window_statistics(T, probes.series(col), t0, t_end).standard_error;
+  };
   m["statistics_window_s"] = {t0, t_end};
   // When the test passes first over the whole record (also for runs with a fixed
   // averaging start or none): -1 if it never does.
@@ -204,9 +219,12 @@ nlohmann::json ValveOutputs::metrics(const ProbeTable& probes) const {
   m["first_steady_time_s"] = first ? first->time : -1.0;
   m["steady"] = {{"reached", steady_time_ >= 0 || (s.averaging.start.has_value() && started_)},
                  {"test", s.averaging.start ? "fixed start"
-                                            : "two-window means of the kinetic energy, the sinus kinetic energy and g"},
+                                            : "two-window means of the kinetic energy, the sinus kinetic energy and g: "
+                                              "relative change <= tolerance or change <= 2 batch-means standard "
+                                              "errors, held for one window (analysis/steadiness.hpp)"},
                  {"time_s", steady_time_},
                  {"relative_changes", steady_changes_},
+                 {"significance", steady_significance_},
                  {"window_s", d.steady_window},
                  {"tolerance", s.averaging.steady_tolerance}};
   m["averaging"] = {{"enabled", enabled_}, {"started", started_}, {"complete", done_},
@@ -220,15 +238,21 @@ nlohmann::json ValveOutputs::metrics(const ProbeTable& probes) const {
   const double drive = mean_of("driving_pressure_drop_pa");
   const double poiseuille = 3.0 * s.fluid.viscosity * U * d.length / (s.channel.half_width * s.channel.half_width);
   m["pressure_drop_pa"] = {{"driving_mean", drive},
+                           {"driving_standard_error", standard_error_of("driving_pressure_drop_pa")},
                            {"sections_mean", mean_of("section_pressure_drop_pa")},
+                           {"sections_standard_error", standard_error_of("section_pressure_drop_pa")},
                            {"plane_poiseuille_same_length", poiseuille},
                            {"valve_loss", drive - poiseuille},
                            {"sections_x_m", {x_up_, x_down_}}};
-  json probes_mean;
+  json probes_mean, probes_se;
   for (const char* p : {"upper_tip", "lower_tip", "chamber_centre"})
-    for (const char* q : {"u_m_per_s", "v_m_per_s", "p_pa"})
-      probes_mean[std::string(p) + "_" + q] = mean_of(std::string(p) + "_" + q);
+    for (const char* q : {"u_m_per_s", "v_m_per_s", "p_pa"}) {
+      const std::string col = std::string(p) + "_" + q;
+      probes_mean[col] = mean_of(col);
+      probes_se[col] = standard_error_of(col);
+    }
   m["probe_means"] = probes_mean;
+  m["probe_standard_errors"] = probes_se;
   return m;
 }
 

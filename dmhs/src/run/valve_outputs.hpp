@@ -56,6 +56,8 @@ class ValveOutputs {
   bool enabled_ = false, started_ = false, done_ = false;
   double start_ = 0, next_sample_ = 0, steady_time_ = -1;
   std::vector<double> steady_changes_;
+  std::vector<double> steady_significance_;  // change / sqrt(SE_1^2 + SE_2^2) per signal
+  double passing_since_ = -1;                // time since which the test has held [s], -1: not holding
   long long samples_ = 0;
   std::vector<double> su_, sv_, sp_, st_, suu_, svv_, sw_;
 };
