@@ -29,6 +29,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 
 add_subdirectory(dmhs)
+add_subdirectory(openfoam_cases)
 
 if(DMHS_BUILD_TESTS)
   enable_testing()

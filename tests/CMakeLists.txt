@@ -19,6 +19,7 @@ dmhs_gtest(dmhs_unit_tests
   unit/test_harmonic_fit.cpp
   unit/test_sph_terms.cpp
   unit/test_valve_geometry.cpp
+  unit/test_boundary_loop.cpp
   unit/test_valve_particles.cpp
   unit/test_flow_statistics.cpp)
 gtest_discover_tests(dmhs_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -2,13 +2,16 @@
 //   dmhs run SCENE.toml --out DIR [--set section.key=value ...]
 //   dmhs check SCENE.toml [--set ...]
 //   dmhs geometry SCENE.toml --out DIR [--set ...]
+//   dmhs foam generate SCENE.toml --out CASE [--level N] [--set ...]
+//   dmhs foam run CASE [--np K]
 // Exit codes: 0 success, 1 bad scene or input, 2 bad command line,
-// 3 simulation stopped by the stability guard, 4 output error.
+// 3 simulation stopped by the stability guard (or OpenFOAM run failed), 4 output error.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fmt/format.h>
 
 #include "core/version.hpp"
+#include "foam/foam_case.hpp"
 #include "io/geometry_export.hpp"
 #include "particles/initial_particles.hpp"
 #include "physics/physics_term.hpp"
@@ -77,6 +80,34 @@ int cmd_geometry(const std::string& scene, const std::vector<std::string>& sets,
   return 0;
 }
 
+int cmd_foam_generate(const std::string& scene, const std::vector<std::string>& sets, const fs::path& out, int level,
+                      double end_time, bool overwrite) {
+  const dmhs::ResolvedScene rs = dmhs::resolve(dmhs::read_scene_file(scene, sets));
+  dmhs::foam::GenerateOptions opt;
+  opt.out = out;
+  if (level >= 0) opt.level = level;
+  if (end_time > 0) opt.end_time = end_time;
+  opt.overwrite = overwrite;
+  const auto info = dmhs::foam::generate_case(rs, opt);
+  fmt::print("dmhs foam: case '{}' ({}, level {}, {} cells, end time {:g} s) written to {}; run it with `dmhs foam "
+             "run {}`\n",
+             rs.scene.name, info["boundary"].get<std::string>(), info["level"].get<int>(),
+             info["cells"].get<long long>(), info["end_time_s"].get<double>(), out.string(), out.string());
+  return 0;
+}
+
+int cmd_foam_run(const fs::path& dir, int np) {
+  const auto status = dmhs::foam::run_case({dir, np});
+  if (status["status"] != "ok") {
+    fmt::print(stderr, "dmhs foam: run FAILED: {}\n  the case is kept in {} (marked by FAILED)\n",
+               status["cause"].get<std::string>(), dir.string());
+    return 3;
+  }
+  fmt::print("dmhs foam: run finished (max Courant number {:.3g}); VTK in {}\n", status["max_courant"].get<double>(),
+             (dir / "VTK").string());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -109,6 +140,23 @@ int main(int argc, char** argv) {
   geometry->add_option("--out", out, "Output directory")->required();
   geometry->add_option("--set", sets, "Override a scene value: section.key=value (repeatable)");
 
+  auto* foam = app.add_subcommand("foam", "Generate and run the OpenFOAM reference case of a scene");
+  foam->require_subcommand(1);
+  int level = -1, np = 1;
+  double foam_end = 0;
+  fs::path case_dir;
+  auto* foam_generate = foam->add_subcommand("generate", "Write a complete OpenFOAM case (mesh, dictionaries, fields)");
+  foam_generate->add_option("scene", scene, "Scene file (TOML)")->required();
+  foam_generate->add_option("--out", out, "Case directory")->required();
+  foam_generate->add_option("--level", level, "Mesh level 0..3 (default: foam.level)")->check(CLI::Range(0, 3));
+  foam_generate->add_option("--end-time", foam_end, "Simulated time [s] (default: foam.end_time, then run.end_time)")
+      ->check(CLI::PositiveNumber);
+  foam_generate->add_option("--set", sets, "Override a scene value: section.key=value (repeatable)");
+  foam_generate->add_flag("--overwrite", overwrite, "Replace an existing case directory");
+  auto* foam_run = foam->add_subcommand("run", "Run a generated case with pimpleFoam and convert it to VTK");
+  foam_run->add_option("case", case_dir, "Case directory")->required()->check(CLI::ExistingDirectory);
+  foam_run->add_option("--np", np, "MPI processes (decomposePar + mpirun)")->check(CLI::Range(1, 1024));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -118,6 +166,8 @@ int main(int argc, char** argv) {
     if (*check) return cmd_check(scene, sets);
     if (*geometry) return cmd_geometry(scene, sets, out);
     if (*run) return cmd_run(scene, sets, out, threads, quiet, resume, overwrite);
+    if (*foam_generate) return cmd_foam_generate(scene, sets, out, level, foam_end, overwrite);
+    if (*foam_run) return cmd_foam_run(case_dir, np);
   } catch (const dmhs::SceneError& e) {
     fmt::print(stderr, "dmhs: scene error: {}\n", e.what());
     return 1;

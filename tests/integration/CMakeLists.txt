@@ -36,6 +36,7 @@ set(VALVE ${CMAKE_SOURCE_DIR}/reference_cases/valve_fixed_0.2.toml)
 bad_input(valve_small_chamber "valve.chamber_radius = 0.01 m must exceed geometry.half_width" ${VALVE} --set valve.chamber_radius=0.01)
 bad_input(valve_long_leaflet "the leaflet tips must lie inside the chamber" ${VALVE} --set valve.leaflet_length=0.05)
 bad_input(valve_thin_leaflet "valve.leaflet_thickness = 0.001 m is thinner than the kernel support minus one spacing.*allowed resolution.particles_across >= 40" ${VALVE} --set resolution.particles_across=30)
+bad_input(foam_bad_boundary "foam.boundary" ${SC}/base.toml --set foam.boundary=\"bogus\")
 bad_input(valve_key_in_channel "\\[valve\\]: only allowed with geometry.type" ${SC}/base.toml --set valve.chamber_radius=0.02)
 add_test(NAME cli_geometry_writes_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_geometry_outputs.sh ${DMHS_BIN} ${VALVE} ${OUT}/geometry)
 set_tests_properties(cli_bad_valve_small_chamber cli_bad_valve_long_leaflet cli_bad_valve_thin_leaflet
@@ -50,3 +51,14 @@ set_tests_properties(cli_bad_initial_file_missing PROPERTIES LABELS cli)
 add_test(NAME reports_tools_known_answers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_report_tools.py
   ${CMAKE_SOURCE_DIR}/reports)
 set_tests_properties(reports_tools_known_answers PROPERTIES LABELS cli)
+
+# OpenFOAM cases generated from the scenes (needs Debian's openfoam and gmsh, which
+# scripts/bootstrap installs).
+set(FOAM_CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_foam_case.sh)
+add_test(NAME foam_channel_matched_matches_poiseuille COMMAND ${FOAM_CHECK} poiseuille ${DMHS_BIN} ${SC}/foam_channel.toml ${OUT}/foam_channel)
+add_test(NAME foam_valve_level0_runs COMMAND ${FOAM_CHECK} valve ${DMHS_BIN} ${VALVE} ${OUT}/foam_valve)
+add_test(NAME foam_broken_case_reported_failed COMMAND ${FOAM_CHECK} broken ${DMHS_BIN} ${VALVE} ${OUT}/foam_broken)
+add_test(NAME cli_foam_help COMMAND ${DMHS_BIN} foam generate --help)
+set_tests_properties(cli_foam_help PROPERTIES PASS_REGULAR_EXPRESSION "--level")
+set_tests_properties(foam_channel_matched_matches_poiseuille foam_valve_level0_runs foam_broken_case_reported_failed
+  PROPERTIES LABELS foam TIMEOUT 600)

@@ -124,6 +124,17 @@ struct ReferenceSpec {
   double fit_window = 0;           // [s] window at the end of the run for amplitude/phase fits (0: one period)
 };
 
+/// [foam]: the OpenFOAM reference case generated from this scene (openfoam_cases/).
+struct FoamSpec {
+  std::string boundary = "matched";  // "matched": periodic + the particle run's forcing; "paper": inlet/outlet
+  double inlet_length = 0;           // paper: straight channel upstream of the junction [m] (0: derived 4 Z)
+  double outlet_length = 0;          // paper: straight channel downstream of the junction [m] (0: derived 12 Z)
+  std::string inlet_profile = "developed";  // paper: "uniform" or "developed" (plane Poiseuille) inlet velocity
+  double max_courant = 0.5;          // pimpleFoam's Courant limit for the adjustable time step
+  int level = 1;                     // mesh level (0..3, each halves the cell size)
+  double end_time = 0;               // [s] simulated time of the case (0: run.end_time)
+};
+
 struct Scene {
   std::string name;
   std::string description;
@@ -139,6 +150,7 @@ struct Scene {
   OutputSpec output;
   ReferenceSpec reference;
   AveragingSpec averaging;
+  FoamSpec foam;
 };
 
 std::string to_string(ForcingKind k);

@@ -201,6 +201,22 @@ void read_averaging(const toml::table& root, Scene& s) {
   sec.finish();
 }
 
+void read_foam(const toml::table& root, Scene& s) {
+  auto sec = section(root, "foam", false);
+  auto& f = s.foam;
+  f.boundary = sec.choice("boundary", {"matched", "paper"}, "matched");
+  f.inlet_length = sec.number("inlet_length", Range::non_negative(), "m", 0.0);
+  f.outlet_length = sec.number("outlet_length", Range::non_negative(), "m", 0.0);
+  f.inlet_profile = sec.choice("inlet_profile", {"uniform", "developed"}, "developed");
+  f.max_courant = sec.number("max_courant", Range::open_closed(0, 100), "", 0.5);
+  f.level = static_cast<int>(sec.integer("level", 0, 3, 1));
+  f.end_time = sec.number("end_time", Range::non_negative(), "s", 0.0);
+  sec.finish();
+  if (f.boundary == "paper" && s.forcing.kind != ForcingKind::flux_controlled)
+    throw SceneError("foam.boundary = \"paper\": a fixed inlet velocity needs a steady mean velocity; allowed with "
+                     "forcing.type = \"flux_controlled\" (use \"matched\" for the others)");
+}
+
 void read_run(const toml::table& root, Scene& s) {
   auto sec = section(root, "run", true);
   s.run.end_time = sec.number("end_time", Range::positive(), "s");
@@ -240,7 +256,7 @@ void read_reference(const toml::table& root, Scene& s) {
 Scene build_scene(const toml::table& root) {
   static const std::vector<std::string> sections = {"scene",      "fluid",    "geometry", "forcing", "initial",
                                                     "resolution", "numerics", "run",      "output",  "reference",
-                                                    "valve",      "averaging", "derived"};
+                                                    "valve",      "averaging", "foam",     "derived"};
   for (const auto& [k, v] : root) {
     bool ok = false;
     for (const auto& s : sections) ok = ok || s == k.str();
@@ -264,6 +280,7 @@ Scene build_scene(const toml::table& root) {
   read_output(root, s);
   read_reference(root, s);
   read_averaging(root, s);
+  read_foam(root, s);
   // [derived] is written by `dmhs run` into scene.resolved.toml for the record; it is
   // recomputed from the inputs above on every read and never trusted.
   return s;

@@ -84,6 +84,13 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
     if (s.averaging.start) a.insert("start", *s.averaging.start);
     root.insert("averaging", a);
   }
+  root.insert("foam", toml::table{{"boundary", s.foam.boundary},
+                                  {"inlet_length", s.foam.inlet_length},
+                                  {"outlet_length", s.foam.outlet_length},
+                                  {"inlet_profile", s.foam.inlet_profile},
+                                  {"max_courant", s.foam.max_courant},
+                                  {"level", s.foam.level},
+                                  {"end_time", s.foam.end_time}});
   root.insert("derived", toml::table{{"dx", d.dx},
                                      {"length", d.length},
                                      {"columns", d.columns},

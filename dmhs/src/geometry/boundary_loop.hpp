@@ -1,0 +1,40 @@
+#pragma once
+// The fluid domain's outline over one period as exact primitives (straight segments
+// and circular arcs), one closed counter-clockwise loop: the lower wall from
+// (0, -Z) to (Lx, -Z), the outlet section x = Lx, the upper wall back to (0, Z),
+// the inlet section x = 0. This is what the mesh generator (openfoam_cases/) meshes,
+// so that mesh and particles see the same shapes; every segment carries the patch
+// it belongs to.
+#include <string>
+#include <vector>
+
+#include "geometry/valve_geometry.hpp"
+
+namespace dmhs {
+
+struct BoundarySegment {
+  enum class Kind { line, arc };
+  Kind kind = Kind::line;
+  Vec2 from, to;
+  Vec2 centre;       // arc only
+  bool ccw = true;   // arc only: counter-clockwise from `from` to `to` about `centre`
+  std::string patch;  // "walls", "leaflets", "inlet" or "outlet"
+
+  /// Point at parameter s in [0, 1] along the segment (uniform in angle on arcs).
+  Vec2 at(double s) const;
+  /// Signed sweep angle of an arc [rad] (positive counter-clockwise), 0 for a line.
+  double sweep() const;
+  double length() const;
+};
+
+/// The plane channel |y| < Z, 0 <= x <= Lx.
+std::vector<BoundarySegment> channel_boundary_loop(double half_width, double length);
+
+/// The valve: channel, chamber arcs, root fillets and both leaflets (plates with a
+/// flat root face and a round tip). Needs root fillets (without them the pocket
+/// beside a leaflet touches the channel only at the junction point, and the loop is
+/// not simple) and leaflets parallel to the axis: throws std::invalid_argument
+/// naming the parameter otherwise.
+std::vector<BoundarySegment> valve_boundary_loop(const ValveGeometry& g);
+
+}  // namespace dmhs

@@ -1,0 +1,250 @@
+#include "foam/foam_case.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+#include "analysis/channel_reference.hpp"
+#include "foam/foam_dictionaries.hpp"
+#include "foam/foam_fields.hpp"
+#include "foam/foam_tools.hpp"
+#include "geometry/boundary_loop.hpp"
+#include "geometry/domain_shape.hpp"
+#include "io/atomic_file.hpp"
+
+namespace dmhs::foam {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string tail(const fs::path& f, std::size_t lines) {
+  const std::string s = slurp(f);
+  std::size_t pos = s.size(), n = 0;
+  while (pos > 0 && n <= lines) {
+    --pos;
+    if (s[pos] == '\n') ++n;
+  }
+  return s.substr(pos);
+}
+
+void step(const fs::path& dir, int rc, const std::string& what, const std::string& log) {
+  if (rc != 0)
+    throw std::runtime_error(fmt::format("{} failed (exit {}); see {}:\n{}", what, rc, (dir / log).string(),
+                                         tail(dir / log, 12)));
+}
+
+}  // namespace
+
+MeshSizes mesh_sizes(const ResolvedScene& rs, int level) {
+  const double Z = rs.scene.channel.half_width, scale = std::ldexp(1.0, -level);
+  MeshSizes m;
+  m.core = Z / 6 * scale;
+  m.wall = m.core / 3;
+  m.wall_band = Z / 3;
+  if (rs.scene.geometry == GeometryKind::valve) {
+    m.tip = m.core / 6;
+    m.tip_band = 2 * rs.scene.valve.leaflet_thickness;
+  }
+  // Nodes on the sections: the mean size over the bump-graded section is about
+  // h_core / 1.6 (measured on the gmsh distribution with coefficient 0.3).
+  m.section_nodes = static_cast<int>(std::ceil(2 * Z / (m.core / 1.6))) + 1;
+  m.thickness = m.core;
+  return m;
+}
+
+nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt) {
+  const Scene& s = rs.scene;
+  const int level = opt.level.value_or(s.foam.level);
+  if (level < 0 || level > 3) throw std::runtime_error(fmt::format("--level {}: allowed 0..3", level));
+  const bool periodic = s.foam.boundary == "matched";
+  if (s.forcing.kind != ForcingKind::flux_controlled)
+    throw std::runtime_error(
+        "forcing.type: the OpenFOAM cases drive the flow with meanVelocityForce (flux control); allowed "
+        "\"flux_controlled\" (constant and sinusoidal g need a coded source, which Debian's OpenFOAM cannot compile)");
+  if (!periodic) throw std::runtime_error("foam.boundary = \"paper\": not implemented yet; allowed \"matched\"");
+  require_gmsh();
+  require_openfoam();
+  if (fs::exists(opt.out)) {
+    if (!opt.overwrite)
+      throw std::runtime_error(fmt::format("{} exists; choose a new --out or pass --overwrite", opt.out.string()));
+    fs::remove_all(opt.out);
+  }
+  fs::create_directories(opt.out / "system");
+  fs::create_directories(opt.out / "constant");
+  fs::create_directories(opt.out / "0");
+  const fs::path dir = opt.out;
+
+  // Geometry: the boundary loop of the same periodic length the particle run uses.
+  const DomainShape shape(rs);
+  std::vector<BoundarySegment> loop;
+  std::vector<Vec2> tips;
+  std::vector<Vec3> probes;
+  if (const ValveGeometry* g = shape.valve()) {
+    loop = valve_boundary_loop(*g);
+    const double h = 0.5 * g->spec().leaflet_thickness;
+    for (int k = 0; k < 2; ++k) {
+      tips.push_back(g->leaflet_tip(k));
+      const Vec2 r0 = g->leaflet_root(k), r1 = g->leaflet_tip(k);
+      const double L = std::hypot(r1.x - r0.x, r1.y - r0.y);
+      probes.push_back({r1.x + (h + rs.derived.dx) * (r1.x - r0.x) / L, r1.y + (h + rs.derived.dx) * (r1.y - r0.y) / L, 0});
+    }
+    probes.push_back({g->chamber_x(), 0.0, 0});
+  } else {
+    loop = channel_boundary_loop(s.channel.half_width, shape.length());
+    probes.push_back({0.5 * shape.length(), 0.0, 0});
+  }
+  const MeshSizes sizes = mesh_sizes(rs, level);
+  for (auto& p : probes) p[2] = 0.5 * sizes.thickness;
+
+  CaseSetup c;
+  c.periodic = periodic;
+  c.nu = s.fluid.viscosity / s.fluid.density;
+  c.mean_velocity = s.forcing.mean_velocity;
+  c.section_shift = shape.length();
+  c.end_time = opt.end_time.value_or(s.foam.end_time > 0 ? s.foam.end_time : s.run.end_time);
+  c.write_interval = c.end_time / std::max(1, s.output.snapshots);
+  c.average_start = s.averaging.enabled ? std::max(0.0, c.end_time - s.averaging.window) : 0.75 * c.end_time;
+  c.max_courant = s.foam.max_courant;
+  c.initial_dt = 0.1 * s.foam.max_courant * sizes.wall / std::max(1e-12, 1.5 * c.mean_velocity);
+  // Viscous cap nu dt / h_wall^2 <= 10: in slow flows the Courant limit alone let
+  // pimpleFoam's PISO loop drift into a spurious transverse flow (75 % of U in plane
+  // Poiseuille flow at a viscous number of about 46, level 2 of the 1 mm test channel;
+  // clean at about 23 and below). Inactive in the valve scenes (viscous number ~0.004).
+  c.max_dt = std::min(c.write_interval, 10 * sizes.wall * sizes.wall / c.nu);
+  c.probes = probes;
+  c.has_leaflets = shape.valve() != nullptr;
+
+  write_text_atomic(dir / "system/controlDict", control_dict(c));
+  write_text_atomic(dir / "system/fvSchemes", fv_schemes());
+  write_text_atomic(dir / "system/fvSolution", fv_solution());
+  write_text_atomic(dir / "constant/transportProperties", transport_properties(c));
+  write_text_atomic(dir / "constant/turbulenceProperties", turbulence_properties());
+  write_text_atomic(dir / "constant/fvOptions", fv_options(c));
+
+  // Mesh: gmsh from the boundary loop, converted by gmshToFoam, patch types set.
+  write_text_atomic(dir / "mesh.geo", gmsh_geo(loop, sizes, tips));
+  step(dir, run_shell(dir, "gmsh -3 mesh.geo -format msh2 -o mesh.msh", "log.gmsh"), "gmsh", "log.gmsh");
+  step(dir, run_in_openfoam(dir, "gmshToFoam mesh.msh -case .", "log.gmshToFoam"), "gmshToFoam", "log.gmshToFoam");
+  const fs::path boundary = dir / "constant/polyMesh/boundary";
+  write_text_atomic(boundary, retype_boundary(slurp(boundary), c));
+  write_text_atomic(dir / "0/p", pressure_field(c));
+  write_text_atomic(dir / "0/U", velocity_field(c, "uniform (0 0 0)", "uniform (0 0 0)"));
+
+  step(dir, run_in_openfoam(dir, "checkMesh -case .", "log.checkMesh"), "checkMesh", "log.checkMesh");
+  const std::string check = slurp(dir / "log.checkMesh");
+  if (check.find("Mesh OK.") == std::string::npos)
+    throw std::runtime_error(fmt::format("checkMesh did not pass; see {}:\n{}", (dir / "log.checkMesh").string(),
+                                         tail(dir / "log.checkMesh", 20)));
+  std::smatch m;
+  long long cells = 0;
+  if (std::regex_search(check, m, std::regex(R"(cells:\s+(\d+))"))) cells = std::stoll(m[1].str());
+
+  // Initial state: the particle run's (analysis/channel_reference.hpp), u(y) in the
+  // channel strip |y| < Z and rest in the chamber caps.
+  step(dir, run_in_openfoam(dir, "postProcess -func writeCellCentres -time 0 -case .", "log.writeCellCentres"),
+       "postProcess writeCellCentres", "log.writeCellCentres");
+  const auto centres = read_internal_vectors(dir / "0/C");
+  const auto u0 = initial_profile(rs);
+  std::vector<Vec3> U(centres.size(), Vec3{0, 0, 0});
+  const double Z = s.channel.half_width;
+  for (std::size_t i = 0; i < centres.size(); ++i)
+    if (std::abs(centres[i][1]) < Z) U[i][0] = u0(centres[i][1]);
+  write_text_atomic(dir / "0/U", velocity_field(c, nonuniform_vectors(U), "uniform (0 0 0)"));
+  for (const char* f : {"C", "Cx", "Cy", "Cz", "V"}) fs::remove(dir / "0" / f);
+
+  nlohmann::json info{{"scene", s.name},
+                      {"geometry", s.geometry == GeometryKind::valve ? "valve" : "channel"},
+                      {"boundary", s.foam.boundary},
+                      {"level", level},
+                      {"cells", cells},
+                      {"cell_size_m", {{"core", sizes.core}, {"wall", sizes.wall}, {"tip", sizes.tip}}},
+                      {"periodic_length_m", shape.length()},
+                      {"half_width_m", Z},
+                      {"nu_m2_per_s", c.nu},
+                      {"density_kg_per_m3", s.fluid.density},
+                      {"mean_velocity_m_per_s", c.mean_velocity},
+                      {"initial_velocity", to_string(s.initial.velocity)},
+                      {"end_time_s", c.end_time},
+                      {"average_start_s", c.average_start},
+                      {"max_courant", c.max_courant},
+                      {"probes_m", probes}};
+  write_text_atomic(dir / "dmhs_case.json", info.dump(2) + "\n");
+  return info;
+}
+
+nlohmann::json run_case(const RunCaseOptions& opt) {
+  const fs::path dir = opt.dir;
+  if (!fs::exists(dir / "dmhs_case.json"))
+    throw std::runtime_error(fmt::format("{}: not a case made by `dmhs foam generate` (no dmhs_case.json)", dir.string()));
+  require_openfoam();
+  const auto info = nlohmann::json::parse(slurp(dir / "dmhs_case.json"));
+  fs::remove(dir / "FAILED");
+  nlohmann::json status{{"status", "ok"}};
+  auto fail = [&](const std::string& cause) {
+    status = {{"status", "failed"}, {"cause", cause}, {"log", (dir / "log.pimpleFoam").string()}};
+    write_text_atomic(dir / "FAILED", cause + "\n");
+    write_text_atomic(dir / "status.json", status.dump(2) + "\n");
+    return status;
+  };
+  int rc = 0;
+  if (opt.np > 1) {
+    write_text_atomic(dir / "system/decomposeParDict",
+                      foam_header("dictionary", "decomposeParDict", "system") +
+                          fmt::format("numberOfSubdomains {};\nmethod scotch;\n", opt.np));
+    step(dir, run_in_openfoam(dir, "decomposePar -force -case .", "log.decomposePar"), "decomposePar",
+         "log.decomposePar");
+    rc = run_in_openfoam(dir, fmt::format("mpirun --allow-run-as-root --oversubscribe -np {} pimpleFoam -parallel -case .", opt.np),
+                         "log.pimpleFoam");
+  } else {
+    rc = run_in_openfoam(dir, "pimpleFoam -case .", "log.pimpleFoam");
+  }
+  // The log: Courant numbers, residuals, NaN.
+  const std::string log = slurp(dir / "log.pimpleFoam");
+  double max_co = 0, max_residual = 0;
+  const std::regex co(R"(Courant Number mean: \S+ max: (\S+))"), res(R"(Initial residual = (\S+),)");
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), co); it != std::sregex_iterator(); ++it)
+    max_co = std::max(max_co, std::stod((*it)[1].str()));
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), res); it != std::sregex_iterator(); ++it) {
+    const std::string v = (*it)[1].str();
+    max_residual = std::max(max_residual, v.find("nan") != std::string::npos ? 1e300 : std::stod(v));
+  }
+  status["max_courant"] = max_co;
+  status["max_initial_residual"] = max_residual;
+  const double limit = info.value("max_courant", 0.5);
+  const bool nan = std::regex_search(log, std::regex(R"((^|[^a-zA-Z])-?nan([^a-zA-Z]|$))", std::regex::icase));
+  if (nan) return fail("NaN in the solution (see log.pimpleFoam): the run diverged; lower foam.max_courant or refine");
+  if (rc != 0)
+    return fail(fmt::format("pimpleFoam crashed (exit {}); last lines of log.pimpleFoam:\n{}", rc,
+                            tail(dir / "log.pimpleFoam", 8)));
+  if (max_residual > 1.0)
+    return fail(fmt::format("diverging residuals: an initial residual reached {:.3g} (> 1); lower foam.max_courant",
+                            max_residual));
+  // PISO mode (one outer corrector) is stable and time-accurate for Co <= 1. The
+  // adjustable time step lags a flow that speeds up (0.59 measured against a 0.5
+  // target in a start from rest), so only the PISO limit itself fails the run.
+  if (max_co > 1.0)
+    return fail(fmt::format("Courant number {:.3g} above the limit (foam.max_courant = {:.3g}; pimpleFoam in PISO "
+                            "mode needs <= 1)",
+                            max_co, limit));
+  if (opt.np > 1)
+    step(dir, run_in_openfoam(dir, "reconstructPar -case .", "log.reconstructPar"), "reconstructPar",
+         "log.reconstructPar");
+  step(dir, run_in_openfoam(dir, "foamToVTK -case . -noFaceZones", "log.foamToVTK"), "foamToVTK", "log.foamToVTK");
+  write_text_atomic(dir / "status.json", status.dump(2) + "\n");
+  return status;
+}
+
+}  // namespace dmhs::foam

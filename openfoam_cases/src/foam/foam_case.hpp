@@ -1,0 +1,43 @@
+#pragma once
+// `dmhs foam generate` and `dmhs foam run`: an OpenFOAM case made from the very scene
+// the particle run reads (same resolved periodic length, geometry, fluid, forcing and
+// initial state), meshed with gmsh from the shared boundary loop, run with pimpleFoam.
+#include <filesystem>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "foam/gmsh_geo.hpp"
+#include "scene/resolved_scene.hpp"
+
+namespace dmhs::foam {
+
+/// Cell sizes of mesh level L (each level halves every size):
+///   h_core = Z / (6 2^L), h_wall = h_core / 3 within Z / 3 of the walls and leaflets,
+///   h_tip = h_core / 6 within 2 t of the leaflet tips.
+MeshSizes mesh_sizes(const ResolvedScene& rs, int level);
+
+struct GenerateOptions {
+  std::filesystem::path out;
+  std::optional<int> level;        // overrides foam.level
+  std::optional<double> end_time;  // overrides foam.end_time / run.end_time [s]
+  bool overwrite = false;
+};
+
+/// Writes the complete case into opt.out (mesh through gmsh + gmshToFoam, checkMesh,
+/// dictionaries, initial fields, dmhs_case.json). Throws std::runtime_error naming
+/// the failing step (and its log) or the unsupported scene setting.
+nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt);
+
+struct RunCaseOptions {
+  std::filesystem::path dir;
+  int np = 1;  // > 1: decomposePar + mpirun -np K
+};
+
+/// Runs pimpleFoam on a generated case and converts the results to VTK. The log is
+/// checked for a crash, NaN, diverging residuals and Courant numbers above the
+/// limit; a failed run keeps the case, writes FAILED (the cause) and status.json
+/// {"status": "failed", "cause": ...}. Returns the status object.
+nlohmann::json run_case(const RunCaseOptions& opt);
+
+}  // namespace dmhs::foam

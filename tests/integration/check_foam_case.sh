@@ -1,0 +1,48 @@
+#!/bin/bash
+# OpenFOAM case checks through the command line (label "foam"):
+#   check_foam_case.sh poiseuille DMHS SCENE OUT   channel, matched, level 1: exact Poiseuille within 0.5 %
+#   check_foam_case.sh valve      DMHS SCENE OUT   valve, level 0: checkMesh passes, a short run ends ok, finite fields
+#   check_foam_case.sh broken     DMHS SCENE OUT   a Courant limit far too high: reported as failed, with the cause
+set -u
+mode=$1 dmhs=$2 scene=$3 out=$4
+here=$(cd "$(dirname "$0")" && pwd)
+fail() { echo "FAIL: $*"; exit 1; }
+rm -rf "$out"
+case $mode in
+  poiseuille)
+    "$dmhs" foam generate "$scene" --out "$out" --level 1 || fail "generate"
+    "$dmhs" foam run "$out" || fail "run"
+    /usr/bin/python3 "$here/check_foam_poiseuille.py" "$out" 0.005 || fail "Poiseuille profile"
+    ;;
+  valve)
+    "$dmhs" foam generate "$scene" --out "$out" --level 0 --end-time 0.02 || fail "generate"
+    grep -q "Mesh OK." "$out/log.checkMesh" || fail "checkMesh"
+    "$dmhs" foam run "$out" || fail "run"
+    grep -q '"status": "ok"' "$out/status.json" || fail "status"
+    /usr/bin/python3 - "$out" <<'PY' || fail "fields not finite"
+import glob, sys
+import numpy as np, vtk
+from vtk.util.numpy_support import vtk_to_numpy
+files = glob.glob(sys.argv[1] + "/VTK/*_*/internal.vtu")
+assert len(files) >= 2, files
+for f in files:
+    r = vtk.vtkXMLUnstructuredGridReader(); r.SetFileName(f); r.Update()
+    d = r.GetOutput().GetCellData()
+    for name in ("U", "p"):
+        a = vtk_to_numpy(d.GetArray(name))
+        assert np.all(np.isfinite(a)), (f, name)
+print(f"{len(files)} VTK time steps, U and p finite")
+PY
+    ;;
+  broken)
+    "$dmhs" foam generate "$scene" --out "$out" --level 0 --end-time 0.05 --set foam.max_courant=5 || fail "generate"
+    "$dmhs" foam run "$out"; rc=$?
+    [ $rc -eq 3 ] || fail "exit status $rc, expected 3"
+    [ -f "$out/FAILED" ] || fail "no FAILED marker"
+    grep -Eq "Courant number .* above the limit|NaN|diverging" "$out/FAILED" || fail "cause not named: $(cat "$out/FAILED")"
+    grep -q '"status": "failed"' "$out/status.json" || fail "status.json"
+    echo "reported: $(cat "$out/FAILED")"
+    ;;
+  *) fail "unknown mode $mode" ;;
+esac
+echo "ok: $mode"

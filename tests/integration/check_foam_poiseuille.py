@@ -1,0 +1,46 @@
+#!/usr/bin/python3
+"""Sanity check of a generated OpenFOAM channel case (matched: cyclic ends +
+meanVelocityForce): the last time's cell velocities against exact plane Poiseuille
+flow of the same mean velocity, u(y) = 1.5 U (1 - y^2 / Z^2).
+
+Usage: check_foam_poiseuille.py CASE MAX_REL_L2
+Reads CASE/dmhs_case.json (Z, U) and CASE/VTK (foamToVTK output), prints the relative
+L2 error over the cells and exits 1 when it exceeds MAX_REL_L2."""
+import glob
+import json
+import os
+import re
+import sys
+
+import numpy as np
+import vtk
+from vtk.util.numpy_support import vtk_to_numpy
+
+
+def main():
+    case, limit = sys.argv[1], float(sys.argv[2])
+    info = json.load(open(os.path.join(case, "dmhs_case.json")))
+    Z, U = info["half_width_m"], info["mean_velocity_m_per_s"]
+    steps = sorted(glob.glob(os.path.join(case, "VTK", "*_*", "internal.vtu")),
+                   key=lambda p: int(re.search(r"_(\d+)/internal.vtu$", p).group(1)))
+    if not steps:
+        sys.exit(f"no VTK output under {case}/VTK")
+    r = vtk.vtkXMLUnstructuredGridReader()
+    r.SetFileName(steps[-1])
+    r.Update()
+    grid = r.GetOutput()
+    centres = vtk.vtkCellCenters()
+    centres.SetInputData(grid)
+    centres.Update()
+    y = vtk_to_numpy(centres.GetOutput().GetPoints().GetData())[:, 1]
+    u = vtk_to_numpy(grid.GetCellData().GetArray("U"))
+    exact = 1.5 * U * (1 - (y / Z) ** 2)
+    err = np.sqrt(np.sum((u[:, 0] - exact) ** 2) / np.sum(exact ** 2))
+    transverse = np.sqrt(np.mean(u[:, 1] ** 2)) / U
+    print(f"{steps[-1]}: {len(y)} cells, relative L2 error of u(y) {err:.3e} (limit {limit:g}), "
+          f"transverse rms / U {transverse:.2e}")
+    sys.exit(0 if err <= limit and transverse <= limit else 1)
+
+
+if __name__ == "__main__":
+    main()
