@@ -17,7 +17,7 @@ ValveSpec default_spec() {
 }
 
 // Shoelace area of the loop sampled every `step` metres along each segment.
-double loop_area(const std::vector<BoundarySegment>& loop, double step) {
+double sampled_area(const std::vector<BoundarySegment>& loop, double step) {
   double a = 0;
   for (const auto& s : loop) {
     const int n = std::max(1, static_cast<int>(std::ceil(s.length() / step)));
@@ -54,7 +54,7 @@ TEST(BoundaryLoop, ValveLoopIsClosedAndLiesOnTheAnalyticBoundary) {
 TEST(BoundaryLoop, ValveLoopEnclosesTheFluidArea) {
   const ValveGeometry g{default_spec()};
   const auto loop = valve_boundary_loop(g);
-  const double area = loop_area(loop, 1e-6);
+  const double area = sampled_area(loop, 1e-6);
   double perimeter = 0;
   for (const auto& s : loop) perimeter += s.length();
   // Fluid area by counting grid cells of spacing hgrid whose centre is fluid: the
@@ -66,13 +66,16 @@ TEST(BoundaryLoop, ValveLoopEnclosesTheFluidArea) {
       if (g.region(x, y) == Region::fluid) ++fluid;
   const double counted = static_cast<double>(fluid) * hgrid * hgrid;
   EXPECT_GT(area, 0.0);  // counter-clockwise
+  // The exact area (lines and arcs) against the polygon of 1 um chords: the chords cut
+  // each arc of radius r by about (1 um)^2 / (12 r) per unit length.
+  EXPECT_NEAR(loop_area(loop), area, 1e-12 * perimeter / 12 / 5e-4);
   EXPECT_NEAR(area, counted, 0.5 * perimeter * hgrid);
 }
 
 TEST(BoundaryLoop, ChannelLoopIsTheRectangle) {
   const auto loop = channel_boundary_loop(0.0125, 0.004);
   ASSERT_EQ(loop.size(), 4u);
-  EXPECT_NEAR(loop_area(loop, 1e-4), 0.025 * 0.004, 1e-15);
+  EXPECT_NEAR(sampled_area(loop, 1e-4), 0.025 * 0.004, 1e-15);
   EXPECT_EQ(loop[1].patch, "outlet");
   EXPECT_EQ(loop[3].patch, "inlet");
 }

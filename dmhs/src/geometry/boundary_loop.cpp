@@ -49,6 +49,21 @@ double BoundarySegment::length() const {
   return std::hypot(from.x - centre.x, from.y - centre.y) * std::abs(sweep());
 }
 
+double loop_area(const std::vector<BoundarySegment>& loop) {
+  double twice = 0;
+  for (const auto& s : loop) {
+    if (s.kind == BoundarySegment::Kind::line) {
+      twice += s.from.x * s.to.y - s.to.x * s.from.y;
+      continue;
+    }
+    const double r = std::hypot(s.from.x - s.centre.x, s.from.y - s.centre.y);
+    const double a0 = std::atan2(s.from.y - s.centre.y, s.from.x - s.centre.x), a1 = a0 + s.sweep();
+    twice += r * r * (a1 - a0) +
+             r * (s.centre.x * (std::sin(a1) - std::sin(a0)) - s.centre.y * (std::cos(a1) - std::cos(a0)));
+  }
+  return 0.5 * twice;
+}
+
 std::vector<BoundarySegment> channel_boundary_loop(double Z, double Lx) {
   return {line({0, -Z}, {Lx, -Z}, "walls"), line({Lx, -Z}, {Lx, Z}, "outlet"), line({Lx, Z}, {0, Z}, "walls"),
           line({0, Z}, {0, -Z}, "inlet")};

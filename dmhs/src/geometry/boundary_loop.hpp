@@ -27,6 +27,11 @@ struct BoundarySegment {
   double length() const;
 };
 
+/// Area enclosed by a closed loop [m^2] (exact for lines and arcs:
+/// A = 1/2 sum of the integrals of x dy - y dx; an arc of radius r about (cx, cy) from
+/// angle a0 to a1 contributes r^2 (a1 - a0) + r (cx (sin a1 - sin a0) - cy (cos a1 - cos a0))).
+double loop_area(const std::vector<BoundarySegment>& loop);
+
 /// The plane channel |y| < Z, 0 <= x <= Lx.
 std::vector<BoundarySegment> channel_boundary_loop(double half_width, double length);
 

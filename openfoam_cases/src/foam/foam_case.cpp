@@ -112,7 +112,11 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
   CaseSetup c;
   c.periodic = periodic;
   c.nu = s.fluid.viscosity / s.fluid.density;
-  c.mean_velocity = s.forcing.mean_velocity;
+  // The particle run's controller holds the flow rate Q = (integral of u over the fluid) / Lx
+  // at 2 Z U; meanVelocityForce holds the volume mean of u, so its target is
+  // U 2 Z Lx / A_fluid (A_fluid > 2 Z Lx by the chamber caps, less the leaflets).
+  const double fluid_area = loop_area(loop);
+  c.mean_velocity = s.forcing.mean_velocity * 2 * s.channel.half_width * shape.length() / fluid_area;
   c.section_shift = shape.length();
   c.end_time = opt.end_time.value_or(s.foam.end_time > 0 ? s.foam.end_time : s.run.end_time);
   c.write_interval = c.end_time / std::max(1, s.output.snapshots);
@@ -175,7 +179,9 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
                       {"half_width_m", Z},
                       {"nu_m2_per_s", c.nu},
                       {"density_kg_per_m3", s.fluid.density},
-                      {"mean_velocity_m_per_s", c.mean_velocity},
+                      {"mean_velocity_m_per_s", s.forcing.mean_velocity},
+                      {"fluid_area_m2", fluid_area},
+                      {"volume_mean_velocity_target_m_per_s", c.mean_velocity},
                       {"initial_velocity", to_string(s.initial.velocity)},
                       {"end_time_s", c.end_time},
                       {"average_start_s", c.average_start},

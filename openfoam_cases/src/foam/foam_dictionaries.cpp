@@ -132,8 +132,8 @@ std::string fv_options(const CaseSetup& c) {
   if (!c.periodic) return foam_header("dictionary", "fvOptions", "constant");
   return foam_header("dictionary", "fvOptions", "constant") +
          fmt::format(R"foam(// The particle run's flux controller: a uniform body force adjusted every step so that
-// the volume-mean x velocity stays at the target (the flow rate per width / 2Z in the
-// channel strip for the same volume).
+// the volume-mean x velocity stays at Ubar = U 2 Z Lx / A_fluid, i.e. the flow rate
+// through a section at 2 Z U, as in the particle run.
 drive
 {{
     type            meanVelocityForce;

@@ -13,7 +13,7 @@ namespace dmhs::foam {
 struct CaseSetup {
   bool periodic = true;        // matched: inlet/outlet are a cyclicAMI pair
   double nu = 0;               // kinematic viscosity [m^2/s]
-  double mean_velocity = 0;    // flux target (matched) or inlet mean velocity (paper) [m/s]
+  double mean_velocity = 0;    // volume-mean x velocity target (matched) or inlet mean velocity (paper) [m/s]
   double section_shift = 0;    // outlet x - inlet x [m] (translation of the periodic pair)
   double end_time = 0;         // [s]
   double write_interval = 0;   // [s]
