@@ -35,11 +35,11 @@ print(f"{len(files)} VTK time steps, U and p finite")
 PY
     ;;
   broken)
-    "$dmhs" foam generate "$scene" --out "$out" --level 0 --end-time 0.05 --set foam.max_courant=5 || fail "generate"
+    "$dmhs" foam generate "$scene" --out "$out" --level 0 --end-time 0.5 --set foam.max_courant=5 || fail "generate"
     "$dmhs" foam run "$out"; rc=$?
     [ $rc -eq 3 ] || fail "exit status $rc, expected 3"
     [ -f "$out/FAILED" ] || fail "no FAILED marker"
-    grep -Eq "Courant number .* above the limit|NaN|diverging" "$out/FAILED" || fail "cause not named: $(cat "$out/FAILED")"
+    grep -Eq "Courant number .* above the limit|NaN|diverg" "$out/FAILED" || fail "cause not named: $(cat "$out/FAILED")"
     grep -q '"status": "failed"' "$out/status.json" || fail "status.json"
     echo "reported: $(cat "$out/FAILED")"
     ;;

@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """Sanity check of a generated OpenFOAM channel case (matched: cyclic ends +
 meanVelocityForce): the last time's cell velocities against exact plane Poiseuille
-flow of the same mean velocity, u(y) = 1.5 U (1 - y^2 / Z^2).
+flow of the same mean velocity, u(y) = 1.5 U (1 - y^2 / Z^2); the shear stress field
+(dmhs foam run adds tau = mu sqrt(2 S:S)) against mu 3 U |y| / Z^2; the driving force
+of meanVelocityForce (status.json: rho g Lx) against g = 3 nu U / Z^2.
 
 Usage: check_foam_poiseuille.py CASE MAX_REL_L2
 Reads CASE/dmhs_case.json (Z, U) and CASE/VTK (foamToVTK output), prints the relative
@@ -35,11 +37,20 @@ def main():
     y = vtk_to_numpy(centres.GetOutput().GetPoints().GetData())[:, 1]
     u = vtk_to_numpy(grid.GetCellData().GetArray("U"))
     exact = 1.5 * U * (1 - (y / Z) ** 2)
+    nu, rho, L = info["nu_m2_per_s"], info["density_kg_per_m3"], info["periodic_length_m"]
+    tau = vtk_to_numpy(grid.GetCellData().GetArray("shear_stress"))
+    tau_exact = rho * nu * 3 * U * np.abs(y) / Z ** 2
+    tau_err = np.sqrt(np.sum((tau - tau_exact) ** 2) / np.sum(tau_exact ** 2))
+    status = json.load(open(os.path.join(case, "status.json")))
+    drop = status["driving_pressure_drop_pa"]["mean"]
+    drop_exact = rho * 3 * nu * U / Z ** 2 * L
+    drop_err = abs(drop / drop_exact - 1)
     err = np.sqrt(np.sum((u[:, 0] - exact) ** 2) / np.sum(exact ** 2))
     transverse = np.sqrt(np.mean(u[:, 1] ** 2)) / U
     print(f"{steps[-1]}: {len(y)} cells, relative L2 error of u(y) {err:.3e} (limit {limit:g}), "
-          f"transverse rms / U {transverse:.2e}")
-    sys.exit(0 if err <= limit and transverse <= limit else 1)
+          f"transverse rms / U {transverse:.2e}, shear stress relative L2 {tau_err:.3e}, "
+          f"driving pressure drop {drop:.6g} Pa (exact {drop_exact:.6g}, error {drop_err:.2e})")
+    sys.exit(0 if max(err, transverse, tau_err, drop_err) <= limit else 1)
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@
 #include "analysis/channel_reference.hpp"
 #include "foam/foam_dictionaries.hpp"
 #include "foam/foam_fields.hpp"
+#include "foam/foam_postprocess.hpp"
 #include "foam/foam_tools.hpp"
 #include "geometry/boundary_loop.hpp"
 #include "geometry/domain_shape.hpp"
@@ -186,6 +187,8 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
                       {"end_time_s", c.end_time},
                       {"average_start_s", c.average_start},
                       {"max_courant", c.max_courant},
+                      {"steady_window_s", s.averaging.enabled ? rs.derived.steady_window : 0.0},
+                      {"steady_tolerance", s.averaging.steady_tolerance},
                       {"probes_m", probes}};
   write_text_atomic(dir / "dmhs_case.json", info.dump(2) + "\n");
   return info;
@@ -232,6 +235,10 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
   const double limit = info.value("max_courant", 0.5);
   const bool nan = std::regex_search(log, std::regex(R"((^|[^a-zA-Z])-?nan([^a-zA-Z]|$))", std::regex::icase));
   if (nan) return fail("NaN in the solution (see log.pimpleFoam): the run diverged; lower foam.max_courant or refine");
+  if (rc == 136 || log.find("sigFpe") != std::string::npos || log.find("Floating point exception") != std::string::npos)
+    return fail(fmt::format("floating-point exception in pimpleFoam: the solution diverged (largest Courant number "
+                            "before it {:.3g}, foam.max_courant = {:.3g}; PISO needs <= 1)",
+                            max_co, limit));
   if (rc != 0)
     return fail(fmt::format("pimpleFoam crashed (exit {}); last lines of log.pimpleFoam:\n{}", rc,
                             tail(dir / "log.pimpleFoam", 8)));
@@ -249,6 +256,9 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
     step(dir, run_in_openfoam(dir, "reconstructPar -case .", "log.reconstructPar"), "reconstructPar",
          "log.reconstructPar");
   step(dir, run_in_openfoam(dir, "foamToVTK -case . -noFaceZones", "log.foamToVTK"), "foamToVTK", "log.foamToVTK");
+  status["vtk_steps_with_shear_stress"] =
+      add_shear_stress_to_vtk(dir, info.value("nu_m2_per_s", 0.0) * info.value("density_kg_per_m3", 0.0));
+  status.update(driving_force_statistics(dir, info));
   write_text_atomic(dir / "status.json", status.dump(2) + "\n");
   return status;
 }

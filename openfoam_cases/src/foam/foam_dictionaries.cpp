@@ -55,6 +55,13 @@ functions
             p {{ mean on; prime2Mean off; base time; }}
         );
     }}
+    gradU
+    {{
+        type            grad;
+        libs            ("libfieldFunctionObjects.so");
+        field           U;
+        writeControl    writeTime;
+    }}
     wallShearStress
     {{
         type            wallShearStress;
