@@ -2,6 +2,8 @@
 # OpenFOAM case checks through the command line (label "foam"):
 #   check_foam_case.sh poiseuille DMHS SCENE OUT   channel, matched, level 1: exact Poiseuille within 0.5 %
 #   check_foam_case.sh valve      DMHS SCENE OUT   valve, level 0: checkMesh passes, a short run ends ok, finite fields
+#   check_foam_case.sh paper      DMHS SCENE OUT   valve, level 0, inlet/outlet variant: a short run ends ok,
+#                                                  finite fields, a positive inlet-outlet pressure drop
 #   check_foam_case.sh broken     DMHS SCENE OUT   a Courant limit far too high: reported as failed, with the cause
 set -u
 mode=$1 dmhs=$2 scene=$3 out=$4
@@ -14,8 +16,10 @@ case $mode in
     "$dmhs" foam run "$out" || fail "run"
     /usr/bin/python3 "$here/check_foam_poiseuille.py" "$out" 0.005 || fail "Poiseuille profile"
     ;;
-  valve)
-    "$dmhs" foam generate "$scene" --out "$out" --level 0 --end-time 0.02 || fail "generate"
+  valve|paper)
+    extra=()
+    [ "$mode" = paper ] && extra=(--set 'foam.boundary="paper"')
+    "$dmhs" foam generate "$scene" --out "$out" --level 0 --end-time 0.02 "${extra[@]}" || fail "generate"
     grep -q "Mesh OK." "$out/log.checkMesh" || fail "checkMesh"
     "$dmhs" foam run "$out" || fail "run"
     grep -q '"status": "ok"' "$out/status.json" || fail "status"
@@ -33,6 +37,9 @@ for f in files:
         assert np.all(np.isfinite(a)), (f, name)
 print(f"{len(files)} VTK time steps, U and p finite")
 PY
+    if [ "$mode" = paper ]; then
+      /usr/bin/python3 -c "import json,sys; d=json.load(open('$out/status.json'))['inlet_outlet_pressure_drop_pa']; print('inlet-outlet drop', d); sys.exit(0 if d['mean'] > 0 else 1)" || fail "pressure drop"
+    fi
     ;;
   broken)
     "$dmhs" foam generate "$scene" --out "$out" --level 0 --end-time 0.5 --set foam.max_courant=5 || fail "generate"

@@ -69,7 +69,7 @@ std::vector<BoundarySegment> channel_boundary_loop(double Z, double Lx) {
           line({0, Z}, {0, -Z}, "inlet")};
 }
 
-std::vector<BoundarySegment> valve_boundary_loop(const ValveGeometry& g) {
+std::vector<BoundarySegment> valve_boundary_loop(const ValveGeometry& g, double x_in, double x_out) {
   const ValveSpec& s = g.spec();
   if (!(s.root_fillet_radius > 0))
     throw std::invalid_argument(
@@ -78,8 +78,12 @@ std::vector<BoundarySegment> valve_boundary_loop(const ValveGeometry& g) {
   if (s.opening_angle != 0)
     throw std::invalid_argument("valve.opening_angle: the mesh generator handles leaflets parallel to the axis only "
                                 "(allowed 0)");
-  const double Z = s.half_width, Lx = s.length, t = s.leaflet_thickness, h = 0.5 * t;
+  const double Z = s.half_width, t = s.leaflet_thickness, h = 0.5 * t;
   const double J = g.chamber_x() - g.junction_half_span(), D = g.chamber_x() + g.junction_half_span();
+  const double X0 = x_in, Lx = x_out < 0 ? s.length : x_out;
+  if (!(X0 < J) || !(Lx > D))
+    throw std::invalid_argument("the channel must reach beyond both junctions: allowed x_in < " + std::to_string(J) +
+                                " m and x_out > " + std::to_string(D) + " m");
   const double tipx = g.leaflet_tip(1).x;
   const Vec2 fc = g.fillet_centre(1);  // lower fillet centre (x_T1, -Z - r_f)
   const Vec2 t1{fc.x, -Z};
@@ -88,7 +92,7 @@ std::vector<BoundarySegment> valve_boundary_loop(const ValveGeometry& g) {
   const Vec2 t2{chamber.x + s.chamber_radius * (fc.x - chamber.x) / dn, s.chamber_radius * fc.y / dn};
   // Lower side, left to right (fluid above the segments' left-hand side).
   std::vector<BoundarySegment> lower = {
-      line({0, -Z}, {J, -Z}, "walls"),
+      line({X0, -Z}, {J, -Z}, "walls"),
       line({J, -Z}, {J, -Z + t}, "leaflets"),                             // root face
       line({J, -Z + t}, {tipx, -Z + t}, "leaflets"),                      // face towards the axis
       arc({tipx, -Z + t}, {tipx, -Z}, {tipx, -Z + h}, false, "leaflets"),  // round tip
@@ -107,7 +111,7 @@ std::vector<BoundarySegment> valve_boundary_loop(const ValveGeometry& g) {
     m.centre = {it->centre.x, -it->centre.y};
     loop.push_back(m);
   }
-  loop.push_back(line({0, Z}, {0, -Z}, "inlet"));
+  loop.push_back(line({X0, Z}, {X0, -Z}, "inlet"));
   return loop;
 }
 

@@ -39,7 +39,9 @@ std::vector<BoundarySegment> channel_boundary_loop(double half_width, double len
 /// flat root face and a round tip). Needs root fillets (without them the pocket
 /// beside a leaflet touches the channel only at the junction point, and the loop is
 /// not simple) and leaflets parallel to the axis: throws std::invalid_argument
-/// naming the parameter otherwise.
-std::vector<BoundarySegment> valve_boundary_loop(const ValveGeometry& g);
+/// naming the parameter otherwise. The straight channel runs from x_in to x_out
+/// (default: one period, 0 to Lx; an inlet/outlet set-up may extend it, x_in <= the
+/// upstream junction, x_out >= the downstream one).
+std::vector<BoundarySegment> valve_boundary_loop(const ValveGeometry& g, double x_in = 0, double x_out = -1);
 
 }  // namespace dmhs

@@ -75,7 +75,6 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
     throw std::runtime_error(
         "forcing.type: the OpenFOAM cases drive the flow with meanVelocityForce (flux control); allowed "
         "\"flux_controlled\" (constant and sinusoidal g need a coded source, which Debian's OpenFOAM cannot compile)");
-  if (!periodic) throw std::runtime_error("foam.boundary = \"paper\": not implemented yet; allowed \"matched\"");
   require_gmsh();
   require_openfoam();
   if (fs::exists(opt.out)) {
@@ -93,8 +92,16 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
   std::vector<BoundarySegment> loop;
   std::vector<Vec2> tips;
   std::vector<Vec3> probes;
+  double x_in = 0, x_out = shape.length();  // extent of the straight channel
   if (const ValveGeometry* g = shape.valve()) {
-    loop = valve_boundary_loop(*g);
+    // paper: inlet and outlet extensions from the junctions (default: the periodic
+    // domain's own straight lengths, so that only the boundary conditions differ).
+    const double J = g->chamber_x() - g->junction_half_span(), D = g->chamber_x() + g->junction_half_span();
+    if (!periodic) {
+      x_in = J - (s.foam.inlet_length > 0 ? s.foam.inlet_length : J);
+      x_out = D + (s.foam.outlet_length > 0 ? s.foam.outlet_length : shape.length() - D);
+    }
+    loop = valve_boundary_loop(*g, x_in, x_out);
     const double h = 0.5 * g->spec().leaflet_thickness;
     for (int k = 0; k < 2; ++k) {
       tips.push_back(g->leaflet_tip(k));
@@ -104,7 +111,9 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
     }
     probes.push_back({g->chamber_x(), 0.0, 0});
   } else {
-    loop = channel_boundary_loop(s.channel.half_width, shape.length());
+    if (!periodic && s.foam.inlet_length + s.foam.outlet_length > 0)
+      x_out = s.foam.inlet_length + s.foam.outlet_length;
+    loop = channel_boundary_loop(s.channel.half_width, x_out);
     probes.push_back({0.5 * shape.length(), 0.0, 0});
   }
   const MeshSizes sizes = mesh_sizes(rs, level);
@@ -117,8 +126,9 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
   // at 2 Z U; meanVelocityForce holds the volume mean of u, so its target is
   // U 2 Z Lx / A_fluid (A_fluid > 2 Z Lx by the chamber caps, less the leaflets).
   const double fluid_area = loop_area(loop);
-  c.mean_velocity = s.forcing.mean_velocity * 2 * s.channel.half_width * shape.length() / fluid_area;
-  c.section_shift = shape.length();
+  c.mean_velocity = periodic ? s.forcing.mean_velocity * 2 * s.channel.half_width * shape.length() / fluid_area
+                             : s.forcing.mean_velocity;
+  c.section_shift = x_out - x_in;
   c.end_time = opt.end_time.value_or(s.foam.end_time > 0 ? s.foam.end_time : s.run.end_time);
   c.write_interval = c.end_time / std::max(1, s.output.snapshots);
   c.average_start = s.averaging.enabled ? std::max(0.0, c.end_time - s.averaging.window) : 0.75 * c.end_time;
@@ -167,7 +177,15 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
   const double Z = s.channel.half_width;
   for (std::size_t i = 0; i < centres.size(); ++i)
     if (std::abs(centres[i][1]) < Z) U[i][0] = u0(centres[i][1]);
-  write_text_atomic(dir / "0/U", velocity_field(c, nonuniform_vectors(U), "uniform (0 0 0)"));
+  // paper: the inlet velocity, uniform U or the plane-Poiseuille profile of mean U
+  // at the inlet face centres.
+  std::string inlet = fmt::format("uniform ({:.10g} 0 0)", s.forcing.mean_velocity);
+  if (!periodic && s.foam.inlet_profile == "developed") {
+    auto faces = read_patch_vectors(dir / "0/C", "inlet");
+    for (auto& f : faces) f = {1.5 * s.forcing.mean_velocity * (1 - f[1] * f[1] / (Z * Z)), 0, 0};
+    inlet = nonuniform_vectors(faces);
+  }
+  write_text_atomic(dir / "0/U", velocity_field(c, nonuniform_vectors(U), inlet));
   for (const char* f : {"C", "Cx", "Cy", "Cz", "V"}) fs::remove(dir / "0" / f);
 
   nlohmann::json info{{"scene", s.name},
@@ -177,6 +195,8 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
                       {"cells", cells},
                       {"cell_size_m", {{"core", sizes.core}, {"wall", sizes.wall}, {"tip", sizes.tip}}},
                       {"periodic_length_m", shape.length()},
+                      {"x_range_m", {x_in, x_out}},
+                      {"inlet_profile", periodic ? "periodic" : s.foam.inlet_profile},
                       {"half_width_m", Z},
                       {"nu_m2_per_s", c.nu},
                       {"density_kg_per_m3", s.fluid.density},
@@ -235,7 +255,7 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
   const double limit = info.value("max_courant", 0.5);
   const bool nan = std::regex_search(log, std::regex(R"((^|[^a-zA-Z])-?nan([^a-zA-Z]|$))", std::regex::icase));
   if (nan) return fail("NaN in the solution (see log.pimpleFoam): the run diverged; lower foam.max_courant or refine");
-  if (rc == 136 || log.find("sigFpe") != std::string::npos || log.find("Floating point exception") != std::string::npos)
+  if (rc == 136 || log.find("sigFpe::sigHandler") != std::string::npos)
     return fail(fmt::format("floating-point exception in pimpleFoam: the solution diverged (largest Courant number "
                             "before it {:.3g}, foam.max_courant = {:.3g}; PISO needs <= 1)",
                             max_co, limit));
@@ -258,7 +278,8 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
   step(dir, run_in_openfoam(dir, "foamToVTK -case . -noFaceZones", "log.foamToVTK"), "foamToVTK", "log.foamToVTK");
   status["vtk_steps_with_shear_stress"] =
       add_shear_stress_to_vtk(dir, info.value("nu_m2_per_s", 0.0) * info.value("density_kg_per_m3", 0.0));
-  status.update(driving_force_statistics(dir, info));
+  status.update(info.value("boundary", "matched") == "matched" ? driving_force_statistics(dir, info)
+                                                               : section_pressure_drop_statistics(dir, info));
   write_text_atomic(dir / "status.json", status.dump(2) + "\n");
   return status;
 }

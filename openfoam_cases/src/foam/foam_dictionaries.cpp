@@ -7,6 +7,31 @@
 
 namespace dmhs::foam {
 
+namespace {
+// Inlet/outlet set-up: the area-averaged (kinematic) pressure on both sections, whose
+// difference is the pressure drop across the domain.
+std::string section_pressures() {
+  std::string out;
+  for (const char* patch : {"inlet", "outlet"})
+    out += fmt::format(R"foam(    {0}Pressure
+    {{
+        type            surfaceFieldValue;
+        libs            ("libfieldFunctionObjects.so");
+        writeControl    timeStep;
+        writeInterval   1;
+        log             false;
+        writeFields     false;
+        regionType      patch;
+        name            {0};
+        operation       areaAverage;
+        fields          (p);
+    }}
+)foam",
+                       patch);
+  return out;
+}
+}  // namespace
+
 std::string control_dict(const CaseSetup& c) {
   std::string probes;
   for (const auto& p : c.probes) probes += fmt::format("            ({:.9g} {:.9g} {:.9g})\n", p[0], p[1], p[2]);
@@ -55,7 +80,7 @@ functions
             p {{ mean on; prime2Mean off; base time; }}
         );
     }}
-    gradU
+{sections}    gradU
     {{
         type            grad;
         libs            ("libfieldFunctionObjects.so");
@@ -73,7 +98,8 @@ functions
 )foam",
                      fmt::arg("end", c.end_time), fmt::arg("dt", c.initial_dt), fmt::arg("wi", c.write_interval),
                      fmt::arg("co", c.max_courant), fmt::arg("maxdt", c.max_dt > 0 ? c.max_dt : c.write_interval), fmt::arg("probes", probes),
-                     fmt::arg("avg", c.average_start), fmt::arg("patches", c.has_leaflets ? "walls leaflets" : "walls"));
+                     fmt::arg("avg", c.average_start), fmt::arg("patches", c.has_leaflets ? "walls leaflets" : "walls"),
+                     fmt::arg("sections", c.periodic ? std::string() : section_pressures()));
 }
 
 std::string fv_schemes() {
@@ -156,7 +182,9 @@ drive
 std::string velocity_field(const CaseSetup& c, const std::string& internal, const std::string& inlet) {
   const std::string sections =
       c.periodic ? "    inlet  { type cyclicAMI; }\n    outlet { type cyclicAMI; }\n"
-                 : fmt::format("    inlet  {{ type fixedValue; value {}; }}\n    outlet {{ type zeroGradient; }}\n", inlet);
+                 : fmt::format("    inlet  {{ type fixedValue; value {}; }}\n"
+                               "    outlet {{ type inletOutlet; inletValue uniform (0 0 0); value uniform (0 0 0); }}\n",
+                               inlet);
   return foam_header("volVectorField", "U", "0") +
          fmt::format("dimensions      [0 1 -1 0 0 0 0];\ninternalField   {};\nboundaryField\n{{\n"
                      "    frontAndBack {{ type empty; }}\n    walls {{ type noSlip; }}\n{}{}}}\n",

@@ -101,4 +101,47 @@ nlohmann::json driving_force_statistics(const fs::path& case_dir, const nlohmann
   return out;
 }
 
+namespace {
+// "time value" rows of a surfaceFieldValue.dat file (comment lines start with #).
+void read_series(const fs::path& file, std::vector<double>& t, std::vector<double>& v) {
+  std::ifstream in(file);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    double a = 0, b = 0;
+    if (ss >> a >> b) t.push_back(a), v.push_back(b);
+  }
+}
+}  // namespace
+
+nlohmann::json section_pressure_drop_statistics(const fs::path& case_dir, const nlohmann::json& info) {
+  std::vector<double> ti, pi, to, po;
+  read_series(case_dir / "postProcessing/inletPressure/0/surfaceFieldValue.dat", ti, pi);
+  read_series(case_dir / "postProcessing/outletPressure/0/surfaceFieldValue.dat", to, po);
+  nlohmann::json out;
+  const std::size_t n = std::min(ti.size(), to.size());
+  if (n < 3) return out;
+  const double rho = info.value("density_kg_per_m3", 0.0);
+  std::vector<double> t(ti.begin(), ti.begin() + static_cast<std::ptrdiff_t>(n)), dp(n);
+  std::string csv = "time_s,section_pressure_drop_pa\n";
+  for (std::size_t k = 0; k < n; ++k) {
+    dp[k] = rho * (pi[k] - po[k]);
+    csv += fmt::format("{:.10g},{:.10g}\n", t[k], dp[k]);
+  }
+  fs::create_directories(case_dir / "postProcessing/dmhs");
+  write_text_atomic(case_dir / "postProcessing/dmhs/section_pressure_drop.csv", csv);
+  const double a = std::min(info.value("average_start_s", 0.0), t.back()), b = t.back();
+  const auto w = window_statistics(t, dp, a, b);
+  out["inlet_outlet_pressure_drop_pa"] = {{"mean", w.mean}, {"standard_error", w.standard_error}, {"window_s", {a, b}}};
+  const double sw = info.value("steady_window_s", 0.0);
+  if (sw > 0) {
+    const auto first = first_steady_time(t, {dp}, sw, info.value("steady_tolerance", 0.01));
+    out["first_steady_time_s"] = first ? first->time : -1.0;
+    out["steady_test"] = "two-window means of the pressure drop (analysis/steadiness.hpp), window " +
+                         fmt::format("{:g} s", sw);
+  }
+  return out;
+}
+
 }  // namespace dmhs::foam

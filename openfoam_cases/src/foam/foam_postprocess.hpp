@@ -22,4 +22,9 @@ int add_shear_stress_to_vtk(const std::filesystem::path& case_dir, double dynami
 /// written to postProcessing/dmhs/driving_force.csv; statistics as JSON.
 nlohmann::json driving_force_statistics(const std::filesystem::path& case_dir, const nlohmann::json& info);
 
+/// Inlet/outlet set-up: the pressure drop rho (<p>_inlet - <p>_outlet) [Pa] from the
+/// area-averaged section pressures, written to postProcessing/dmhs/section_pressure_drop.csv;
+/// mean and standard error over the averaging window as JSON.
+nlohmann::json section_pressure_drop_statistics(const std::filesystem::path& case_dir, const nlohmann::json& info);
+
 }  // namespace dmhs::foam
