@@ -58,9 +58,10 @@ set(FOAM_CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_foam_case.sh)
 add_test(NAME foam_channel_matched_matches_poiseuille COMMAND ${FOAM_CHECK} poiseuille ${DMHS_BIN} ${SC}/foam_channel.toml ${OUT}/foam_channel)
 add_test(NAME foam_valve_level0_runs COMMAND ${FOAM_CHECK} valve ${DMHS_BIN} ${VALVE} ${OUT}/foam_valve)
 add_test(NAME foam_valve_paper_level0_runs COMMAND ${FOAM_CHECK} paper ${DMHS_BIN} ${VALVE} ${OUT}/foam_paper)
+add_test(NAME foam_valve_meshes_pass_checkmesh_at_every_level COMMAND ${FOAM_CHECK} levels ${DMHS_BIN} ${VALVE} ${OUT}/foam_levels)
 add_test(NAME foam_broken_case_reported_failed COMMAND ${FOAM_CHECK} broken ${DMHS_BIN} ${VALVE} ${OUT}/foam_broken)
 add_test(NAME cli_foam_help COMMAND ${DMHS_BIN} foam generate --help)
 set_tests_properties(cli_foam_help PROPERTIES PASS_REGULAR_EXPRESSION "--level")
 set_tests_properties(foam_channel_matched_matches_poiseuille foam_valve_level0_runs foam_valve_paper_level0_runs
-  foam_broken_case_reported_failed
+  foam_broken_case_reported_failed foam_valve_meshes_pass_checkmesh_at_every_level
   PROPERTIES LABELS foam TIMEOUT 600)

@@ -5,6 +5,7 @@
 #   check_foam_case.sh paper      DMHS SCENE OUT   valve, level 0, inlet/outlet variant: a short run ends ok,
 #                                                  finite fields, a positive inlet-outlet pressure drop
 #   check_foam_case.sh broken     DMHS SCENE OUT   a Courant limit far too high: reported as failed, with the cause
+#   check_foam_case.sh levels     DMHS SCENE OUT   the meshes of levels 0-3 pass checkMesh, each about 4x the last
 set -u
 mode=$1 dmhs=$2 scene=$3 out=$4
 here=$(cd "$(dirname "$0")" && pwd)
@@ -49,6 +50,20 @@ PY
     grep -Eq "Courant number .* above the limit|NaN|diverg" "$out/FAILED" || fail "cause not named: $(cat "$out/FAILED")"
     grep -q '"status": "failed"' "$out/status.json" || fail "status.json"
     echo "reported: $(cat "$out/FAILED")"
+    ;;
+  levels)
+    prev=0
+    for level in 0 1 2 3; do
+      "$dmhs" foam generate "$scene" --out "$out/level$level" --level $level --end-time 0.001 || fail "generate level $level"
+      grep -q "Mesh OK." "$out/level$level/log.checkMesh" || fail "checkMesh level $level"
+      cells=$(/usr/bin/python3 -c "import json; print(json.load(open('$out/level$level/dmhs_case.json'))['cells'])")
+      echo "level $level: $cells cells, checkMesh OK"
+      if [ $prev -gt 0 ]; then
+        # Halving every cell size quadruples the count in 2D (3.2-4.5 allows for the graded bands).
+        /usr/bin/python3 -c "import sys; r=$cells/$prev; sys.exit(0 if 3.2 <= r <= 4.5 else 1)" || fail "level $level: $cells cells after $prev"
+      fi
+      prev=$cells
+    done
     ;;
   *) fail "unknown mode $mode" ;;
 esac
