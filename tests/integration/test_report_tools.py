@@ -7,6 +7,10 @@
    equations, whose decay rate with no-slip walls exceeds nu k^2 (the Laplacian's
    lowest eigenvalue with clamped walls is above k^2), so ln(amplitude) must fall by
    at least nu k^2 t.
+3. grid_convergence.py's formulas on f(h) = f0 + C h^2 (exactly second order): order 2,
+   extrapolated value f0, GCI_12 = 1.25 |f2 - f1| / (|f1| (2^2 - 1)), asymptotic ratio f1 / f2
+   (GCI_23 is relative to f2);
+   and on an oscillating sequence, flagged.
 """
 import json
 import math
@@ -51,4 +55,17 @@ bound = -nu * k * k * (tt - 0.025)
 print(f"no base flow: ln amplitude {growth:+.3f} over {tt - 0.025:.3f} s; Stokes bound <= {bound:+.3f}")
 if growth > bound:
     print("FAIL: decays slower than nu k^2"); ok = False
+sys.path.insert(0, reports)
+from grid_convergence import observed_order  # noqa: E402
+f0, C = 2.5, 0.8
+f1, f2, f3 = f0 + C * 0.01 ** 2, f0 + C * 0.02 ** 2, f0 + C * 0.04 ** 2
+g = observed_order(f1, f2, f3)
+gci = 1.25 * abs(f2 - f1) / (abs(f1) * 3)
+print(f"grid convergence on f0 + C h^2: order {g['order']:.6f}, extrapolated {g['extrapolated']:.9f}, "
+      f"GCI {g['gci_fine']:.3e} (expected {gci:.3e}), asymptotic ratio {g['asymptotic_ratio']:.6f}")
+if abs(g["order"] - 2) > 1e-9 or abs(g["extrapolated"] - f0) > 1e-12 or abs(g["gci_fine"] - gci) > 1e-15 \
+        or abs(g["asymptotic_ratio"] - f1 / f2) > 1e-9 or g["oscillatory"]:
+    print("FAIL: grid convergence formulas"); ok = False
+if not observed_order(1.0, 1.1, 0.95)["oscillatory"]:
+    print("FAIL: oscillatory convergence not flagged"); ok = False
 sys.exit(0 if ok else 1)
