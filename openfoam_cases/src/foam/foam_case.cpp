@@ -277,7 +277,8 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
          "log.reconstructPar");
   step(dir, run_in_openfoam(dir, "foamToVTK -case . -noFaceZones", "log.foamToVTK"), "foamToVTK", "log.foamToVTK");
   status["vtk_steps_with_shear_stress"] =
-      add_shear_stress_to_vtk(dir, info.value("nu_m2_per_s", 0.0) * info.value("density_kg_per_m3", 0.0));
+      add_shear_stress_to_vtk(dir, info.value("nu_m2_per_s", 0.0) * info.value("density_kg_per_m3", 0.0),
+                              info.value("density_kg_per_m3", 0.0));
   status.update(info.value("boundary", "matched") == "matched" ? driving_force_statistics(dir, info)
                                                                : section_pressure_drop_statistics(dir, info));
   write_text_atomic(dir / "status.json", status.dump(2) + "\n");

@@ -68,19 +68,23 @@ functions
         (
 {probes}        );
     }}
-    average
+{sections}    // |devReff| = |2 nu dev(D)| = 2 nu sqrt(D:D) in incompressible flow, so the shear
+    // stress tau = mu sqrt(2 D:D) = rho |devReff| / sqrt 2, averaged in time above.
+    devReff
     {{
-        type            fieldAverage;
+        type            turbulenceFields;
         libs            ("libfieldFunctionObjects.so");
+        fields          (devReff);
         writeControl    writeTime;
-        timeStart       {avg:.9g};
-        fields
-        (
-            U {{ mean on; prime2Mean on; base time; }}
-            p {{ mean on; prime2Mean off; base time; }}
-        );
     }}
-{sections}    gradU
+    magDevReff
+    {{
+        type            mag;
+        libs            ("libfieldFunctionObjects.so");
+        field           turbulenceProperties:devReff;
+        writeControl    writeTime;
+    }}
+    gradU
     {{
         type            grad;
         libs            ("libfieldFunctionObjects.so");
@@ -93,6 +97,20 @@ functions
         libs            ("libfieldFunctionObjects.so");
         writeControl    writeTime;
         patches         ({patches});
+    }}
+    // Last: it averages fields the function objects above compute.
+    average
+    {{
+        type            fieldAverage;
+        libs            ("libfieldFunctionObjects.so");
+        writeControl    writeTime;
+        timeStart       {avg:.9g};
+        fields
+        (
+            U {{ mean on; prime2Mean on; base time; }}
+            p {{ mean on; prime2Mean off; base time; }}
+            "mag(turbulenceProperties:devReff)" {{ mean on; prime2Mean off; base time; }}
+        );
     }}
 }}
 )foam",

@@ -22,7 +22,7 @@ namespace dmhs::foam {
 
 namespace fs = std::filesystem;
 
-int add_shear_stress_to_vtk(const fs::path& case_dir, double mu) {
+int add_shear_stress_to_vtk(const fs::path& case_dir, double mu, double rho) {
   int updated = 0;
   if (!fs::exists(case_dir / "VTK")) return 0;
   for (const auto& entry : fs::directory_iterator(case_dir / "VTK")) {
@@ -49,6 +49,14 @@ int add_shear_stress_to_vtk(const fs::path& case_dir, double mu) {
       tau->SetValue(c, mu * std::sqrt(2 * ss));
     }
     grid->GetCellData()->AddArray(tau);
+    // The time-averaged shear stress from fieldAverage of |devReff|: tau = rho |devReff| / sqrt 2.
+    if (vtkDataArray* m = grid->GetCellData()->GetArray("mag(turbulenceProperties:devReff)Mean")) {
+      vtkNew<vtkDoubleArray> mean;
+      mean->SetName("mean_shear_stress");
+      mean->SetNumberOfTuples(m->GetNumberOfTuples());
+      for (vtkIdType c = 0; c < m->GetNumberOfTuples(); ++c) mean->SetValue(c, rho * m->GetTuple1(c) / std::sqrt(2.0));
+      grid->GetCellData()->AddArray(mean);
+    }
     const fs::path tmp = entry.path() / ".internal.vtu.tmp";
     vtkNew<vtkXMLUnstructuredGridWriter> writer;
     writer->SetFileName(tmp.c_str());
