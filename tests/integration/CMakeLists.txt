@@ -65,3 +65,6 @@ set_tests_properties(cli_foam_help PROPERTIES PASS_REGULAR_EXPRESSION "--level")
 set_tests_properties(foam_channel_matched_matches_poiseuille foam_valve_level0_runs foam_valve_paper_level0_runs
   foam_broken_case_reported_failed foam_valve_meshes_pass_checkmesh_at_every_level
   PROPERTIES LABELS foam TIMEOUT 600)
+# A scene the mesh generator cannot mesh: refused by name, exit 1, no case written.
+add_test(NAME foam_bad_scene_refused COMMAND ${EXPECT} 1 "valve.root_fillet_radius = 0: the mesh needs root fillets"
+  ${OUT}/foam_bad ${DMHS_BIN} foam generate ${VALVE} --out ${OUT}/foam_bad --set valve.root_fillet_radius=0)

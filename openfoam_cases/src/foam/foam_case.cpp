@@ -17,6 +17,7 @@
 #include "geometry/boundary_loop.hpp"
 #include "geometry/domain_shape.hpp"
 #include "io/atomic_file.hpp"
+#include "scene/scene_error.hpp"
 
 namespace dmhs::foam {
 
@@ -47,6 +48,13 @@ void step(const fs::path& dir, int rc, const std::string& what, const std::strin
                                          tail(dir / log, 12)));
 }
 
+// The case files and tool runs of generate_case, once the inputs are checked.
+nlohmann::json write_case(const ResolvedScene& rs, const GenerateOptions& opt, const fs::path& dir, int level,
+                          bool periodic,
+                          const DomainShape& shape, const std::vector<BoundarySegment>& loop,
+                          const std::vector<Vec2>& tips, const std::vector<Vec3>& probes, const MeshSizes& sizes,
+                          double x_in, double x_out);
+
 }  // namespace
 
 MeshSizes mesh_sizes(const ResolvedScene& rs, int level) {
@@ -69,22 +77,16 @@ MeshSizes mesh_sizes(const ResolvedScene& rs, int level) {
 nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt) {
   const Scene& s = rs.scene;
   const int level = opt.level.value_or(s.foam.level);
-  if (level < 0 || level > 3) throw std::runtime_error(fmt::format("--level {}: allowed 0..3", level));
+  if (level < 0 || level > 3) throw SceneError(fmt::format("--level {}: allowed 0..3", level));
   const bool periodic = s.foam.boundary == "matched";
   if (s.forcing.kind != ForcingKind::flux_controlled)
-    throw std::runtime_error(
+    throw SceneError(
         "forcing.type: the OpenFOAM cases drive the flow with meanVelocityForce (flux control); allowed "
         "\"flux_controlled\" (constant and sinusoidal g need a coded source, which Debian's OpenFOAM cannot compile)");
   require_gmsh();
   require_openfoam();
-  if (fs::exists(opt.out)) {
-    if (!opt.overwrite)
-      throw std::runtime_error(fmt::format("{} exists; choose a new --out or pass --overwrite", opt.out.string()));
-    fs::remove_all(opt.out);
-  }
-  fs::create_directories(opt.out / "system");
-  fs::create_directories(opt.out / "constant");
-  fs::create_directories(opt.out / "0");
+  if (fs::exists(opt.out) && !opt.overwrite)
+    throw std::runtime_error(fmt::format("{} exists; choose a new --out or pass --overwrite", opt.out.string()));
   const fs::path dir = opt.out;
 
   // Geometry: the boundary loop of the same periodic length the particle run uses.
@@ -101,7 +103,11 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
       x_in = J - (s.foam.inlet_length > 0 ? s.foam.inlet_length : J);
       x_out = D + (s.foam.outlet_length > 0 ? s.foam.outlet_length : shape.length() - D);
     }
-    loop = valve_boundary_loop(*g, x_in, x_out);
+    try {
+      loop = valve_boundary_loop(*g, x_in, x_out);
+    } catch (const std::invalid_argument& e) {
+      throw SceneError(e.what());  // a scene the mesh generator cannot mesh
+    }
     const double h = 0.5 * g->spec().leaflet_thickness;
     for (int k = 0; k < 2; ++k) {
       tips.push_back(g->leaflet_tip(k));
@@ -119,6 +125,27 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
   const MeshSizes sizes = mesh_sizes(rs, level);
   for (auto& p : probes) p[2] = 0.5 * sizes.thickness;
 
+  // Everything the scene can get wrong is checked above; from here on a failing
+  // tool leaves the case (with its logs) marked FAILED.
+  if (fs::exists(dir)) fs::remove_all(dir);
+  fs::create_directories(dir / "system");
+  fs::create_directories(dir / "constant");
+  fs::create_directories(dir / "0");
+  try {
+    return write_case(rs, opt, dir, level, periodic, shape, loop, tips, probes, sizes, x_in, x_out);
+  } catch (const std::exception& e) {
+    write_text_atomic(dir / "FAILED", std::string("generation failed: ") + e.what() + "\n");
+    throw;
+  }
+}
+
+namespace {
+nlohmann::json write_case(const ResolvedScene& rs, const GenerateOptions& opt, const fs::path& dir, int level,
+                          bool periodic,
+                          const DomainShape& shape, const std::vector<BoundarySegment>& loop,
+                          const std::vector<Vec2>& tips, const std::vector<Vec3>& probes, const MeshSizes& sizes,
+                          double x_in, double x_out) {
+  const Scene& s = rs.scene;
   CaseSetup c;
   c.periodic = periodic;
   c.nu = s.fluid.viscosity / s.fluid.density;
@@ -213,6 +240,8 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
   write_text_atomic(dir / "dmhs_case.json", info.dump(2) + "\n");
   return info;
 }
+
+}  // namespace
 
 nlohmann::json run_case(const RunCaseOptions& opt) {
   const fs::path dir = opt.dir;
