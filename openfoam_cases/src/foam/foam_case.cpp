@@ -4,9 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <regex>
-#include <sstream>
 #include <stdexcept>
 
 #include "analysis/channel_reference.hpp"
@@ -25,15 +23,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& f) {
-  std::ifstream in(f);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::string tail(const fs::path& f, std::size_t lines) {
-  const std::string s = slurp(f);
+  const std::string s = read_text(f);
   std::size_t pos = s.size(), n = 0;
   while (pos > 0 && n <= lines) {
     --pos;
@@ -181,12 +172,12 @@ nlohmann::json write_case(const ResolvedScene& rs, const GenerateOptions& opt, c
   step(dir, run_shell(dir, "gmsh -3 mesh.geo -format msh2 -o mesh.msh", "log.gmsh"), "gmsh", "log.gmsh");
   step(dir, run_in_openfoam(dir, "gmshToFoam mesh.msh -case .", "log.gmshToFoam"), "gmshToFoam", "log.gmshToFoam");
   const fs::path boundary = dir / "constant/polyMesh/boundary";
-  write_text_atomic(boundary, retype_boundary(slurp(boundary), c));
+  write_text_atomic(boundary, retype_boundary(read_text(boundary), c));
   write_text_atomic(dir / "0/p", pressure_field(c));
   write_text_atomic(dir / "0/U", velocity_field(c, "uniform (0 0 0)", "uniform (0 0 0)"));
 
   step(dir, run_in_openfoam(dir, "checkMesh -case .", "log.checkMesh"), "checkMesh", "log.checkMesh");
-  const std::string check = slurp(dir / "log.checkMesh");
+  const std::string check = read_text(dir / "log.checkMesh");
   if (check.find("Mesh OK.") == std::string::npos)
     throw std::runtime_error(fmt::format("checkMesh did not pass; see {}:\n{}", (dir / "log.checkMesh").string(),
                                          tail(dir / "log.checkMesh", 20)));
@@ -248,7 +239,7 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
   if (!fs::exists(dir / "dmhs_case.json"))
     throw std::runtime_error(fmt::format("{}: not a case made by `dmhs foam generate` (no dmhs_case.json)", dir.string()));
   require_openfoam();
-  const auto info = nlohmann::json::parse(slurp(dir / "dmhs_case.json"));
+  const auto info = nlohmann::json::parse(read_text(dir / "dmhs_case.json"));
   fs::remove(dir / "FAILED");
   nlohmann::json status{{"status", "ok"}};
   auto fail = [&](const std::string& cause) {
@@ -270,7 +261,7 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
     rc = run_in_openfoam(dir, "pimpleFoam -case .", "log.pimpleFoam");
   }
   // The log: Courant numbers, residuals, NaN.
-  const std::string log = slurp(dir / "log.pimpleFoam");
+  const std::string log = read_text(dir / "log.pimpleFoam");
   double max_co = 0, max_residual = 0;
   const std::regex co(R"(Courant Number mean: \S+ max: (\S+))"), res(R"(Initial residual = (\S+),)");
   for (auto it = std::sregex_iterator(log.begin(), log.end(), co); it != std::sregex_iterator(); ++it)

@@ -8,14 +8,15 @@
 
 namespace dmhs::foam {
 
-namespace {
-std::string slurp(const std::filesystem::path& file) {
+std::string read_text(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw std::runtime_error("cannot read " + file.string());
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
 }
+
+namespace {
 
 // Parses "nonuniform List<vector> N ( (a b c) ... )" starting at position `at`.
 std::vector<Vec3> parse_list(const std::string& s, std::size_t at, const std::string& where) {
@@ -35,14 +36,14 @@ std::vector<Vec3> parse_list(const std::string& s, std::size_t at, const std::st
 }  // namespace
 
 std::vector<Vec3> read_internal_vectors(const std::filesystem::path& file) {
-  const std::string s = slurp(file);
+  const std::string s = read_text(file);
   const std::size_t at = s.find("internalField");
   if (at == std::string::npos) throw std::runtime_error("no internalField in " + file.string());
   return parse_list(s, at, file.string());
 }
 
 std::vector<Vec3> read_patch_vectors(const std::filesystem::path& file, const std::string& patch) {
-  const std::string s = slurp(file);
+  const std::string s = read_text(file);
   const std::size_t bf = s.find("boundaryField");
   if (bf == std::string::npos) throw std::runtime_error("no boundaryField in " + file.string());
   std::size_t at = bf;

@@ -10,6 +10,9 @@ namespace dmhs::foam {
 
 using Vec3 = std::array<double, 3>;
 
+/// The whole text of a file; throws std::runtime_error naming it when it cannot be read.
+std::string read_text(const std::filesystem::path& file);
+
 /// The internalField of an ASCII volVectorField file (uniform fields give an empty list).
 std::vector<Vec3> read_internal_vectors(const std::filesystem::path& file);
 
