@@ -41,6 +41,18 @@ ValveGeometry::ValveGeometry(const ValveSpec& s) : s_(s) {
   }
 }
 
+std::array<Vec2, 3> ValveGeometry::probe_points(double dx) const {
+  std::array<Vec2, 3> p{};
+  const double h = 0.5 * s_.leaflet_thickness;
+  for (int k = 0; k < 2; ++k) {
+    const Vec2 e = sub(tip_[k], root_[k]);
+    const double L = norm(e);
+    p[k] = {tip_[k].x + (h + dx) * e.x / L, tip_[k].y + (h + dx) * e.y / L};
+  }
+  p[2] = {xc_, 0.0};
+  return p;
+}
+
 double ValveGeometry::wrap_x(double x) const {
   x = std::fmod(x, s_.length);
   return x < 0 ? x + s_.length : x;

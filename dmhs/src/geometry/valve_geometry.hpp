@@ -87,6 +87,11 @@ class ValveGeometry {
 
   double wrap_x(double x) const;
 
+  /// The probe points both the particle run and the OpenFOAM case record: one spacing
+  /// `dx` beyond each leaflet's tip cap along the leaflet (0: upper, 1: lower; x not
+  /// wrapped), then the chamber centre.
+  std::array<Vec2, 3> probe_points(double dx) const;
+
  private:
   struct LeafletPoint {
     double distance;  // signed, > 0 outside the leaflet

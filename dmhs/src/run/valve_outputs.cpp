@@ -13,17 +13,12 @@ namespace {
 
 PointSampler probe_points(const ResolvedScene& rs, const ValveGeometry& g, std::size_t& section_points, double& xu,
                           double& xd) {
-  const auto& s = g.spec();
-  const double h = 0.5 * s.leaflet_thickness, dx = rs.derived.dx, Z = s.half_width;
+  const double Z = g.spec().half_width;
   std::vector<double> x, y;
-  for (int k = 0; k < 2; ++k) {  // one spacing beyond the tip cap, along the leaflet
-    const Vec2 r0 = g.leaflet_root(k), r1 = g.leaflet_tip(k);
-    const double L = std::hypot(r1.x - r0.x, r1.y - r0.y);
-    x.push_back(g.wrap_x(r1.x + (h + dx) * (r1.x - r0.x) / L));
-    y.push_back(r1.y + (h + dx) * (r1.y - r0.y) / L);
+  for (const Vec2& p : g.probe_points(rs.derived.dx)) {  // tips, chamber centre
+    x.push_back(g.wrap_x(p.x));
+    y.push_back(p.y);
   }
-  x.push_back(g.chamber_x());
-  y.push_back(0.0);
   // Sections one half-width upstream and downstream of the chamber.
   xu = g.wrap_x(g.chamber_x() - g.junction_half_span() - Z);
   xd = g.wrap_x(g.chamber_x() + g.junction_half_span() + Z);

@@ -99,14 +99,8 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
     } catch (const std::invalid_argument& e) {
       throw SceneError(e.what());  // a scene the mesh generator cannot mesh
     }
-    const double h = 0.5 * g->spec().leaflet_thickness;
-    for (int k = 0; k < 2; ++k) {
-      tips.push_back(g->leaflet_tip(k));
-      const Vec2 r0 = g->leaflet_root(k), r1 = g->leaflet_tip(k);
-      const double L = std::hypot(r1.x - r0.x, r1.y - r0.y);
-      probes.push_back({r1.x + (h + rs.derived.dx) * (r1.x - r0.x) / L, r1.y + (h + rs.derived.dx) * (r1.y - r0.y) / L, 0});
-    }
-    probes.push_back({g->chamber_x(), 0.0, 0});
+    for (int k = 0; k < 2; ++k) tips.push_back(g->leaflet_tip(k));
+    for (const Vec2& p : g->probe_points(rs.derived.dx)) probes.push_back({p.x, p.y, 0});  // the particle run's
   } else {
     if (!periodic && s.foam.inlet_length + s.foam.outlet_length > 0)
       x_out = s.foam.inlet_length + s.foam.outlet_length;
