@@ -13,9 +13,18 @@ from |ratio| and flagged.
 
 Quantities from each case's last VTK step (UMean where fieldAverage wrote it, else U):
 velocity magnitude at profile stations (points across the channel at given x) and the
-peak wall shear stress magnitude rho |wallShearStress| on walls and leaflets.
+peak wall shear stress magnitude rho |wallShearStress| on walls and leaflets; from each
+case's status.json (time averages over its averaging window, written by `dmhs foam
+run`): the driving (or inlet-outlet) pressure drop and the probe velocities. A time
+average carries a statistical standard error (batch means); where the level-to-level
+change of the finest pair is within 2 such errors the order is not measurable and the
+quantity is flagged "noise" (its GCI then rests on noise, not on the mesh).
 
-Usage: grid_convergence.py FINE MEDIUM COARSE [--stations X1 X2 ...] [--points N]
+With four or more cases the finest three give the reference GCI and every further
+triplet (one level coarser each time) is reported too, so the trend of the observed
+order with refinement is visible.
+
+Usage: grid_convergence.py FINE MEDIUM COARSE [COARSER ...] [--stations X1 X2 ...] [--points N]
 writes FINE/grid_convergence.json (the reference is the finest level; its GCI is its
 uncertainty) and prints a table."""
 import argparse
@@ -43,20 +52,27 @@ def observed_order(f1, f2, f3, r=2.0):
             "asymptotic_ratio": gci23 / (rp * gci12) if gci12 > 0 else float("nan"), "oscillatory": ratio < 0}
 
 
-def last_step(case):
-    steps = sorted(glob.glob(os.path.join(case, "VTK", "*_*")),
-                   key=lambda p: int(re.search(r"_(\d+)$", p).group(1)) if re.search(r"_(\d+)$", p) else -1)
-    steps = [s for s in steps if os.path.isdir(s)]
-    if not steps:
+def vtk_step(case, time=None):
+    """The VTK step directory of the last written time, or of `time` [s] (from the
+    .vtm.series file foamToVTK writes)."""
+    series = glob.glob(os.path.join(case, "VTK", "*.vtm.series"))
+    if not series:
         raise SystemExit(f"{case}: no VTK output (run `dmhs foam run {case}` first)")
-    return steps[-1]
+    files = json.load(open(series[0]))["files"]
+    if time is None:
+        pick = files[-1]
+    else:
+        pick = min(files, key=lambda f: abs(f["time"] - time))
+        if abs(pick["time"] - time) > 1e-6 * max(1.0, abs(time)):
+            raise SystemExit(f"{case}: no VTK step at t = {time:g} s (nearest {pick['time']:g} s)")
+    return os.path.join(case, "VTK", pick["name"][:-len(".vtm")])
 
 
-def case_quantities(case, stations, npts):
+def case_quantities(case, stations, npts, time=None):
     import vtk
     from vtk.util.numpy_support import numpy_to_vtk, vtk_to_numpy
     info = json.load(open(os.path.join(case, "dmhs_case.json")))
-    step = last_step(case)
+    step = vtk_step(case, time)
     r = vtk.vtkXMLUnstructuredGridReader()
     r.SetFileName(os.path.join(step, "internal.vtu"))
     r.Update()
@@ -64,7 +80,7 @@ def case_quantities(case, stations, npts):
     c2p = vtk.vtkCellDataToPointData()
     c2p.SetInputData(grid)
     c2p.Update()
-    field = "UMean" if grid.GetCellData().GetArray("UMean") is not None else "U"
+    field = "UMean" if time is None and grid.GetCellData().GetArray("UMean") is not None else "U"
     Z = info["half_width_m"]
     z = 0.5 * info["cell_size_m"]["core"]
     out = {}
@@ -100,34 +116,89 @@ def case_quantities(case, stations, npts):
     return out, info
 
 
+def status_quantities(case):
+    """Time-averaged scalars of status.json: {name: (mean, standard error)}."""
+    path = os.path.join(case, "status.json")
+    if not os.path.exists(path):
+        return {}
+    st = json.load(open(path))
+    out = {}
+    for k in ("driving_pressure_drop_pa", "inlet_outlet_pressure_drop_pa"):
+        if k in st:
+            out[k.replace("_pa", " [Pa]")] = (st[k]["mean"], st[k]["standard_error"])
+    pr = st.get("probes", {})
+    for k, v in pr.get("mean", {}).items():
+        if k.endswith("_u_m_per_s") or k.endswith("_v_m_per_s"):
+            out["probe " + k] = (v, pr["standard_error"][k])
+    return out
+
+
+def triplet(values, errors=None):
+    """observed_order of (fine, medium, coarse) plus the noise flag."""
+    r = observed_order(*values)
+    r["values_fine_to_coarse"] = list(values)
+    if errors is not None:
+        r["standard_errors_fine_to_coarse"] = list(errors)
+        r["noise"] = abs(values[1] - values[0]) <= 2 * math.hypot(errors[0], errors[1])
+    return r
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("cases", nargs=3, help="case directories, finest first")
+    ap.add_argument("cases", nargs="+", help="three or more case directories, finest first")
     ap.add_argument("--stations", type=float, nargs="*", help="x of the profile stations [m] (default: tip + Z/2, "
                     "chamber centre, downstream junction + Z for a valve; mid-length for a channel)")
     ap.add_argument("--points", type=int, default=9, help="points across each station")
+    ap.add_argument("--time", type=float, help="transient study: the instantaneous fields at this time [s] (cases "
+                    "started from the same state); default: the time averages of each case's last step")
     a = ap.parse_args()
-    info = json.load(open(os.path.join(a.cases[0], "dmhs_case.json")))
+    if len(a.cases) < 3:
+        raise SystemExit("grid_convergence.py: give at least three cases, finest first")
+    infos = [json.load(open(os.path.join(c, "dmhs_case.json"))) for c in a.cases]
+    levels = [i["level"] for i in infos]
+    if any(levels[k] != levels[k + 1] + 1 for k in range(len(levels) - 1)):
+        raise SystemExit(f"grid_convergence.py: levels {levels} must be successive, finest first (ratio 2 each)")
+    info = infos[0]
     stations = a.stations
     if not stations:
         L = info["periodic_length_m"]
         stations = [0.5 * L] if info["geometry"] == "channel" else [info["probes_m"][0][0] + 0.5 * info["half_width_m"],
                                                                     info["probes_m"][2][0]]
-    q = [case_quantities(c, stations, a.points)[0] for c in a.cases]
-    result = {"cases": a.cases, "levels": [json.load(open(os.path.join(c, "dmhs_case.json")))["level"] for c in a.cases],
-              "refinement_ratio": 2.0, "safety_factor": 1.25, "quantities": {}}
+    q = [case_quantities(c, stations, a.points, a.time)[0] for c in a.cases]
+    sq = [status_quantities(c) if a.time is None else {} for c in a.cases]
+    result = {"cases": a.cases, "levels": levels, "cells": [i.get("cells") for i in infos],
+              "time_s": a.time, "kind": "steady (time averages)" if a.time is None else "transient (same start)",
+              "initial_states": [i.get("initial_velocity") for i in infos],
+              "refinement_ratio": 2.0, "safety_factor": 1.25, "quantities": {}, "coarser_triplets": []}
+    print(f"levels {levels}; cells {result['cells']}")
     print(f"{'quantity':52s} {'fine':>12s} {'order':>7s} {'GCI_fine':>9s} {'asym.':>6s}")
-    for k in q[0]:
-        if k not in q[1] or k not in q[2]:
-            continue
-        r = observed_order(q[0][k], q[1][k], q[2][k])
-        r["values_fine_to_coarse"] = [q[0][k], q[1][k], q[2][k]]
-        result["quantities"][k] = r
-        print(f"{k:52s} {q[0][k]:12.5g} {r['order']:7.2f} {100 * r['gci_fine']:8.3f}% {r['asymptotic_ratio']:6.2f}"
-              f"{' oscillatory' if r['oscillatory'] else ''}")
+
+    def collect(j):
+        """Quantities of the triplet starting at case j: {name: result}."""
+        out = {}
+        for k in q[j]:
+            if all(k in q[i] for i in (j, j + 1, j + 2)):
+                out[k] = triplet([q[i][k] for i in (j, j + 1, j + 2)])
+        for k in sq[j]:
+            if all(k in sq[i] for i in (j, j + 1, j + 2)):
+                out[k] = triplet([sq[i][k][0] for i in (j, j + 1, j + 2)], [sq[i][k][1] for i in (j, j + 1, j + 2)])
+        return out
+
+    result["quantities"] = collect(0)
+    for k, r in result["quantities"].items():
+        flags = (" oscillatory" if r["oscillatory"] else "") + (" noise" if r.get("noise") else "")
+        print(f"{k:52s} {r['values_fine_to_coarse'][0]:12.5g} {r['order']:7.2f} {100 * r['gci_fine']:8.3f}% "
+              f"{r['asymptotic_ratio']:6.2f}{flags}")
+    for j in range(1, len(a.cases) - 2):
+        t = collect(j)
+        result["coarser_triplets"].append({"levels": levels[j:j + 3], "quantities": t})
+        print(f"levels {levels[j:j + 3]}:")
+        for k, r in t.items():
+            if not k.startswith("|"):
+                print(f"  {k:50s} {r['values_fine_to_coarse'][0]:12.5g} {r['order']:7.2f} {100 * r['gci_fine']:8.3f}%")
     gcis = [v["gci_fine"] for v in result["quantities"].values() if math.isfinite(v["gci_fine"])]
     result["max_gci_fine"] = max(gcis) if gcis else None
-    out = os.path.join(a.cases[0], "grid_convergence.json")
+    out = os.path.join(a.cases[0], "grid_convergence.json" if a.time is None else f"grid_convergence_t{a.time:g}.json")
     with open(out + ".tmp", "w") as f:
         json.dump(result, f, indent=1)
     os.replace(out + ".tmp", out)

@@ -2,7 +2,7 @@
 //   dmhs run SCENE.toml --out DIR [--set section.key=value ...]
 //   dmhs check SCENE.toml [--set ...]
 //   dmhs geometry SCENE.toml --out DIR [--set ...]
-//   dmhs foam generate SCENE.toml --out CASE [--level N] [--set ...]
+//   dmhs foam generate SCENE.toml --out CASE [--level N] [--end-time T] [--initial-from CASE] [--set ...]
 //   dmhs foam run CASE [--np K]
 // Exit codes: 0 success, 1 bad scene or input, 2 bad command line,
 // 3 simulation stopped by the stability guard (or OpenFOAM run failed), 4 output error.
@@ -81,13 +81,14 @@ int cmd_geometry(const std::string& scene, const std::vector<std::string>& sets,
 }
 
 int cmd_foam_generate(const std::string& scene, const std::vector<std::string>& sets, const fs::path& out, int level,
-                      double end_time, bool overwrite) {
+                      double end_time, bool overwrite, const fs::path& initial_from) {
   const dmhs::ResolvedScene rs = dmhs::resolve(dmhs::read_scene_file(scene, sets));
   dmhs::foam::GenerateOptions opt;
   opt.out = out;
   if (level >= 0) opt.level = level;
   if (end_time > 0) opt.end_time = end_time;
   opt.overwrite = overwrite;
+  if (!initial_from.empty()) opt.initial_from = initial_from;
   const auto info = dmhs::foam::generate_case(rs, opt);
   fmt::print("dmhs foam: case '{}' ({}, level {}, {} cells, end time {:g} s) written to {}; run it with `dmhs foam "
              "run {}`\n",
@@ -96,8 +97,8 @@ int cmd_foam_generate(const std::string& scene, const std::vector<std::string>& 
   return 0;
 }
 
-int cmd_foam_run(const fs::path& dir, int np) {
-  const auto status = dmhs::foam::run_case({dir, np});
+int cmd_foam_run(const fs::path& dir, int np, bool post_only) {
+  const auto status = dmhs::foam::run_case({dir, np, post_only});
   if (status["status"] != "ok") {
     fmt::print(stderr, "dmhs foam: run FAILED: {}\n  the case is kept in {} (marked by FAILED)\n",
                status["cause"].get<std::string>(), dir.string());
@@ -153,9 +154,17 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   foam_generate->add_option("--set", sets, "Override a scene value: section.key=value (repeatable)");
   foam_generate->add_flag("--overwrite", overwrite, "Replace an existing case directory");
+  fs::path initial_from;
+  foam_generate->add_option("--initial-from", initial_from,
+                            "Start from the last state of another case of the same scene (e.g. a coarser level, "
+                            "mapped with mapFields) instead of the scene's initial state")
+      ->check(CLI::ExistingDirectory);
   auto* foam_run = foam->add_subcommand("run", "Run a generated case with pimpleFoam and convert it to VTK");
   foam_run->add_option("case", case_dir, "Case directory")->required()->check(CLI::ExistingDirectory);
   foam_run->add_option("--np", np, "MPI processes (decomposePar + mpirun)")->check(CLI::Range(1, 1024));
+  bool post_only = false;
+  foam_run->add_flag("--post-only", post_only,
+                     "Only redo the post-processing of a finished run (shear stress, statistics, steadiness)");
 
   try {
     app.parse(argc, argv);
@@ -166,8 +175,8 @@ int main(int argc, char** argv) {
     if (*check) return cmd_check(scene, sets);
     if (*geometry) return cmd_geometry(scene, sets, out);
     if (*run) return cmd_run(scene, sets, out, threads, quiet, resume, overwrite);
-    if (*foam_generate) return cmd_foam_generate(scene, sets, out, level, foam_end, overwrite);
-    if (*foam_run) return cmd_foam_run(case_dir, np);
+    if (*foam_generate) return cmd_foam_generate(scene, sets, out, level, foam_end, overwrite, initial_from);
+    if (*foam_run) return cmd_foam_run(case_dir, np, post_only);
   } catch (const dmhs::SceneError& e) {
     fmt::print(stderr, "dmhs: scene error: {}\n", e.what());
     return 1;

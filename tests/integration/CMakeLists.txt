@@ -55,16 +55,25 @@ set_tests_properties(reports_tools_known_answers PROPERTIES LABELS cli)
 # OpenFOAM cases generated from the scenes (needs Debian's openfoam and gmsh, which
 # scripts/bootstrap installs).
 set(FOAM_CHECK ${CMAKE_CURRENT_SOURCE_DIR}/check_foam_case.sh)
-add_test(NAME foam_channel_matched_matches_poiseuille COMMAND ${FOAM_CHECK} poiseuille ${DMHS_BIN} ${SC}/foam_channel.toml ${OUT}/foam_channel)
+add_test(NAME foam_channel_matched_matches_poiseuille COMMAND ${FOAM_CHECK} exact ${DMHS_BIN} ${SC}/foam_channel.toml ${OUT}/foam_channel)
+add_test(NAME foam_channel_constant_g_matches_poiseuille COMMAND ${FOAM_CHECK} exact ${DMHS_BIN} ${SC}/foam_channel_constant_g.toml ${OUT}/foam_channel_g)
+add_test(NAME foam_channel_sinusoidal_g_matches_womersley COMMAND ${FOAM_CHECK} exact ${DMHS_BIN} ${SC}/foam_channel_womersley.toml ${OUT}/foam_channel_w)
 add_test(NAME foam_valve_level0_runs COMMAND ${FOAM_CHECK} valve ${DMHS_BIN} ${VALVE} ${OUT}/foam_valve)
 add_test(NAME foam_valve_paper_level0_runs COMMAND ${FOAM_CHECK} paper ${DMHS_BIN} ${VALVE} ${OUT}/foam_paper)
 add_test(NAME foam_valve_meshes_pass_checkmesh_at_every_level COMMAND ${FOAM_CHECK} levels ${DMHS_BIN} ${VALVE} ${OUT}/foam_levels)
 add_test(NAME foam_broken_case_reported_failed COMMAND ${FOAM_CHECK} broken ${DMHS_BIN} ${VALVE} ${OUT}/foam_broken)
 add_test(NAME cli_foam_help COMMAND ${DMHS_BIN} foam generate --help)
 set_tests_properties(cli_foam_help PROPERTIES PASS_REGULAR_EXPRESSION "--level")
-set_tests_properties(foam_channel_matched_matches_poiseuille foam_valve_level0_runs foam_valve_paper_level0_runs
+set_tests_properties(foam_channel_matched_matches_poiseuille foam_channel_constant_g_matches_poiseuille
+  foam_channel_sinusoidal_g_matches_womersley foam_valve_level0_runs foam_valve_paper_level0_runs
   foam_broken_case_reported_failed foam_valve_meshes_pass_checkmesh_at_every_level
   PROPERTIES LABELS foam TIMEOUT 600)
 # A scene the mesh generator cannot mesh: refused by name, exit 1, no case written.
 add_test(NAME foam_bad_scene_refused COMMAND ${EXPECT} 1 "valve.root_fillet_radius = 0: the mesh needs root fillets"
   ${OUT}/foam_bad ${DMHS_BIN} foam generate ${VALVE} --out ${OUT}/foam_bad --set valve.root_fillet_radius=0)
+# The inlet/outlet set-up imposes forcing.mean_velocity at the inlet: a prescribed
+# g(t) there is refused by name (it runs in the matched set-up).
+add_test(NAME foam_paper_with_prescribed_force_refused COMMAND ${EXPECT} 1 "foam.boundary = .paper.: a fixed inlet velocity needs"
+  ${OUT}/foam_bad_paper ${DMHS_BIN} foam generate ${SC}/foam_channel_constant_g.toml --out ${OUT}/foam_bad_paper
+  --set foam.boundary=\"paper\")
+set_tests_properties(foam_bad_scene_refused foam_paper_with_prescribed_force_refused PROPERTIES LABELS foam)

@@ -1,7 +1,10 @@
 #!/bin/bash
 # OpenFOAM case checks through the command line (label "foam"):
-#   check_foam_case.sh poiseuille DMHS SCENE OUT   channel, matched, level 1: exact Poiseuille within 0.5 %
-#   check_foam_case.sh valve      DMHS SCENE OUT   valve, level 0: checkMesh passes, a short run ends ok, finite fields
+#   check_foam_case.sh exact      DMHS SCENE OUT   channel, matched, level 1: the exact solution of its drive
+#                                                  (flux-controlled or constant g: Poiseuille; sinusoidal g:
+#                                                  Womersley) within 0.5 % (check_foam_channel_exact.py)
+#   check_foam_case.sh valve      DMHS SCENE OUT   valve, level 0: checkMesh passes, a short run ends ok, finite fields,
+#                                                  probe series; level 1 started from its last state (--initial-from)
 #   check_foam_case.sh paper      DMHS SCENE OUT   valve, level 0, inlet/outlet variant: a short run ends ok,
 #                                                  finite fields, a positive inlet-outlet pressure drop
 #   check_foam_case.sh broken     DMHS SCENE OUT   a Courant limit far too high: reported as failed, with the cause
@@ -12,10 +15,10 @@ here=$(cd "$(dirname "$0")" && pwd)
 fail() { echo "FAIL: $*"; exit 1; }
 rm -rf "$out"
 case $mode in
-  poiseuille)
+  exact)
     "$dmhs" foam generate "$scene" --out "$out" --level 1 || fail "generate"
     "$dmhs" foam run "$out" || fail "run"
-    /usr/bin/python3 "$here/check_foam_poiseuille.py" "$out" 0.005 || fail "Poiseuille profile"
+    /usr/bin/python3 "$here/check_foam_channel_exact.py" "$out" 0.005 || fail "exact channel solution"
     ;;
   valve|paper)
     extra=()
@@ -38,6 +41,32 @@ for f in files:
         assert np.all(np.isfinite(a)), (f, name)
 print(f"{len(files)} VTK time steps, U and p finite")
 PY
+    # The probe series in the particle run's columns.
+    head -1 "$out/postProcessing/dmhs/probes.csv" | grep -q "upper_tip_u_m_per_s,upper_tip_v_m_per_s,upper_tip_p_pa" ||
+      fail "probes.csv columns: $(head -1 "$out/postProcessing/dmhs/probes.csv")"
+    if [ "$mode" = valve ]; then
+      # A finer level started from this case's last state (mapFields): the mapped
+      # chamber-centre velocity is the source's within the level-0 interpolation
+      # error (a few per cent of a 0.3 m/s jet), not the scene's initial profile.
+      "$dmhs" foam generate "$scene" --out "$out/mapped" --level 1 --end-time 0.001 --initial-from "$out" ||
+        fail "generate --initial-from"
+      grep -q '"initial_velocity": "mapped"' "$out/mapped/dmhs_case.json" || fail "mapped start not recorded"
+      "$dmhs" foam run "$out/mapped" || fail "run mapped"
+      /usr/bin/python3 - "$out" <<'PY' || fail "mapped state"
+import sys
+import numpy as np
+src = np.genfromtxt(sys.argv[1] + "/postProcessing/dmhs/probes.csv", delimiter=",", names=True)
+dst = np.genfromtxt(sys.argv[1] + "/mapped/postProcessing/dmhs/probes.csv", delimiter=",", names=True)
+a, b = src["chamber_centre_u_m_per_s"][-1], dst["chamber_centre_u_m_per_s"][0]
+print(f"chamber-centre u: source {a:.5f}, mapped {b:.5f} m/s")
+sys.exit(0 if abs(b - a) <= 0.05 * abs(a) else 1)
+PY
+      # A source of another set-up is refused, and nothing is written.
+      "$dmhs" foam generate "$scene" --out "$out/refused" --level 1 --initial-from "$out" --set 'foam.boundary="paper"' \
+        2> "$out/refused.err" && fail "a paper case mapped from a matched one was accepted"
+      grep -q "same scene and boundary set-up" "$out/refused.err" || fail "refusal: $(cat "$out/refused.err")"
+      [ -e "$out/refused" ] && fail "refused case left a directory"
+    fi
     if [ "$mode" = paper ]; then
       /usr/bin/python3 -c "import json,sys; d=json.load(open('$out/status.json'))['inlet_outlet_pressure_drop_pa']; print('inlet-outlet drop', d); sys.exit(0 if d['mean'] > 0 else 1)" || fail "pressure drop"
     fi

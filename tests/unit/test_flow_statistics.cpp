@@ -100,6 +100,58 @@ TEST(Steadiness, FluctuatingStationarySignalPassesAndANoisyDriftDoesNot) {
   EXPECT_NEAR(c[0].significance, 8.0 / (std::sqrt(2.0) * std::sqrt(0.75)), 0.01);
 }
 
+TEST(Steadiness, ASignalNearZeroIsJudgedAgainstItsScale) {
+  // A transverse velocity creeping at 1e-4 m/s per s about zero: its window means
+  // change by 1e-4 m/s, 10 % of its own mean of ~1e-3 m/s and noise-free (infinitely
+  // significant), so judged against itself it is never steady; against a 1 m/s flow
+  // scale the change is 1e-4 of it, well inside a 1 % tolerance.
+  std::vector<double> t, s;
+  for (int k = 0; k <= 1000; ++k) {
+    t.push_back(0.01 * k);
+    s.push_back(1e-4 * t.back());
+  }
+  EXPECT_FALSE(first_steady_time(t, {s}, 1.0, 0.01).has_value());
+  const auto r = first_steady_time(t, {s}, 1.0, 0.01, 0.0, {1.0});
+  ASSERT_TRUE(r.has_value());
+  EXPECT_NEAR(r->time, 3.0, 0.011);  // two windows, then one window of persistence
+  EXPECT_NEAR(r->changes[0].relative, 1e-4, 1e-6);
+}
+
+TEST(Steadiness, BinMeansOfIrregularSamplesKeepTheMeansAndTheSteadyTime) {
+  // A linear signal a + b t has bin mean a + b t_centre exactly, whatever the
+  // sampling (linear interpolation between samples is exact for it); two signals on
+  // different irregular time grids land on one grid, cut to the common span.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> step(1e-4, 3e-4);
+  std::vector<double> t1{0.0}, t2{0.05};
+  while (t1.back() < 10) t1.push_back(t1.back() + step(rng));
+  while (t2.back() < 9.5) t2.push_back(t2.back() + step(rng));
+  std::vector<double> s1, s2;
+  for (double t : t1) s1.push_back(2 + 3 * t);
+  for (double t : t2) s2.push_back(std::exp(-t));  // decays, then flat to 1e-4 relative
+  const double h = 0.05;
+  const auto b = uniform_bin_means({t1, t2}, {s1, s2}, 0.0, 10.0, h);
+  ASSERT_EQ(b.t.size(), static_cast<std::size_t>(std::floor((9.5 - 0.05) / h + 1e-9)));
+  EXPECT_NEAR(b.t.front(), 0.05 + h / 2, 1e-12);
+  for (std::size_t k = 0; k < b.t.size(); ++k) {
+    EXPECT_NEAR(b.signals[0][k], 2 + 3 * b.t[k], 1e-9);
+    // exact bin mean of exp(-t): (e^-a - e^-b) / h; the trapezoid on dt <= 3e-4
+    // errs by <= dt^2/12 max|f''| relative.
+    const double a = b.t[k] - h / 2, e = (std::exp(-a) - std::exp(-a - h)) / h;
+    EXPECT_NEAR(b.signals[1][k], e, 1e-8 * e + 1e-12);
+  }
+  // The steadiness test on the bins finds the steady time of the samples (to two
+  // bins): a ramp that goes flat at t = 4 passes once both windows lie past 4 and
+  // has held for one more window.
+  std::vector<double> r;
+  for (double t : t1) r.push_back(t < 4 ? t : 4.0);
+  const auto fine = first_steady_time(t1, {r}, 1.0, 0.01);
+  const auto coarse = uniform_bin_means({t1}, {r}, 0.0, 10.0, 1.0 / 64);
+  const auto binned = first_steady_time(coarse.t, coarse.signals, 1.0, 0.01);
+  ASSERT_TRUE(fine && binned);
+  EXPECT_NEAR(binned->time, fine->time, 2.0 / 64);
+}
+
 TEST(PointSampler, ShepardInterpolationIsExactForLinearFieldsInsideALattice) {
   // Fluid particles on a square lattice with u = 2 + 3x - y, p = 5 y: at lattice sites
   // and cell centres away from the edges the symmetric kernel sum reproduces linear

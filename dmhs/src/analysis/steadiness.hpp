@@ -39,10 +39,13 @@ struct WindowChange {
   bool passes(double tol) const { return relative <= tol || significance <= kSteadinessZ; }
 };
 
-/// Two-window changes of every signal at sample k.
+/// Two-window changes of every signal at sample k. `scales` (one per signal, or
+/// empty): the relative change is |<s>_2 - <s>_1| / max(|<s>_2|, scale) -- for a
+/// signal whose mean may be near zero (a transverse probe velocity), the scale it is
+/// judged against (the flow's velocity scale); 0 = its own mean.
 std::vector<WindowChange> window_changes_at(const std::vector<double>& t,
                                             const std::vector<std::vector<double>>& signals, double window,
-                                            std::size_t k);
+                                            std::size_t k, const std::vector<double>& scales = {});
 
 struct SteadinessResult {
   double time = 0;                    // first time the test passed [s]
@@ -56,6 +59,19 @@ bool all_pass(const std::vector<WindowChange>& changes, double tol);
 /// sample since t_k - w, scanning the samples (t, signals) in order; nullopt if never.
 std::optional<SteadinessResult> first_steady_time(const std::vector<double>& t,
                                                   const std::vector<std::vector<double>>& signals, double window,
-                                                  double tol, double t_min = 0.0);
+                                                  double tol, double t_min = 0.0,
+                                                  const std::vector<double>& scales = {});
+
+/// Signals sampled at their own times (times[j], signals[j]) as means over equal bins
+/// [t0 + k h, t0 + (k + 1) h] within [t0, t1] (cut to where every signal has
+/// samples), on one grid of bin centres: a long per-time-step series made short for
+/// first_steady_time, whose window means it keeps (up to the bins cut at a window's
+/// ends). Cost O(samples + bins log samples).
+struct BinnedSeries {
+  std::vector<double> t;
+  std::vector<std::vector<double>> signals;
+};
+BinnedSeries uniform_bin_means(const std::vector<std::vector<double>>& times,
+                               const std::vector<std::vector<double>>& signals, double t0, double t1, double h);
 
 }  // namespace dmhs

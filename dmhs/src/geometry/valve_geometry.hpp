@@ -91,6 +91,8 @@ class ValveGeometry {
   /// `dx` beyond each leaflet's tip cap along the leaflet (0: upper, 1: lower; x not
   /// wrapped), then the chamber centre.
   std::array<Vec2, 3> probe_points(double dx) const;
+  /// Their names, in the same order (column prefixes of probes.csv on both sides).
+  static constexpr std::array<const char*, 3> probe_names() { return {"upper_tip", "lower_tip", "chamber_centre"}; }
 
  private:
   struct LeafletPoint {

@@ -54,7 +54,7 @@ ValveOutputs::ValveOutputs(const ResolvedScene& rs, const Simulation& sim)
 
 std::vector<std::string> ValveOutputs::probe_columns() const {
   std::vector<std::string> c;
-  for (const char* p : {"upper_tip", "lower_tip", "chamber_centre"})
+  for (const char* p : ValveGeometry::probe_names())
     for (const char* q : {"u_m_per_s", "v_m_per_s", "p_pa"}) c.push_back(std::string(p) + "_" + q);
   c.insert(c.end(), {"flux_velocity_m_per_s", "driving_pressure_drop_pa", "section_pressure_drop_pa",
                      "sinus_kinetic_energy_j_per_m"});
@@ -240,7 +240,7 @@ nlohmann::json ValveOutputs::metrics(const ProbeTable& probes) const {
                            {"valve_loss", drive - poiseuille},
                            {"sections_x_m", {x_up_, x_down_}}};
   json probes_mean, probes_se;
-  for (const char* p : {"upper_tip", "lower_tip", "chamber_centre"})
+  for (const char* p : ValveGeometry::probe_names())
     for (const char* q : {"u_m_per_s", "v_m_per_s", "p_pa"}) {
       const std::string col = std::string(p) + "_" + q;
       probes_mean[col] = mean_of(col);

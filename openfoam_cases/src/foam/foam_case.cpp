@@ -3,9 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <regex>
+#include <cstdlib>
+#include <numbers>
 #include <stdexcept>
+#include <utility>
 
 #include "analysis/channel_reference.hpp"
 #include "foam/foam_dictionaries.hpp"
@@ -33,18 +37,65 @@ std::string tail(const fs::path& f, std::size_t lines) {
   return s.substr(pos);
 }
 
+// The largest numeric time directory of a case other than 0 ("" if none).
+std::string latest_time(const fs::path& dir) {
+  std::string best;
+  double tb = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (!e.is_directory()) continue;
+    const std::string name = e.path().filename().string();
+    char* end = nullptr;
+    const double t = std::strtod(name.c_str(), &end);
+    if (end == name.c_str() || *end != '\0' || !(t > tb)) continue;
+    if (!fs::exists(e.path() / "U") || !fs::exists(e.path() / "p")) continue;
+    tb = t;
+    best = name;
+  }
+  return best;
+}
+
+// The source case of GenerateOptions::initial_from, checked against the new case:
+// same scene, boundary set-up and extent. Returns its dmhs_case.json and last time.
+std::pair<nlohmann::json, std::string> check_initial_source(const fs::path& src, const std::string& scene,
+                                                            const std::string& boundary, double x_in, double x_out) {
+  if (!fs::exists(src / "dmhs_case.json"))
+    throw std::runtime_error(
+        fmt::format("--initial-from {}: not a case made by `dmhs foam generate` (no dmhs_case.json)", src.string()));
+  if (fs::exists(src / "FAILED"))
+    throw std::runtime_error(fmt::format("--initial-from {}: that case is marked FAILED", src.string()));
+  const auto info = nlohmann::json::parse(read_text(src / "dmhs_case.json"));
+  const auto range = info.value("x_range_m", std::vector<double>{});
+  if (info.value("scene", "") != scene || info.value("boundary", "") != boundary || range.size() != 2 ||
+      std::abs(range[0] - x_in) > 1e-9 || std::abs(range[1] - x_out) > 1e-9)
+    throw std::runtime_error(fmt::format(
+        "--initial-from {}: a case of scene '{}' ({}, x {}..{} m); this one is '{}' ({}, x {}..{} m): the mapped "
+        "state must come from the same scene and boundary set-up",
+        src.string(), info.value("scene", "?"), info.value("boundary", "?"), range.size() == 2 ? range[0] : 0.0,
+        range.size() == 2 ? range[1] : 0.0, scene, boundary, x_in, x_out));
+  const std::string t = latest_time(src);
+  if (t.empty())
+    throw std::runtime_error(fmt::format("--initial-from {}: no time written after 0 (run it first)", src.string()));
+  return {info, t};
+}
+
 void step(const fs::path& dir, int rc, const std::string& what, const std::string& log) {
   if (rc != 0)
     throw std::runtime_error(fmt::format("{} failed (exit {}); see {}:\n{}", what, rc, (dir / log).string(),
                                          tail(dir / log, 12)));
 }
 
+// What the mesh and the function objects need of the geometry.
+struct CaseShape {
+  std::vector<BoundarySegment> loop;  // the fluid outline
+  std::vector<Vec2> tips;             // leaflet tip centres (mesh refinement)
+  std::vector<Vec3> probes;           // the particle run's probe points
+  std::vector<std::string> probe_names;
+  double x_in = 0, x_out = 0;         // extent of the straight channel [m]
+};
+
 // The case files and tool runs of generate_case, once the inputs are checked.
 nlohmann::json write_case(const ResolvedScene& rs, const GenerateOptions& opt, const fs::path& dir, int level,
-                          bool periodic,
-                          const DomainShape& shape, const std::vector<BoundarySegment>& loop,
-                          const std::vector<Vec2>& tips, const std::vector<Vec3>& probes, const MeshSizes& sizes,
-                          double x_in, double x_out);
+                          bool periodic, const DomainShape& shape, const CaseShape& cs, const MeshSizes& sizes);
 
 }  // namespace
 
@@ -70,10 +121,8 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
   const int level = opt.level.value_or(s.foam.level);
   if (level < 0 || level > 3) throw SceneError(fmt::format("--level {}: allowed 0..3", level));
   const bool periodic = s.foam.boundary == "matched";
-  if (s.forcing.kind != ForcingKind::flux_controlled)
-    throw SceneError(
-        "forcing.type: the OpenFOAM cases drive the flow with meanVelocityForce (flux control); allowed "
-        "\"flux_controlled\" (constant and sinusoidal g need a coded source, which Debian's OpenFOAM cannot compile)");
+  // (The scene reader refuses foam.boundary = "paper" without flux control: its inlet
+  // velocity is forcing.mean_velocity.)
   require_gmsh();
   require_openfoam();
   if (fs::exists(opt.out) && !opt.overwrite)
@@ -82,42 +131,44 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
 
   // Geometry: the boundary loop of the same periodic length the particle run uses.
   const DomainShape shape(rs);
-  std::vector<BoundarySegment> loop;
-  std::vector<Vec2> tips;
-  std::vector<Vec3> probes;
-  double x_in = 0, x_out = shape.length();  // extent of the straight channel
+  CaseShape cs;
+  cs.x_out = shape.length();
   if (const ValveGeometry* g = shape.valve()) {
     // paper: inlet and outlet extensions from the junctions (default: the periodic
     // domain's own straight lengths, so that only the boundary conditions differ).
     const double J = g->chamber_x() - g->junction_half_span(), D = g->chamber_x() + g->junction_half_span();
     if (!periodic) {
-      x_in = J - (s.foam.inlet_length > 0 ? s.foam.inlet_length : J);
-      x_out = D + (s.foam.outlet_length > 0 ? s.foam.outlet_length : shape.length() - D);
+      cs.x_in = J - (s.foam.inlet_length > 0 ? s.foam.inlet_length : J);
+      cs.x_out = D + (s.foam.outlet_length > 0 ? s.foam.outlet_length : shape.length() - D);
     }
     try {
-      loop = valve_boundary_loop(*g, x_in, x_out);
+      cs.loop = valve_boundary_loop(*g, cs.x_in, cs.x_out);
     } catch (const std::invalid_argument& e) {
       throw SceneError(e.what());  // a scene the mesh generator cannot mesh
     }
-    for (int k = 0; k < 2; ++k) tips.push_back(g->leaflet_tip(k));
-    for (const Vec2& p : g->probe_points(rs.derived.dx)) probes.push_back({p.x, p.y, 0});  // the particle run's
+    for (int k = 0; k < 2; ++k) cs.tips.push_back(g->leaflet_tip(k));
+    for (const Vec2& p : g->probe_points(rs.derived.dx)) cs.probes.push_back({p.x, p.y, 0});  // the particle run's
+    for (const char* name : ValveGeometry::probe_names()) cs.probe_names.push_back(name);
   } else {
     if (!periodic && s.foam.inlet_length + s.foam.outlet_length > 0)
-      x_out = s.foam.inlet_length + s.foam.outlet_length;
-    loop = channel_boundary_loop(s.channel.half_width, x_out);
-    probes.push_back({0.5 * shape.length(), 0.0, 0});
+      cs.x_out = s.foam.inlet_length + s.foam.outlet_length;
+    cs.loop = channel_boundary_loop(s.channel.half_width, cs.x_out);
+    cs.probes.push_back({0.5 * shape.length(), 0.0, 0});
+    cs.probe_names.push_back("centre");
   }
   const MeshSizes sizes = mesh_sizes(rs, level);
-  for (auto& p : probes) p[2] = 0.5 * sizes.thickness;
+  for (auto& p : cs.probes) p[2] = 0.5 * sizes.thickness;
 
-  // Everything the scene can get wrong is checked above; from here on a failing
+  if (opt.initial_from) check_initial_source(*opt.initial_from, s.name, s.foam.boundary, cs.x_in, cs.x_out);
+
+  // Everything the scene (or the options) can get wrong is checked above; from here on a failing
   // tool leaves the case (with its logs) marked FAILED.
   if (fs::exists(dir)) fs::remove_all(dir);
   fs::create_directories(dir / "system");
   fs::create_directories(dir / "constant");
   fs::create_directories(dir / "0");
   try {
-    return write_case(rs, opt, dir, level, periodic, shape, loop, tips, probes, sizes, x_in, x_out);
+    return write_case(rs, opt, dir, level, periodic, shape, cs, sizes);
   } catch (const std::exception& e) {
     write_text_atomic(dir / "FAILED", std::string("generation failed: ") + e.what() + "\n");
     throw;
@@ -126,10 +177,8 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
 
 namespace {
 nlohmann::json write_case(const ResolvedScene& rs, const GenerateOptions& opt, const fs::path& dir, int level,
-                          bool periodic,
-                          const DomainShape& shape, const std::vector<BoundarySegment>& loop,
-                          const std::vector<Vec2>& tips, const std::vector<Vec3>& probes, const MeshSizes& sizes,
-                          double x_in, double x_out) {
+                          bool periodic, const DomainShape& shape, const CaseShape& cs, const MeshSizes& sizes) {
+  const auto& [loop, tips, probes, probe_names, x_in, x_out] = cs;
   const Scene& s = rs.scene;
   CaseSetup c;
   c.periodic = periodic;
@@ -140,17 +189,39 @@ nlohmann::json write_case(const ResolvedScene& rs, const GenerateOptions& opt, c
   const double fluid_area = loop_area(loop);
   c.mean_velocity = periodic ? s.forcing.mean_velocity * 2 * s.channel.half_width * shape.length() / fluid_area
                              : s.forcing.mean_velocity;
+  // matched with a prescribed g(t): the same g(t) as the particle run
+  // (forcing/body_force_schedule.cpp: g0, or g0 sin(omega t + phase)) as the
+  // periodic pressure jump g(t) Lx.
+  const double Lx = shape.length();
+  if (periodic && s.forcing.kind == ForcingKind::constant) {
+    c.prescribed_jump = true;
+    c.jump_level = rs.derived.g0 * Lx;
+  } else if (periodic && s.forcing.kind == ForcingKind::sinusoidal) {
+    c.prescribed_jump = true;
+    c.jump_amplitude = rs.derived.g0 * Lx;
+    c.jump_frequency = rs.derived.omega / (2 * std::numbers::pi);
+    c.jump_t0 = -s.forcing.phase / rs.derived.omega;
+  }
   c.section_shift = x_out - x_in;
   c.end_time = opt.end_time.value_or(s.foam.end_time > 0 ? s.foam.end_time : s.run.end_time);
   c.write_interval = c.end_time / std::max(1, s.output.snapshots);
   c.average_start = s.averaging.enabled ? std::max(0.0, c.end_time - s.averaging.window) : 0.75 * c.end_time;
   c.max_courant = s.foam.max_courant;
-  c.initial_dt = 0.1 * s.foam.max_courant * sizes.wall / std::max(1e-12, 1.5 * c.mean_velocity);
+  // (u_max: the resolved scene's expected largest speed, also for a prescribed force.)
+  c.initial_dt = 0.1 * s.foam.max_courant * sizes.wall / std::max({1e-12, 1.5 * c.mean_velocity, rs.derived.u_max});
   // Viscous cap nu dt / h_wall^2 <= 10: in slow flows the Courant limit alone let
   // pimpleFoam's PISO loop drift into a spurious transverse flow (75 % of U in plane
   // Poiseuille flow at a viscous number of about 46, level 2 of the 1 mm test channel;
   // clean at about 23 and below). Inactive in the valve scenes (viscous number ~0.004).
   c.max_dt = std::min(c.write_interval, 10 * sizes.wall * sizes.wall / c.nu);
+  // A pulsatile drive: at least 400 steps per period whatever the Courant number
+  // allows (second-order backward differences: errors of order (omega dt)^2 = 2.5e-4),
+  // and a viscous number nu dt / h_wall^2 <= 1: the PISO splitting error grows with
+  // it in unsteady flow (plane Womersley flow, alpha 3.9, level 2 of the 1 mm test
+  // channel: profile error 0.71 % of the amplitude at a viscous number of 5.3 with
+  // T/400 steps, 0.056 % at 1.3).
+  if (c.jump_frequency > 0)
+    c.max_dt = std::min({c.max_dt, 1.0 / (400 * c.jump_frequency), sizes.wall * sizes.wall / c.nu});
   c.probes = probes;
   c.has_leaflets = shape.valve() != nullptr;
 
@@ -200,6 +271,26 @@ nlohmann::json write_case(const ResolvedScene& rs, const GenerateOptions& opt, c
   write_text_atomic(dir / "0/U", velocity_field(c, nonuniform_vectors(U), inlet));
   for (const char* f : {"C", "Cx", "Cy", "Cz", "V"}) fs::remove(dir / "0" / f);
 
+  // Or: the last state of a coarser case of the same scene, mapped by mapFields
+  // (-consistent: same patches). The source is presented through a case holding
+  // only U and p of that time, so that no averaged field comes along.
+  std::string initial = to_string(s.initial.velocity), initial_time;
+  if (opt.initial_from) {
+    const fs::path src = fs::absolute(*opt.initial_from);
+    initial_time = check_initial_source(src, s.name, s.foam.boundary, x_in, x_out).second;
+    const fs::path view = dir / "mapping_source";
+    fs::create_directories(view / initial_time);
+    fs::create_directory_symlink(src / "constant", view / "constant");
+    fs::create_directory_symlink(src / "system", view / "system");
+    for (const char* f : {"U", "p"}) fs::copy_file(src / initial_time / f, view / initial_time / f);
+    step(dir,
+         run_in_openfoam(dir, fmt::format("mapFields mapping_source -consistent -sourceTime {} -case .", initial_time),
+                         "log.mapFields"),
+         "mapFields", "log.mapFields");
+    fs::remove_all(view);
+    initial = "mapped";
+  }
+
   nlohmann::json info{{"scene", s.name},
                       {"geometry", s.geometry == GeometryKind::valve ? "valve" : "channel"},
                       {"boundary", s.foam.boundary},
@@ -212,16 +303,26 @@ nlohmann::json write_case(const ResolvedScene& rs, const GenerateOptions& opt, c
                       {"half_width_m", Z},
                       {"nu_m2_per_s", c.nu},
                       {"density_kg_per_m3", s.fluid.density},
+                      {"forcing", to_string(s.forcing.kind)},
                       {"mean_velocity_m_per_s", s.forcing.mean_velocity},
+                      {"prescribed_g_m_per_s2",
+                       c.prescribed_jump ? nlohmann::json{{"level", c.jump_level / Lx},
+                                                          {"amplitude", c.jump_amplitude / Lx},
+                                                          {"frequency_hz", c.jump_frequency},
+                                                          {"phase_rad", s.forcing.phase}}
+                                         : nlohmann::json()},
                       {"fluid_area_m2", fluid_area},
                       {"volume_mean_velocity_target_m_per_s", c.mean_velocity},
-                      {"initial_velocity", to_string(s.initial.velocity)},
+                      {"initial_velocity", initial},
+                      {"initial_from", opt.initial_from ? fs::absolute(*opt.initial_from).string() : ""},
+                      {"initial_from_time_s", initial_time.empty() ? 0.0 : std::stod(initial_time)},
                       {"end_time_s", c.end_time},
                       {"average_start_s", c.average_start},
                       {"max_courant", c.max_courant},
                       {"steady_window_s", s.averaging.enabled ? rs.derived.steady_window : 0.0},
                       {"steady_tolerance", s.averaging.steady_tolerance},
-                      {"probes_m", probes}};
+                      {"probes_m", probes},
+                      {"probe_names", probe_names}};
   write_text_atomic(dir / "dmhs_case.json", info.dump(2) + "\n");
   return info;
 }
@@ -243,7 +344,11 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
     return status;
   };
   int rc = 0;
-  if (opt.np > 1) {
+  const auto t_start = std::chrono::steady_clock::now();
+  if (opt.post_only) {
+    if (!fs::exists(dir / "log.pimpleFoam"))
+      throw std::runtime_error(fmt::format("{}: --post-only needs a finished run (no log.pimpleFoam)", dir.string()));
+  } else if (opt.np > 1) {
     write_text_atomic(dir / "system/decomposeParDict",
                       foam_header("dictionary", "decomposeParDict", "system") +
                           fmt::format("numberOfSubdomains {};\nmethod scotch;\n", opt.np));
@@ -254,6 +359,7 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
   } else {
     rc = run_in_openfoam(dir, "pimpleFoam -case .", "log.pimpleFoam");
   }
+  const double solver_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   // The log: Courant numbers, residuals, NaN.
   const std::string log = read_text(dir / "log.pimpleFoam");
   double max_co = 0, max_residual = 0;
@@ -264,6 +370,22 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
     const std::string v = (*it)[1].str();
     max_residual = std::max(max_residual, v.find("nan") != std::string::npos ? 1e300 : std::stod(v));
   }
+  // Cost (kept from the solver run when only the post-processing is redone).
+  long long time_steps = 0;
+  for (std::size_t pos = log.find("\nTime = "); pos != std::string::npos; pos = log.find("\nTime = ", pos + 1))
+    ++time_steps;
+  if (!opt.post_only) {
+    status["solver_wall_s"] = solver_wall_s;
+    status["processes"] = opt.np;
+  } else if (fs::exists(dir / "status.json")) {
+    const auto old = nlohmann::json::parse(read_text(dir / "status.json"));
+    for (const char* k : {"solver_wall_s", "processes"})
+      if (old.contains(k)) status[k] = old[k];
+  }
+  status["time_steps"] = time_steps;
+  if (status.contains("solver_wall_s") && status["solver_wall_s"].get<double>() > 0)
+    status["cell_steps_per_s"] =
+        static_cast<double>(time_steps) * info.value("cells", 0.0) / status["solver_wall_s"].get<double>();
   status["max_courant"] = max_co;
   status["max_initial_residual"] = max_residual;
   const double limit = info.value("max_courant", 0.5);
@@ -276,6 +398,8 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
   if (rc != 0)
     return fail(fmt::format("pimpleFoam crashed (exit {}); last lines of log.pimpleFoam:\n{}", rc,
                             tail(dir / "log.pimpleFoam", 8)));
+  if (time_steps == 0)
+    return fail("pimpleFoam ended without a single time step (check deltaT and endTime in system/controlDict)");
   if (max_residual > 1.0)
     return fail(fmt::format("diverging residuals: an initial residual reached {:.3g} (> 1); lower foam.max_courant",
                             max_residual));
@@ -286,15 +410,15 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
     return fail(fmt::format("Courant number {:.3g} above the limit (foam.max_courant = {:.3g}; pimpleFoam in PISO "
                             "mode needs <= 1)",
                             max_co, limit));
-  if (opt.np > 1)
+  if (opt.np > 1 && !opt.post_only)
     step(dir, run_in_openfoam(dir, "reconstructPar -case .", "log.reconstructPar"), "reconstructPar",
          "log.reconstructPar");
-  step(dir, run_in_openfoam(dir, "foamToVTK -case . -noFaceZones", "log.foamToVTK"), "foamToVTK", "log.foamToVTK");
+  if (!opt.post_only || !fs::exists(dir / "VTK"))
+    step(dir, run_in_openfoam(dir, "foamToVTK -case . -noFaceZones", "log.foamToVTK"), "foamToVTK", "log.foamToVTK");
   status["vtk_steps_with_shear_stress"] =
       add_shear_stress_to_vtk(dir, info.value("nu_m2_per_s", 0.0) * info.value("density_kg_per_m3", 0.0),
                               info.value("density_kg_per_m3", 0.0));
-  status.update(info.value("boundary", "matched") == "matched" ? driving_force_statistics(dir, info)
-                                                               : section_pressure_drop_statistics(dir, info));
+  status.update(flow_statistics(dir, info));
   write_text_atomic(dir / "status.json", status.dump(2) + "\n");
   return status;
 }

@@ -22,6 +22,11 @@ struct GenerateOptions {
   std::optional<int> level;        // overrides foam.level
   std::optional<double> end_time;  // overrides foam.end_time / run.end_time [s]
   bool overwrite = false;
+  // Start from the last written time of another case of the same scene and
+  // boundary set-up (a coarser level, mapped with mapFields) instead of the scene's
+  // initial state: for steady references at fine levels, where settling from the
+  // scene's start would take hours. Transient comparisons need the scene's start.
+  std::optional<std::filesystem::path> initial_from;
 };
 
 /// Writes the complete case into opt.out (mesh through gmsh + gmshToFoam, checkMesh,
@@ -32,6 +37,9 @@ nlohmann::json generate_case(const ResolvedScene& rs, const GenerateOptions& opt
 struct RunCaseOptions {
   std::filesystem::path dir;
   int np = 1;  // > 1: decomposePar + mpirun -np K
+  // Only redo the post-processing of a finished run (VTK conversion when missing,
+  // shear stress, statistics, steadiness) from its log and postProcessing files.
+  bool post_only = false;
 };
 
 /// Runs pimpleFoam on a generated case and converts the results to VTK. The log is

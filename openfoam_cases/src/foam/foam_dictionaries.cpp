@@ -68,6 +68,19 @@ functions
         (
 {probes}        );
     }}
+    // The volume-mean velocity: the flow rate Q = <u> A_fluid / Lx per unit depth.
+    volumeMeanU
+    {{
+        type            volFieldValue;
+        libs            ("libfieldFunctionObjects.so");
+        writeControl    timeStep;
+        writeInterval   1;
+        log             false;
+        writeFields     false;
+        regionType      all;
+        operation       volAverage;
+        fields          (U);
+    }}
 {sections}    // |devReff| = |2 nu dev(D)| = 2 nu sqrt(D:D) in incompressible flow, so the shear
     // stress tau = mu sqrt(2 D:D) = rho |devReff| / sqrt 2, averaged in time above.
     devReff
@@ -180,7 +193,7 @@ std::string turbulence_properties() {
 }
 
 std::string fv_options(const CaseSetup& c) {
-  if (!c.periodic) return foam_header("dictionary", "fvOptions", "constant");
+  if (!c.periodic || c.prescribed_jump) return foam_header("dictionary", "fvOptions", "constant");
   return foam_header("dictionary", "fvOptions", "constant") +
          fmt::format(R"foam(// The particle run's flux controller: a uniform body force adjusted every step so that
 // the volume-mean x velocity stays at Ubar = U 2 Z Lx / A_fluid, i.e. the flow rate
@@ -209,9 +222,29 @@ std::string velocity_field(const CaseSetup& c, const std::string& internal, cons
                      internal, c.has_leaflets ? "    leaflets { type noSlip; }\n" : "", sections);
 }
 
+namespace {
+// The pressure jump carried by one side of the cyclic pair. uniformJumpAMI evaluates
+// the jump of the pair's owner and applies its negative on the other side, so each
+// side is given its own sign: -g Lx on the inlet (x = 0), +g Lx on the outlet
+// (x = Lx), which drives the flow towards +x (the direction is checked by the ctest
+// against exact Poiseuille flow: the opposite signs give u = -u_exact).
+std::string jump_patch(const CaseSetup& c, double sign) {
+  const std::string table =
+      c.jump_amplitude != 0
+          ? fmt::format("jumpTable sine;\n        jumpTableCoeffs {{ amplitude {:.12g}; frequency {:.12g}; scale 1; "
+                        "level {:.12g}; t0 {:.12g}; }}",
+                        sign * c.jump_amplitude, c.jump_frequency, sign * c.jump_level, c.jump_t0)
+          : fmt::format("jumpTable constant {:.12g};", sign * c.jump_level);
+  return fmt::format("{{\n        type uniformJumpAMI;\n        patchType cyclicAMI;\n        {}\n        value uniform 0;\n    }}",
+                     table);
+}
+}  // namespace
+
 std::string pressure_field(const CaseSetup& c) {
-  const std::string sections = c.periodic ? "    inlet  { type cyclicAMI; }\n    outlet { type cyclicAMI; }\n"
-                                          : "    inlet  { type zeroGradient; }\n    outlet { type fixedValue; value uniform 0; }\n";
+  std::string sections = c.periodic ? "    inlet  { type cyclicAMI; }\n    outlet { type cyclicAMI; }\n"
+                                    : "    inlet  { type zeroGradient; }\n    outlet { type fixedValue; value uniform 0; }\n";
+  if (c.periodic && c.prescribed_jump)
+    sections = fmt::format("    inlet  {}\n    outlet {}\n", jump_patch(c, -1.0), jump_patch(c, 1.0));
   return foam_header("volScalarField", "p", "0") +
          fmt::format("dimensions      [0 2 -2 0 0 0 0];\ninternalField   uniform 0;\nboundaryField\n{{\n"
                      "    frontAndBack {{ type empty; }}\n    walls {{ type zeroGradient; }}\n{}{}}}\n",

@@ -69,7 +69,17 @@ int add_shear_stress_to_vtk(const fs::path& case_dir, double mu, double rho) {
   return updated;
 }
 
-nlohmann::json driving_force_statistics(const fs::path& case_dir, const nlohmann::json& info) {
+namespace {
+
+// One monitored signal: samples (t, v).
+struct Series {
+  std::string name;
+  std::vector<double> t, v;
+};
+
+// g(t) from the log (the last meanVelocityForce line of each time step) as the
+// driving pressure drop rho g Lx [Pa]; also written to postProcessing/dmhs/driving_force.csv.
+Series driving_force_series(const fs::path& case_dir, const nlohmann::json& info) {
   std::ifstream in(case_dir / "log.pimpleFoam");
   std::vector<double> t, g;
   std::string line;
@@ -88,28 +98,18 @@ nlohmann::json driving_force_statistics(const fs::path& case_dir, const nlohmann
     }
   }
   if (have) t.push_back(now), g.push_back(last_g);
-  nlohmann::json out;
-  if (t.size() < 3) return out;
   const double rho = info.value("density_kg_per_m3", 0.0), L = info.value("periodic_length_m", 0.0);
+  Series out{"driving_pressure_drop_pa", t, {}};
   std::string csv = "time_s,g_x_m_per_s2,driving_pressure_drop_pa\n";
-  for (std::size_t k = 0; k < t.size(); ++k) csv += fmt::format("{:.10g},{:.10g},{:.10g}\n", t[k], g[k], rho * g[k] * L);
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    out.v.push_back(rho * g[k] * L);
+    csv += fmt::format("{:.10g},{:.10g},{:.10g}\n", t[k], g[k], rho * g[k] * L);
+  }
   fs::create_directories(case_dir / "postProcessing/dmhs");
   write_text_atomic(case_dir / "postProcessing/dmhs/driving_force.csv", csv);
-  const double a = std::min(info.value("average_start_s", 0.0), t.back()), b = t.back();
-  const auto w = window_statistics(t, g, a, b);
-  out["driving_pressure_drop_pa"] = {{"mean", rho * L * w.mean},
-                                     {"standard_error", rho * L * w.standard_error},
-                                     {"window_s", {a, b}}};
-  const double sw = info.value("steady_window_s", 0.0);
-  if (sw > 0) {
-    const auto first = first_steady_time(t, {g}, sw, info.value("steady_tolerance", 0.01));
-    out["first_steady_time_s"] = first ? first->time : -1.0;
-    out["steady_test"] = "two-window means of g (analysis/steadiness.hpp), window " + fmt::format("{:g} s", sw);
-  }
   return out;
 }
 
-namespace {
 // "time value" rows of a surfaceFieldValue.dat file (comment lines start with #).
 void read_series(const fs::path& file, std::vector<double>& t, std::vector<double>& v) {
   std::ifstream in(file);
@@ -121,33 +121,175 @@ void read_series(const fs::path& file, std::vector<double>& t, std::vector<doubl
     if (ss >> a >> b) t.push_back(a), v.push_back(b);
   }
 }
-}  // namespace
 
-nlohmann::json section_pressure_drop_statistics(const fs::path& case_dir, const nlohmann::json& info) {
+// Inlet/outlet set-up: rho (<p>_inlet - <p>_outlet) [Pa] from the area-averaged
+// section pressures; also written to postProcessing/dmhs/section_pressure_drop.csv.
+Series section_pressure_drop_series(const fs::path& case_dir, const nlohmann::json& info) {
   std::vector<double> ti, pi, to, po;
   read_series(case_dir / "postProcessing/inletPressure/0/surfaceFieldValue.dat", ti, pi);
   read_series(case_dir / "postProcessing/outletPressure/0/surfaceFieldValue.dat", to, po);
-  nlohmann::json out;
   const std::size_t n = std::min(ti.size(), to.size());
-  if (n < 3) return out;
   const double rho = info.value("density_kg_per_m3", 0.0);
-  std::vector<double> t(ti.begin(), ti.begin() + static_cast<std::ptrdiff_t>(n)), dp(n);
+  Series out{"inlet_outlet_pressure_drop_pa", {}, {}};
   std::string csv = "time_s,section_pressure_drop_pa\n";
   for (std::size_t k = 0; k < n; ++k) {
-    dp[k] = rho * (pi[k] - po[k]);
-    csv += fmt::format("{:.10g},{:.10g}\n", t[k], dp[k]);
+    out.t.push_back(ti[k]);
+    out.v.push_back(rho * (pi[k] - po[k]));
+    csv += fmt::format("{:.10g},{:.10g}\n", ti[k], out.v.back());
   }
   fs::create_directories(case_dir / "postProcessing/dmhs");
   write_text_atomic(case_dir / "postProcessing/dmhs/section_pressure_drop.csv", csv);
-  const double a = std::min(info.value("average_start_s", 0.0), t.back()), b = t.back();
-  const auto w = window_statistics(t, dp, a, b);
-  out["inlet_outlet_pressure_drop_pa"] = {{"mean", w.mean}, {"standard_error", w.standard_error}, {"window_s", {a, b}}};
+  return out;
+}
+
+// The flow rate per unit depth as a bulk velocity Q / (2 Z) [m/s], Q = <u> A_fluid / Lx,
+// from the volume-mean velocity (volumeMeanU function object); also written to
+// postProcessing/dmhs/bulk_velocity.csv.
+Series bulk_velocity_series(const fs::path& case_dir, const nlohmann::json& info) {
+  Series out{"bulk_velocity_m_per_s", {}, {}};
+  const fs::path file = case_dir / "postProcessing/volumeMeanU/0/volFieldValue.dat";
+  if (!fs::exists(file)) return out;
+  const auto range = info.value("x_range_m", std::vector<double>{0.0, 0.0});
+  const double Lx = range.size() == 2 ? range[1] - range[0] : 0.0, Z = info.value("half_width_m", 0.0);
+  const double scale = Lx > 0 && Z > 0 ? info.value("fluid_area_m2", 0.0) / (2 * Z * Lx) : 0.0;
+  std::ifstream in(file);
+  std::string line, csv = "time_s,bulk_velocity_m_per_s\n";
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    for (char& ch : line)
+      if (ch == '(' || ch == ')') ch = ' ';
+    std::istringstream ss(line);
+    double t = 0, ux = 0;
+    if (!(ss >> t >> ux)) continue;
+    out.t.push_back(t);
+    out.v.push_back(ux * scale);
+    csv += fmt::format("{:.10g},{:.10g}\n", t, ux * scale);
+  }
+  fs::create_directories(case_dir / "postProcessing/dmhs");
+  write_text_atomic(case_dir / "postProcessing/dmhs/bulk_velocity.csv", csv);
+  return out;
+}
+
+// The rows "t (u v w) (u v w) ..." or "t p p ..." of a probes file; comment lines start with #.
+std::vector<std::vector<double>> read_probe_rows(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    for (char& ch : line)
+      if (ch == '(' || ch == ')') ch = ' ';
+    std::istringstream ss(line);
+    std::vector<double> r;
+    double x = 0;
+    while (ss >> x) r.push_back(x);
+    if (!r.empty()) rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+}  // namespace
+
+std::vector<ProbeColumn> probe_series(const fs::path& case_dir, const nlohmann::json& info) {
+  std::vector<std::string> names;
+  if (info.contains("probe_names")) names = info["probe_names"].get<std::vector<std::string>>();
+  const fs::path dir = case_dir / "postProcessing/probes/0";
+  if (names.empty() || !fs::exists(dir / "U")) return {};
+  const auto u = read_probe_rows(dir / "U");
+  const auto p = fs::exists(dir / "p") ? read_probe_rows(dir / "p") : std::vector<std::vector<double>>{};
+  const std::size_t n = names.size();
+  const double rho = info.value("density_kg_per_m3", 0.0);
+  std::vector<ProbeColumn> cols;
+  cols.push_back({"time_s", {}});
+  for (const auto& name : names)
+    for (const char* q : {"_u_m_per_s", "_v_m_per_s", "_p_pa"}) cols.push_back({name + q, {}});
+  // Rows of U and p at the same times (both written every time step); a short last
+  // row (a run cut off while writing) ends the series.
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    if (u[k].size() < 1 + 3 * n) break;
+    const bool have_p = k < p.size() && p[k].size() >= 1 + n && p[k][0] == u[k][0];
+    cols[0].v.push_back(u[k][0]);
+    for (std::size_t j = 0; j < n; ++j) {
+      cols[1 + 3 * j].v.push_back(u[k][1 + 3 * j]);
+      cols[2 + 3 * j].v.push_back(u[k][2 + 3 * j]);
+      cols[3 + 3 * j].v.push_back(have_p ? rho * p[k][1 + j] : std::nan(""));
+    }
+  }
+  std::string csv;
+  for (std::size_t c = 0; c < cols.size(); ++c) csv += (c ? "," : "") + cols[c].name;
+  csv += "\n";
+  for (std::size_t k = 0; k < cols[0].v.size(); ++k) {
+    for (std::size_t c = 0; c < cols.size(); ++c) csv += fmt::format("{}{:.10g}", c ? "," : "", cols[c].v[k]);
+    csv += "\n";
+  }
+  fs::create_directories(case_dir / "postProcessing/dmhs");
+  write_text_atomic(case_dir / "postProcessing/dmhs/probes.csv", csv);
+  return cols;
+}
+
+nlohmann::json flow_statistics(const fs::path& case_dir, const nlohmann::json& info) {
+  // The monitored signal of the drive: the force that holds the flux (matched,
+  // flux-controlled), the flux a prescribed force gives (matched, constant or
+  // sinusoidal g), or the pressure drop a fixed inlet velocity needs (paper).
+  const bool matched = info.value("boundary", "matched") == "matched";
+  const bool prescribed = info.contains("prescribed_g_m_per_s2") && !info["prescribed_g_m_per_s2"].is_null();
+  const Series bulk = bulk_velocity_series(case_dir, info);
+  const Series force = !matched     ? section_pressure_drop_series(case_dir, info)
+                       : prescribed ? bulk
+                                    : driving_force_series(case_dir, info);
+  nlohmann::json out = nlohmann::json::object();
+  if (force.t.size() < 3) return out;
+  const auto probes = probe_series(case_dir, info);
+  const double b = force.t.back(), a = std::min(info.value("average_start_s", 0.0), b);
+
+  // Means and batch-means standard errors over the averaging window [a, b].
+  auto stats = [&](const Series& s) {
+    const auto w = window_statistics(s.t, s.v, a, b);
+    return nlohmann::json{{"mean", w.mean}, {"standard_error", w.standard_error}, {"window_s", {a, b}}};
+  };
+  out[force.name] = stats(force);
+  if (bulk.t.size() >= 3) out[bulk.name] = stats(bulk);
+  nlohmann::json pm, pse;
+  for (std::size_t c = 1; c < probes.size(); ++c) {
+    const auto s = window_statistics(probes[0].v, probes[c].v, a, b);
+    pm[probes[c].name] = s.mean;
+    pse[probes[c].name] = s.standard_error;
+  }
+  if (!probes.empty()) out["probes"] = {{"mean", pm}, {"standard_error", pse}, {"window_s", {a, b}}};
+
+  // The particle side's steadiness test (analysis/steadiness.hpp) on the force and
+  // the probe velocities, all resampled to bin means of w/64 on one time grid (the
+  // solver writes every time step; the test's window means do not need more).
   const double sw = info.value("steady_window_s", 0.0);
   if (sw > 0) {
-    const auto first = first_steady_time(t, {dp}, sw, info.value("steady_tolerance", 0.01));
+    // A probe velocity is judged against the flow's velocity scale U (its own mean
+    // may be near zero), the drive against its own mean.
+    const double U = std::abs(info.value("mean_velocity_m_per_s", 0.0));
+    std::vector<std::vector<double>> ts{force.t}, vs{force.v};
+    std::vector<std::string> names{force.name};
+    std::vector<double> scales{0.0};
+    for (std::size_t c = 1; c < probes.size(); ++c)
+      if (probes[c].name.find("_p_pa") == std::string::npos) {
+        ts.push_back(probes[0].v);
+        vs.push_back(probes[c].v);
+        names.push_back(probes[c].name);
+        scales.push_back(U);
+      }
+    const double t0 = force.t.front();
+    const auto grid = uniform_bin_means(ts, vs, t0, b, sw / 64);
+    const auto first =
+        first_steady_time(grid.t, grid.signals, sw, info.value("steady_tolerance", 0.01), t0, scales);
     out["first_steady_time_s"] = first ? first->time : -1.0;
-    out["steady_test"] = "two-window means of the pressure drop (analysis/steadiness.hpp), window " +
-                         fmt::format("{:g} s", sw);
+    out["steady_test"] = fmt::format(
+        "two-window means (window {:g} s, analysis/steadiness.hpp) of {} (probe velocities relative to U)", sw,
+        fmt::join(names, ", "));
+    out["averaged_after_steady"] = first && first->time <= a + 1e-9;
+    if (first) {
+      nlohmann::json ch;
+      for (std::size_t j = 0; j < names.size(); ++j)
+        ch[names[j]] = {{"relative", first->changes[j].relative}, {"significance", first->changes[j].significance}};
+      out["steady_changes"] = ch;
+    }
   }
   return out;
 }
