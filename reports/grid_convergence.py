@@ -9,7 +9,8 @@ al. 2008, J. Fluids Eng. 130):
   fine-grid GCI       GCI_12 = Fs |(f2 - f1) / f1| / (r^p - 1),  Fs = 1.25
   asymptotic check    GCI_23 / (r^p GCI_12), close to 1 in the asymptotic range.
 A sign change of (f3 - f2) / (f2 - f1) is oscillatory convergence: p is then taken
-from |ratio| and flagged.
+from |ratio| and flagged. An order that is oscillatory or outside [1, 3] (formal
+order 2) is not trusted: the GCI then uses Fs = 3 and the order clamped to [0.5, 2].
 
 Quantities from each case's last VTK step (UMean where fieldAverage wrote it, else U):
 velocity magnitude at profile stations (points across the channel at given x) and the
@@ -38,17 +39,27 @@ import numpy as np
 
 
 def observed_order(f1, f2, f3, r=2.0):
-    """Observed order, extrapolated value, fine GCI, asymptotic ratio, oscillatory flag."""
+    """Observed order, extrapolated value, fine GCI, asymptotic ratio, flags.
+
+    The observed order is trusted when it lies within 1 of the schemes' formal order 2
+    and the convergence is monotone ("reliable"); then Fs = 1.25. Otherwise (oscillatory,
+    diverging or far from 2: the levels are not in the asymptotic range) the GCI uses
+    Fs = 3 (Roache's value for doubtful orders) with the order clamped to [0.5, 2], so
+    that a slowly converging quantity gets a wide band rather than a small one."""
     d21, d32 = f2 - f1, f3 - f2
     if d21 == 0 or d32 == 0:
         return {"order": float("nan"), "extrapolated": f1, "gci_fine": 0.0, "asymptotic_ratio": float("nan"),
-                "oscillatory": False}
+                "oscillatory": False, "reliable": False, "order_used": float("nan"), "safety_factor": 1.25}
     ratio = d32 / d21
     p = math.log(abs(ratio)) / math.log(r)
-    rp = r ** p
-    gci12 = 1.25 * abs(d21 / f1) / (rp - 1) if f1 != 0 and rp != 1 else float("inf")
-    gci23 = 1.25 * abs(d32 / f2) / (rp - 1) if f2 != 0 and rp != 1 else float("inf")
-    return {"order": p, "extrapolated": f1 + (f1 - f2) / (rp - 1) if rp != 1 else f1, "gci_fine": gci12,
+    reliable = ratio > 0 and 1.0 <= p <= 3.0
+    p_used = p if reliable else min(max(p, 0.5), 2.0)
+    fs = 1.25 if reliable else 3.0
+    rp = r ** p_used
+    gci12 = fs * abs(d21 / f1) / (rp - 1) if f1 != 0 else float("inf")
+    gci23 = fs * abs(d32 / f2) / (rp - 1) if f2 != 0 else float("inf")
+    return {"order": p, "order_used": p_used, "safety_factor": fs, "reliable": reliable,
+            "extrapolated": f1 + (f1 - f2) / (rp - 1), "gci_fine": gci12,
             "asymptotic_ratio": gci23 / (rp * gci12) if gci12 > 0 else float("nan"), "oscillatory": ratio < 0}
 
 
@@ -186,7 +197,8 @@ def main():
 
     result["quantities"] = collect(0)
     for k, r in result["quantities"].items():
-        flags = (" oscillatory" if r["oscillatory"] else "") + (" noise" if r.get("noise") else "")
+        flags = (" oscillatory" if r["oscillatory"] else "") + (" noise" if r.get("noise") else "") + \
+            ("" if r["reliable"] else " unreliable-order(Fs=3)")
         print(f"{k:52s} {r['values_fine_to_coarse'][0]:12.5g} {r['order']:7.2f} {100 * r['gci_fine']:8.3f}% "
               f"{r['asymptotic_ratio']:6.2f}{flags}")
     for j in range(1, len(a.cases) - 2):

@@ -10,6 +10,7 @@
 3. grid_convergence.py's formulas on f(h) = f0 + C h^2 (exactly second order): order 2,
    extrapolated value f0, GCI_12 = 1.25 |f2 - f1| / (|f1| (2^2 - 1)), asymptotic ratio f1 / f2
    (GCI_23 is relative to f2);
+   on f0 + C h^0.3 (too slow to trust): Fs = 3 with the order clamped to 0.5;
    and on an oscillating sequence, flagged.
 """
 import json
@@ -66,6 +67,16 @@ print(f"grid convergence on f0 + C h^2: order {g['order']:.6f}, extrapolated {g[
 if abs(g["order"] - 2) > 1e-9 or abs(g["extrapolated"] - f0) > 1e-12 or abs(g["gci_fine"] - gci) > 1e-15 \
         or abs(g["asymptotic_ratio"] - f1 / f2) > 1e-9 or g["oscillatory"]:
     print("FAIL: grid convergence formulas"); ok = False
+# A slowly converging quantity (order 0.3, far from the formal 2): not trusted, so the
+# GCI takes Fs = 3 and the order clamped to 0.5 -- a band wider than the observed
+# order alone would give.
+s1, s2, s3 = f0 + C * 0.01 ** 0.3, f0 + C * 0.02 ** 0.3, f0 + C * 0.04 ** 0.3
+w = observed_order(s1, s2, s3)
+gci_slow = 3 * abs(s2 - s1) / (abs(s1) * (2 ** 0.5 - 1))
+print(f"slow convergence (order 0.3): observed {w['order']:.6f}, reliable {w['reliable']}, GCI {w['gci_fine']:.4e} "
+      f"(expected {gci_slow:.4e})")
+if abs(w["order"] - 0.3) > 1e-9 or w["reliable"] or abs(w["gci_fine"] - gci_slow) > 1e-12 or not g["reliable"]:
+    print("FAIL: doubtful-order GCI"); ok = False
 if not observed_order(1.0, 1.1, 0.95)["oscillatory"]:
     print("FAIL: oscillatory convergence not flagged"); ok = False
 sys.exit(0 if ok else 1)
