@@ -49,6 +49,7 @@ def main():
     ap.add_argument("--velocity", type=float, default=None, help="velocity scale U [m/s]")
     ap.add_argument("--figure", default=None, help="write a PNG of the series and spectra")
     ap.add_argument("--json", default=None, help="write the results as JSON")
+    ap.add_argument("--fmax", type=float, default=None, help="upper frequency of the figure's spectrum [Hz]")
     a = ap.parse_args()
 
     data = np.genfromtxt(a.csv, delimiter=",", names=True)
@@ -58,13 +59,22 @@ def main():
         sys.exit(f"probe_spectrum: the window [{a.start}, {a.end}] s holds {sel.sum()} samples; need at least 8")
     tw = t[sel]
     dt = float(np.median(np.diff(tw)))
+    # Unevenly spaced samples (an adjustable time step, e.g. OpenFOAM's probes.csv):
+    # linear interpolation onto a uniform grid at the median interval.
+    uneven = float(np.max(np.abs(np.diff(tw) - dt))) > 0.01 * dt
+    if uneven:
+        tu = np.arange(tw[0], tw[-1] + 0.5 * dt, dt)
+        tu = tu[tu <= tw[-1]]
     results = {"window_s": [float(tw[0]), float(tw[-1])], "sample_interval_s": dt, "columns": {}}
     spectra = {}
     for c in a.columns:
         if c not in data.dtype.names:
             sys.exit(f"probe_spectrum: no column '{c}' in {a.csv}; columns: {', '.join(data.dtype.names)}")
         x = data[c][sel]
-        x = x - np.polyval(np.polyfit(tw, x, 1), tw)
+        if uneven:
+            x = np.interp(tu, tw, x)
+        tx = tu if uneven else tw
+        x = x - np.polyval(np.polyfit(tx, x, 1), tx)
         f, p = welch(x, dt, a.segments)
         k = 1 + int(np.argmax(p[1:]))
         share = float(p[max(1, k - 2):k + 3].sum() / p[1:].sum())
@@ -86,10 +96,15 @@ def main():
         import matplotlib.pyplot as plt
         fig, ax = plt.subplots(2, 1, figsize=(9, 7))
         for c, (f, p, x) in spectra.items():
-            ax[0].plot(tw, x, lw=0.7, label=c)
+            ax[0].plot(tu if uneven else tw, x, lw=0.7, label=c)
             ax[1].semilogy(f[1:], p[1:], lw=0.9, label=c)
         ax[0].set_xlabel("t [s]")
         ax[0].set_ylabel("fluctuation (mean and trend removed)")
+        if a.fmax:
+            ax[1].set_xlim(0, a.fmax)
+            shown = np.concatenate([p[1:][f[1:] <= a.fmax] for f, p, _ in spectra.values()])
+            if shown.size:
+                ax[1].set_ylim(0.5 * shown.min(), 2 * shown.max())
         ax[1].set_xlabel("f [Hz]")
         ax[1].set_ylabel("power (Welch)")
         ax[0].legend(fontsize=7)

@@ -5,7 +5,7 @@
 #                                                  Womersley) within 0.5 % (check_foam_channel_exact.py)
 #   check_foam_case.sh valve      DMHS SCENE OUT   valve, level 0: checkMesh passes, a short run ends ok, finite fields,
 #                                                  probe series; level 1 started from its last state (--initial-from)
-#   check_foam_case.sh paper      DMHS SCENE OUT   valve, level 0, inlet/outlet variant: a short run ends ok,
+#   check_foam_case.sh paper      DMHS SCENE OUT   valve, level 0, inlet/outlet variant, 2 MPI processes: a short run ends ok,
 #                                                  finite fields, a positive inlet-outlet pressure drop
 #   check_foam_case.sh broken     DMHS SCENE OUT   a Courant limit far too high: reported as failed, with the cause
 #   check_foam_case.sh levels     DMHS SCENE OUT   the meshes of levels 0-3 pass checkMesh, each about 4x the last
@@ -25,8 +25,12 @@ case $mode in
     [ "$mode" = paper ] && extra=(--set 'foam.boundary="paper"')
     "$dmhs" foam generate "$scene" --out "$out" --level 0 --end-time 0.02 "${extra[@]}" || fail "generate"
     grep -q "Mesh OK." "$out/log.checkMesh" || fail "checkMesh"
-    "$dmhs" foam run "$out" || fail "run"
+    # The paper variant runs in parallel (decomposePar + mpirun -np 2 + reconstructPar).
+    np=1
+    [ "$mode" = paper ] && np=2
+    "$dmhs" foam run "$out" --np $np || fail "run"
     grep -q '"status": "ok"' "$out/status.json" || fail "status"
+    grep -q "\"processes\": $np" "$out/status.json" || fail "processes in status.json"
     /usr/bin/python3 - "$out" <<'PY' || fail "fields not finite"
 import glob, sys
 import numpy as np, vtk

@@ -351,9 +351,13 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
   } else if (opt.np > 1) {
     write_text_atomic(dir / "system/decomposeParDict",
                       foam_header("dictionary", "decomposeParDict", "system") +
-                          fmt::format("numberOfSubdomains {};\nmethod scotch;\n", opt.np));
-    step(dir, run_in_openfoam(dir, "decomposePar -force -case .", "log.decomposePar"), "decomposePar",
-         "log.decomposePar");
+                          // Slabs along the flow: Debian's OpenFOAM ships scotch only as a stub.
+                          fmt::format("numberOfSubdomains {0};\nmethod simple;\nsimpleCoeffs\n{{\n    n ({0} 1 1);\n"
+                                      "    delta 0.001;\n}}\n",
+                                      opt.np));
+    if (run_in_openfoam(dir, "decomposePar -force -case .", "log.decomposePar") != 0)
+      return fail(fmt::format("decomposePar failed; last lines of log.decomposePar:\n{}",
+                              tail(dir / "log.decomposePar", 8)));
     rc = run_in_openfoam(dir, fmt::format("mpirun --allow-run-as-root --oversubscribe -np {} pimpleFoam -parallel -case .", opt.np),
                          "log.pimpleFoam");
   } else {
@@ -411,10 +415,12 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
                             "mode needs <= 1)",
                             max_co, limit));
   if (opt.np > 1 && !opt.post_only)
-    step(dir, run_in_openfoam(dir, "reconstructPar -case .", "log.reconstructPar"), "reconstructPar",
-         "log.reconstructPar");
+    if (run_in_openfoam(dir, "reconstructPar -case .", "log.reconstructPar") != 0)
+      return fail(fmt::format("reconstructPar failed; last lines of log.reconstructPar:\n{}",
+                              tail(dir / "log.reconstructPar", 8)));
   if (!opt.post_only || !fs::exists(dir / "VTK"))
-    step(dir, run_in_openfoam(dir, "foamToVTK -case . -noFaceZones", "log.foamToVTK"), "foamToVTK", "log.foamToVTK");
+    if (run_in_openfoam(dir, "foamToVTK -case . -noFaceZones", "log.foamToVTK") != 0)
+      return fail(fmt::format("foamToVTK failed; last lines of log.foamToVTK:\n{}", tail(dir / "log.foamToVTK", 8)));
   status["vtk_steps_with_shear_stress"] =
       add_shear_stress_to_vtk(dir, info.value("nu_m2_per_s", 0.0) * info.value("density_kg_per_m3", 0.0),
                               info.value("density_kg_per_m3", 0.0));
