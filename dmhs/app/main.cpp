@@ -97,13 +97,14 @@ int cmd_foam_generate(const std::string& scene, const std::vector<std::string>& 
   return 0;
 }
 
-int cmd_foam_run(const fs::path& dir, int np, bool post_only) {
-  const auto status = dmhs::foam::run_case({dir, np, post_only});
+int cmd_foam_run(const fs::path& dir, int np, bool post_only, double until_steady) {
+  const auto status = dmhs::foam::run_case({dir, np, post_only, until_steady});
   if (status["status"] != "ok") {
     fmt::print(stderr, "dmhs foam: run FAILED: {}\n  the case is kept in {} (marked by FAILED)\n",
                status["cause"].get<std::string>(), dir.string());
     return 3;
   }
+  if (status.contains("warning")) fmt::print(stderr, "dmhs foam: warning: {}\n", status["warning"].get<std::string>());
   fmt::print("dmhs foam: run finished (max Courant number {:.3g}); VTK in {}\n", status["max_courant"].get<double>(),
              (dir / "VTK").string());
   return 0;
@@ -165,6 +166,11 @@ int main(int argc, char** argv) {
   bool post_only = false;
   foam_run->add_flag("--post-only", post_only,
                      "Only redo the post-processing of a finished run (shear stress, statistics, steadiness)");
+  double until_steady = 0;
+  foam_run->add_option("--until-steady", until_steady,
+                       "Continue the run, one averaging window at a time, until the time average starts after the "
+                       "flow is statistically steady; at most to this simulated time [s]")
+      ->check(CLI::PositiveNumber);
 
   try {
     app.parse(argc, argv);
@@ -176,7 +182,7 @@ int main(int argc, char** argv) {
     if (*geometry) return cmd_geometry(scene, sets, out);
     if (*run) return cmd_run(scene, sets, out, threads, quiet, resume, overwrite);
     if (*foam_generate) return cmd_foam_generate(scene, sets, out, level, foam_end, overwrite, initial_from);
-    if (*foam_run) return cmd_foam_run(case_dir, np, post_only);
+    if (*foam_run) return cmd_foam_run(case_dir, np, post_only, until_steady);
   } catch (const dmhs::SceneError& e) {
     fmt::print(stderr, "dmhs: scene error: {}\n", e.what());
     return 1;

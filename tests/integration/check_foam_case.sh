@@ -4,7 +4,8 @@
 #                                                  (flux-controlled or constant g: Poiseuille; sinusoidal g:
 #                                                  Womersley) within 0.5 % (check_foam_channel_exact.py)
 #   check_foam_case.sh valve      DMHS SCENE OUT   valve, level 0: checkMesh passes, a short run ends ok, finite fields,
-#                                                  probe series; level 1 started from its last state (--initial-from)
+#                                                  probe series; level 1 started from its last state (--initial-from);
+#                                                  a run continued until steady (--until-steady)
 #   check_foam_case.sh paper      DMHS SCENE OUT   valve, level 0, inlet/outlet variant, 2 MPI processes: a short run ends ok,
 #                                                  finite fields, a positive inlet-outlet pressure drop
 #   check_foam_case.sh broken     DMHS SCENE OUT   a Courant limit far too high: reported as failed, with the cause
@@ -64,6 +65,25 @@ dst = np.genfromtxt(sys.argv[1] + "/mapped/postProcessing/dmhs/probes.csv", deli
 a, b = src["chamber_centre_u_m_per_s"][-1], dst["chamber_centre_u_m_per_s"][0]
 print(f"chamber-centre u: source {a:.5f}, mapped {b:.5f} m/s")
 sys.exit(0 if abs(b - a) <= 0.05 * abs(a) else 1)
+PY
+      # --until-steady continues the run (one averaging window at a time) until the
+      # time average begins after the flow is statistically steady: 0.05 s steadiness
+      # windows, a first run to 0.2 s whose 0.1 s average starts at 0.1 s.
+      "$dmhs" foam generate "$scene" --out "$out/until" --level 0 --end-time 0.2 --set averaging.steady_window=0.05 \
+        --set averaging.window=0.1 || fail "generate (until-steady)"
+      "$dmhs" foam run "$out/until" --until-steady 2.0 || fail "run --until-steady"
+      /usr/bin/python3 - "$out/until" <<'PY' || fail "until-steady"
+import json, sys
+import numpy as np
+st = json.load(open(sys.argv[1] + "/status.json"))
+info = json.load(open(sys.argv[1] + "/dmhs_case.json"))
+print({k: st.get(k) for k in ("continuations", "first_steady_time_s", "averaged_after_steady", "warning")},
+      "end", info["end_time_s"], "average from", info["average_start_s"])
+pr = np.genfromtxt(sys.argv[1] + "/postProcessing/dmhs/probes.csv", delimiter=",", names=True)
+ok = st["averaged_after_steady"] and st["continuations"] >= 1 and st["first_steady_time_s"] <= info["average_start_s"]
+# the probe series runs on across the continuations to the new end, without repeats
+ok = ok and abs(pr["time_s"][-1] - info["end_time_s"]) < 1e-6 and np.all(np.diff(pr["time_s"]) > 0)
+sys.exit(0 if ok else 1)
 PY
       # A source of another set-up is refused, and nothing is written.
       "$dmhs" foam generate "$scene" --out "$out/refused" --level 1 --initial-from "$out" --set 'foam.boundary="paper"' \

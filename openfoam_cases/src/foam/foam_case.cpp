@@ -329,42 +329,29 @@ nlohmann::json write_case(const ResolvedScene& rs, const GenerateOptions& opt, c
 
 }  // namespace
 
-nlohmann::json run_case(const RunCaseOptions& opt) {
-  const fs::path dir = opt.dir;
-  if (!fs::exists(dir / "dmhs_case.json"))
-    throw std::runtime_error(fmt::format("{}: not a case made by `dmhs foam generate` (no dmhs_case.json)", dir.string()));
-  require_openfoam();
-  const auto info = nlohmann::json::parse(read_text(dir / "dmhs_case.json"));
-  fs::remove(dir / "FAILED");
-  nlohmann::json status{{"status", "ok"}};
-  auto fail = [&](const std::string& cause) {
-    status = {{"status", "failed"}, {"cause", cause}, {"log", (dir / "log.pimpleFoam").string()}};
-    write_text_atomic(dir / "FAILED", cause + "\n");
-    write_text_atomic(dir / "status.json", status.dump(2) + "\n");
-    return status;
-  };
-  int rc = 0;
-  const auto t_start = std::chrono::steady_clock::now();
-  if (opt.post_only) {
-    if (!fs::exists(dir / "log.pimpleFoam"))
-      throw std::runtime_error(fmt::format("{}: --post-only needs a finished run (no log.pimpleFoam)", dir.string()));
-  } else if (opt.np > 1) {
-    write_text_atomic(dir / "system/decomposeParDict",
-                      foam_header("dictionary", "decomposeParDict", "system") +
-                          // Slabs along the flow: Debian's OpenFOAM ships scotch only as a stub.
-                          fmt::format("numberOfSubdomains {0};\nmethod simple;\nsimpleCoeffs\n{{\n    n ({0} 1 1);\n"
-                                      "    delta 0.001;\n}}\n",
-                                      opt.np));
-    if (run_in_openfoam(dir, "decomposePar -force -case .", "log.decomposePar") != 0)
-      return fail(fmt::format("decomposePar failed; last lines of log.decomposePar:\n{}",
-                              tail(dir / "log.decomposePar", 8)));
-    rc = run_in_openfoam(dir, fmt::format("mpirun --allow-run-as-root --oversubscribe -np {} pimpleFoam -parallel -case .", opt.np),
-                         "log.pimpleFoam");
-  } else {
-    rc = run_in_openfoam(dir, "pimpleFoam -case .", "log.pimpleFoam");
+namespace {
+
+// One pimpleFoam run from the case's latest time, serial or on np MPI processes
+// (decomposed before), its log appended to log.pimpleFoam. Returns the exit status.
+int solve(const fs::path& dir, int np, bool first) {
+  const std::string log = first ? "log.pimpleFoam" : "log.pimpleFoam.continued";
+  const int rc = np > 1 ? run_in_openfoam(dir,
+                                          fmt::format("mpirun --allow-run-as-root --oversubscribe -np {} pimpleFoam "
+                                                      "-parallel -case .",
+                                                      np),
+                                          log)
+                        : run_in_openfoam(dir, "pimpleFoam -case .", log);
+  if (!first) {
+    write_text_atomic(dir / "log.pimpleFoam", read_text(dir / "log.pimpleFoam") + read_text(dir / log));
+    fs::remove(dir / log);
   }
-  const double solver_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  // The log: Courant numbers, residuals, NaN.
+  return rc;
+}
+
+// The whole log checked for a crash, NaN, diverging residuals and Courant numbers
+// above the limit; fills the log's numbers into status. Returns the failure cause
+// ("" when none).
+std::string check_log(const fs::path& dir, const nlohmann::json& info, int rc, nlohmann::json& status) {
   const std::string log = read_text(dir / "log.pimpleFoam");
   double max_co = 0, max_residual = 0;
   const std::regex co(R"(Courant Number mean: \S+ max: (\S+))"), res(R"(Initial residual = (\S+),)");
@@ -374,46 +361,112 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
     const std::string v = (*it)[1].str();
     max_residual = std::max(max_residual, v.find("nan") != std::string::npos ? 1e300 : std::stod(v));
   }
-  // Cost (kept from the solver run when only the post-processing is redone).
   long long time_steps = 0;
   for (std::size_t pos = log.find("\nTime = "); pos != std::string::npos; pos = log.find("\nTime = ", pos + 1))
     ++time_steps;
-  if (!opt.post_only) {
-    status["solver_wall_s"] = solver_wall_s;
-    status["processes"] = opt.np;
-  } else if (fs::exists(dir / "status.json")) {
-    const auto old = nlohmann::json::parse(read_text(dir / "status.json"));
-    for (const char* k : {"solver_wall_s", "processes"})
-      if (old.contains(k)) status[k] = old[k];
-  }
   status["time_steps"] = time_steps;
-  if (status.contains("solver_wall_s") && status["solver_wall_s"].get<double>() > 0)
-    status["cell_steps_per_s"] =
-        static_cast<double>(time_steps) * info.value("cells", 0.0) / status["solver_wall_s"].get<double>();
   status["max_courant"] = max_co;
   status["max_initial_residual"] = max_residual;
   const double limit = info.value("max_courant", 0.5);
-  const bool nan = std::regex_search(log, std::regex(R"((^|[^a-zA-Z])-?nan([^a-zA-Z]|$))", std::regex::icase));
-  if (nan) return fail("NaN in the solution (see log.pimpleFoam): the run diverged; lower foam.max_courant or refine");
+  if (std::regex_search(log, std::regex(R"((^|[^a-zA-Z])-?nan([^a-zA-Z]|$))", std::regex::icase)))
+    return "NaN in the solution (see log.pimpleFoam): the run diverged; lower foam.max_courant or refine";
   if (rc == 136 || log.find("sigFpe::sigHandler") != std::string::npos)
-    return fail(fmt::format("floating-point exception in pimpleFoam: the solution diverged (largest Courant number "
-                            "before it {:.3g}, foam.max_courant = {:.3g}; PISO needs <= 1)",
-                            max_co, limit));
+    return fmt::format("floating-point exception in pimpleFoam: the solution diverged (largest Courant number "
+                       "before it {:.3g}, foam.max_courant = {:.3g}; PISO needs <= 1)",
+                       max_co, limit);
   if (rc != 0)
-    return fail(fmt::format("pimpleFoam crashed (exit {}); last lines of log.pimpleFoam:\n{}", rc,
-                            tail(dir / "log.pimpleFoam", 8)));
-  if (time_steps == 0)
-    return fail("pimpleFoam ended without a single time step (check deltaT and endTime in system/controlDict)");
+    return fmt::format("pimpleFoam crashed (exit {}); last lines of log.pimpleFoam:\n{}", rc,
+                       tail(dir / "log.pimpleFoam", 8));
+  if (time_steps == 0) return "pimpleFoam ended without a single time step (check deltaT and endTime in system/controlDict)";
   if (max_residual > 1.0)
-    return fail(fmt::format("diverging residuals: an initial residual reached {:.3g} (> 1); lower foam.max_courant",
-                            max_residual));
+    return fmt::format("diverging residuals: an initial residual reached {:.3g} (> 1); lower foam.max_courant",
+                       max_residual);
   // PISO mode (one outer corrector) is stable and time-accurate for Co <= 1. The
   // adjustable time step lags a flow that speeds up (0.59 measured against a 0.5
   // target in a start from rest), so only the PISO limit itself fails the run.
   if (max_co > 1.0)
-    return fail(fmt::format("Courant number {:.3g} above the limit (foam.max_courant = {:.3g}; pimpleFoam in PISO "
-                            "mode needs <= 1)",
-                            max_co, limit));
+    return fmt::format("Courant number {:.3g} above the limit (foam.max_courant = {:.3g}; pimpleFoam in PISO "
+                       "mode needs <= 1)",
+                       max_co, limit);
+  return "";
+}
+
+// Moves the end of the run and the start of the time average (controlDict and
+// dmhs_case.json) for a continuation.
+void extend_run(const fs::path& dir, nlohmann::json& info, double average_start, double end) {
+  std::string cd = read_text(dir / "system/controlDict");
+  cd = std::regex_replace(cd, std::regex(R"(\nendTime\s+\S+;)"), fmt::format("\nendTime         {:.9g};", end));
+  cd = std::regex_replace(cd, std::regex(R"(timeStart\s+\S+;)"), fmt::format("timeStart       {:.9g};", average_start));
+  write_text_atomic(dir / "system/controlDict", cd);
+  info["end_time_s"] = end;
+  info["average_start_s"] = average_start;
+  write_text_atomic(dir / "dmhs_case.json", info.dump(2) + "\n");
+}
+
+}  // namespace
+
+nlohmann::json run_case(const RunCaseOptions& opt) {
+  const fs::path dir = opt.dir;
+  if (!fs::exists(dir / "dmhs_case.json"))
+    throw std::runtime_error(fmt::format("{}: not a case made by `dmhs foam generate` (no dmhs_case.json)", dir.string()));
+  require_openfoam();
+  auto info = nlohmann::json::parse(read_text(dir / "dmhs_case.json"));
+  if (opt.until_steady > 0 && !(info.value("steady_window_s", 0.0) > 0))
+    throw std::runtime_error(fmt::format("--until-steady: the scene of {} has no steadiness test ([averaging] "
+                                         "steady_window)",
+                                         dir.string()));
+  fs::remove(dir / "FAILED");
+  nlohmann::json status{{"status", "ok"}};
+  auto fail = [&](const std::string& cause) {
+    status = {{"status", "failed"}, {"cause", cause}, {"log", (dir / "log.pimpleFoam").string()}};
+    write_text_atomic(dir / "FAILED", cause + "\n");
+    write_text_atomic(dir / "status.json", status.dump(2) + "\n");
+    return status;
+  };
+  if (opt.post_only) {
+    if (!fs::exists(dir / "log.pimpleFoam"))
+      throw std::runtime_error(fmt::format("{}: --post-only needs a finished run (no log.pimpleFoam)", dir.string()));
+    if (fs::exists(dir / "status.json")) {  // the cost of the solver run is kept
+      const auto old = nlohmann::json::parse(read_text(dir / "status.json"));
+      for (const char* k : {"solver_wall_s", "processes", "continuations"})
+        if (old.contains(k)) status[k] = old[k];
+    }
+    if (const std::string cause = check_log(dir, info, 0, status); !cause.empty()) return fail(cause);
+  } else {
+    if (opt.np > 1) {
+      write_text_atomic(dir / "system/decomposeParDict",
+                        foam_header("dictionary", "decomposeParDict", "system") +
+                            // Slabs along the flow: Debian's OpenFOAM ships scotch only as a stub.
+                            fmt::format("numberOfSubdomains {0};\nmethod simple;\nsimpleCoeffs\n{{\n    n ({0} 1 1);\n"
+                                        "    delta 0.001;\n}}\n",
+                                        opt.np));
+      if (run_in_openfoam(dir, "decomposePar -force -case .", "log.decomposePar") != 0)
+        return fail(fmt::format("decomposePar failed; last lines of log.decomposePar:\n{}",
+                                tail(dir / "log.decomposePar", 8)));
+    }
+    // Run; with --until-steady continue, one averaging window at a time, until the
+    // time average began after the flow was statistically steady (the averaging
+    // window restarts at the end of each continuation), or until opt.until_steady.
+    const auto t_start = std::chrono::steady_clock::now();
+    int continuations = 0;
+    for (bool first = true;; first = false) {
+      const int rc = solve(dir, opt.np, first);
+      status["solver_wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+      if (const std::string cause = check_log(dir, info, rc, status); !cause.empty()) return fail(cause);
+      if (!(opt.until_steady > 0)) break;
+      const auto flow = flow_statistics(dir, info);
+      const double now = info.value("end_time_s", 0.0);
+      const double window = now - info.value("average_start_s", 0.0);
+      if (flow.value("averaged_after_steady", false) || now >= opt.until_steady - 1e-12 || !(window > 0)) break;
+      extend_run(dir, info, now, std::min(opt.until_steady, now + window));
+      ++continuations;
+    }
+    status["processes"] = opt.np;
+    status["continuations"] = continuations;
+  }
+  if (status.contains("solver_wall_s") && status["solver_wall_s"].get<double>() > 0)
+    status["cell_steps_per_s"] = static_cast<double>(status["time_steps"].get<long long>()) *
+                                 info.value("cells", 0.0) / status["solver_wall_s"].get<double>();
   if (opt.np > 1 && !opt.post_only)
     if (run_in_openfoam(dir, "reconstructPar -case .", "log.reconstructPar") != 0)
       return fail(fmt::format("reconstructPar failed; last lines of log.reconstructPar:\n{}",
@@ -425,6 +478,9 @@ nlohmann::json run_case(const RunCaseOptions& opt) {
       add_shear_stress_to_vtk(dir, info.value("nu_m2_per_s", 0.0) * info.value("density_kg_per_m3", 0.0),
                               info.value("density_kg_per_m3", 0.0));
   status.update(flow_statistics(dir, info));
+  if (opt.until_steady > 0 && !status.value("averaged_after_steady", false))
+    status["warning"] = fmt::format("not statistically steady before the time average by t = {:g} s (--until-steady)",
+                                    opt.until_steady);
   write_text_atomic(dir / "status.json", status.dump(2) + "\n");
   return status;
 }

@@ -40,9 +40,14 @@ struct RunCaseOptions {
   // Only redo the post-processing of a finished run (VTK conversion when missing,
   // shear stress, statistics, steadiness) from its log and postProcessing files.
   bool post_only = false;
+  // > 0: continue the run (one averaging window at a time, the time average restarting
+  // at each continuation) until the average began after the flow was statistically
+  // steady by the particle side's test, at most to this time [s].
+  double until_steady = 0;
 };
 
-/// Runs pimpleFoam on a generated case and converts the results to VTK. The log is
+/// Runs pimpleFoam on a generated case (and continues it with until_steady) and
+/// converts the results to VTK. The log is
 /// checked for a crash, NaN, diverging residuals and Courant numbers above the
 /// limit; a failed run keeps the case, writes FAILED (the cause) and status.json
 /// {"status": "failed", "cause": ...}. Returns the status object.

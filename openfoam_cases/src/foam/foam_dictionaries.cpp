@@ -118,6 +118,7 @@ functions
         libs            ("libfieldFunctionObjects.so");
         writeControl    writeTime;
         timeStart       {avg:.9g};
+        restartOnRestart true;  // a continuation (dmhs foam run --until-steady) averages afresh
         fields
         (
             U {{ mean on; prime2Mean on; base time; }}

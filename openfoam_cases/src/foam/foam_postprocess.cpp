@@ -9,7 +9,9 @@
 #include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -110,68 +112,9 @@ Series driving_force_series(const fs::path& case_dir, const nlohmann::json& info
   return out;
 }
 
-// "time value" rows of a surfaceFieldValue.dat file (comment lines start with #).
-void read_series(const fs::path& file, std::vector<double>& t, std::vector<double>& v) {
-  std::ifstream in(file);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    double a = 0, b = 0;
-    if (ss >> a >> b) t.push_back(a), v.push_back(b);
-  }
-}
-
-// Inlet/outlet set-up: rho (<p>_inlet - <p>_outlet) [Pa] from the area-averaged
-// section pressures; also written to postProcessing/dmhs/section_pressure_drop.csv.
-Series section_pressure_drop_series(const fs::path& case_dir, const nlohmann::json& info) {
-  std::vector<double> ti, pi, to, po;
-  read_series(case_dir / "postProcessing/inletPressure/0/surfaceFieldValue.dat", ti, pi);
-  read_series(case_dir / "postProcessing/outletPressure/0/surfaceFieldValue.dat", to, po);
-  const std::size_t n = std::min(ti.size(), to.size());
-  const double rho = info.value("density_kg_per_m3", 0.0);
-  Series out{"inlet_outlet_pressure_drop_pa", {}, {}};
-  std::string csv = "time_s,section_pressure_drop_pa\n";
-  for (std::size_t k = 0; k < n; ++k) {
-    out.t.push_back(ti[k]);
-    out.v.push_back(rho * (pi[k] - po[k]));
-    csv += fmt::format("{:.10g},{:.10g}\n", ti[k], out.v.back());
-  }
-  fs::create_directories(case_dir / "postProcessing/dmhs");
-  write_text_atomic(case_dir / "postProcessing/dmhs/section_pressure_drop.csv", csv);
-  return out;
-}
-
-// The flow rate per unit depth as a bulk velocity Q / (2 Z) [m/s], Q = <u> A_fluid / Lx,
-// from the volume-mean velocity (volumeMeanU function object); also written to
-// postProcessing/dmhs/bulk_velocity.csv.
-Series bulk_velocity_series(const fs::path& case_dir, const nlohmann::json& info) {
-  Series out{"bulk_velocity_m_per_s", {}, {}};
-  const fs::path file = case_dir / "postProcessing/volumeMeanU/0/volFieldValue.dat";
-  if (!fs::exists(file)) return out;
-  const auto range = info.value("x_range_m", std::vector<double>{0.0, 0.0});
-  const double Lx = range.size() == 2 ? range[1] - range[0] : 0.0, Z = info.value("half_width_m", 0.0);
-  const double scale = Lx > 0 && Z > 0 ? info.value("fluid_area_m2", 0.0) / (2 * Z * Lx) : 0.0;
-  std::ifstream in(file);
-  std::string line, csv = "time_s,bulk_velocity_m_per_s\n";
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    for (char& ch : line)
-      if (ch == '(' || ch == ')') ch = ' ';
-    std::istringstream ss(line);
-    double t = 0, ux = 0;
-    if (!(ss >> t >> ux)) continue;
-    out.t.push_back(t);
-    out.v.push_back(ux * scale);
-    csv += fmt::format("{:.10g},{:.10g}\n", t, ux * scale);
-  }
-  fs::create_directories(case_dir / "postProcessing/dmhs");
-  write_text_atomic(case_dir / "postProcessing/dmhs/bulk_velocity.csv", csv);
-  return out;
-}
-
-// The rows "t (u v w) (u v w) ..." or "t p p ..." of a probes file; comment lines start with #.
-std::vector<std::vector<double>> read_probe_rows(const fs::path& file) {
+// The numeric rows of a function object's output file ("t v ...", "t (u v w) ...";
+// comment lines start with #), parentheses dropped.
+std::vector<std::vector<double>> read_rows(const fs::path& file) {
   std::ifstream in(file);
   std::vector<std::vector<double>> rows;
   std::string line;
@@ -188,15 +131,80 @@ std::vector<std::vector<double>> read_probe_rows(const fs::path& file) {
   return rows;
 }
 
+// The rows of postProcessing/FO/<start>/FILE over a run and its continuations (one
+// <start> directory per start time), in time order; a row at or before the last
+// time already read (a restart repeats its start) is dropped.
+std::vector<std::vector<double>> function_object_rows(const fs::path& case_dir, const std::string& fo,
+                                                      const std::string& file) {
+  std::vector<std::pair<double, fs::path>> starts;
+  const fs::path root = case_dir / "postProcessing" / fo;
+  if (!fs::exists(root)) return {};
+  for (const auto& e : fs::directory_iterator(root)) {
+    const std::string name = e.path().filename().string();
+    char* endp = nullptr;
+    const double t = std::strtod(name.c_str(), &endp);
+    if (e.is_directory() && endp != name.c_str() && *endp == '\0' && fs::exists(e.path() / file))
+      starts.emplace_back(t, e.path() / file);
+  }
+  std::sort(starts.begin(), starts.end());
+  std::vector<std::vector<double>> rows;
+  for (const auto& [t0, path] : starts)
+    for (auto& r : read_rows(path))
+      if (rows.empty() || r[0] > rows.back()[0]) rows.push_back(std::move(r));
+  return rows;
+}
+
+// Inlet/outlet set-up: rho (<p>_inlet - <p>_outlet) [Pa] from the area-averaged
+// section pressures; also written to postProcessing/dmhs/section_pressure_drop.csv.
+Series section_pressure_drop_series(const fs::path& case_dir, const nlohmann::json& info) {
+  const auto in = function_object_rows(case_dir, "inletPressure", "surfaceFieldValue.dat");
+  const auto out_rows = function_object_rows(case_dir, "outletPressure", "surfaceFieldValue.dat");
+  const std::size_t n = std::min(in.size(), out_rows.size());
+  const double rho = info.value("density_kg_per_m3", 0.0);
+  Series out{"inlet_outlet_pressure_drop_pa", {}, {}};
+  std::string csv = "time_s,section_pressure_drop_pa\n";
+  for (std::size_t k = 0; k < n; ++k) {
+    if (in[k].size() < 2 || out_rows[k].size() < 2) break;
+    out.t.push_back(in[k][0]);
+    out.v.push_back(rho * (in[k][1] - out_rows[k][1]));
+    csv += fmt::format("{:.10g},{:.10g}\n", in[k][0], out.v.back());
+  }
+  fs::create_directories(case_dir / "postProcessing/dmhs");
+  write_text_atomic(case_dir / "postProcessing/dmhs/section_pressure_drop.csv", csv);
+  return out;
+}
+
+// The flow rate per unit depth as a bulk velocity Q / (2 Z) [m/s], Q = <u> A_fluid / Lx,
+// from the volume-mean velocity (volumeMeanU function object); also written to
+// postProcessing/dmhs/bulk_velocity.csv.
+Series bulk_velocity_series(const fs::path& case_dir, const nlohmann::json& info) {
+  Series out{"bulk_velocity_m_per_s", {}, {}};
+  const auto rows = function_object_rows(case_dir, "volumeMeanU", "volFieldValue.dat");
+  if (rows.empty()) return out;
+  const auto range = info.value("x_range_m", std::vector<double>{0.0, 0.0});
+  const double Lx = range.size() == 2 ? range[1] - range[0] : 0.0, Z = info.value("half_width_m", 0.0);
+  const double scale = Lx > 0 && Z > 0 ? info.value("fluid_area_m2", 0.0) / (2 * Z * Lx) : 0.0;
+  std::string csv = "time_s,bulk_velocity_m_per_s\n";
+  for (const auto& r : rows) {
+    if (r.size() < 2) continue;
+    const double t = r[0], ux = r[1];
+    out.t.push_back(t);
+    out.v.push_back(ux * scale);
+    csv += fmt::format("{:.10g},{:.10g}\n", t, ux * scale);
+  }
+  fs::create_directories(case_dir / "postProcessing/dmhs");
+  write_text_atomic(case_dir / "postProcessing/dmhs/bulk_velocity.csv", csv);
+  return out;
+}
+
 }  // namespace
 
 std::vector<ProbeColumn> probe_series(const fs::path& case_dir, const nlohmann::json& info) {
   std::vector<std::string> names;
   if (info.contains("probe_names")) names = info["probe_names"].get<std::vector<std::string>>();
-  const fs::path dir = case_dir / "postProcessing/probes/0";
-  if (names.empty() || !fs::exists(dir / "U")) return {};
-  const auto u = read_probe_rows(dir / "U");
-  const auto p = fs::exists(dir / "p") ? read_probe_rows(dir / "p") : std::vector<std::vector<double>>{};
+  const auto u = function_object_rows(case_dir, "probes", "U");
+  const auto p = function_object_rows(case_dir, "probes", "p");
+  if (names.empty() || u.empty()) return {};
   const std::size_t n = names.size();
   const double rho = info.value("density_kg_per_m3", 0.0);
   std::vector<ProbeColumn> cols;

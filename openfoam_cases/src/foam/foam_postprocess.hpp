@@ -28,7 +28,8 @@ struct ProbeColumn {
   std::vector<double> v;
 };
 
-/// The probes function object's series (postProcessing/probes/0/U and p) at the
+/// The probes function object's series (postProcessing/probes/<start>/U and p, over a
+/// run and its continuations) at the
 /// points named info["probe_names"], written to postProcessing/dmhs/probes.csv with
 /// the particle run's column names: time_s, then {name}_u_m_per_s, {name}_v_m_per_s,
 /// {name}_p_pa (p = rho p_kinematic) per probe. Empty when there are none.
