@@ -5,11 +5,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <regex>
 #include <cstdlib>
 #include <numbers>
+#include <regex>
 #include <stdexcept>
-#include <utility>
 
 #include "analysis/channel_reference.hpp"
 #include "foam/foam_dictionaries.hpp"
@@ -55,9 +54,9 @@ std::string latest_time(const fs::path& dir) {
 }
 
 // The source case of GenerateOptions::initial_from, checked against the new case:
-// same scene, boundary set-up and extent. Returns its dmhs_case.json and last time.
-std::pair<nlohmann::json, std::string> check_initial_source(const fs::path& src, const std::string& scene,
-                                                            const std::string& boundary, double x_in, double x_out) {
+// same scene, boundary set-up and extent. Returns its last written time.
+std::string check_initial_source(const fs::path& src, const std::string& scene,
+                                 const std::string& boundary, double x_in, double x_out) {
   if (!fs::exists(src / "dmhs_case.json"))
     throw std::runtime_error(
         fmt::format("--initial-from {}: not a case made by `dmhs foam generate` (no dmhs_case.json)", src.string()));
@@ -75,7 +74,7 @@ std::pair<nlohmann::json, std::string> check_initial_source(const fs::path& src,
   const std::string t = latest_time(src);
   if (t.empty())
     throw std::runtime_error(fmt::format("--initial-from {}: no time written after 0 (run it first)", src.string()));
-  return {info, t};
+  return t;
 }
 
 void step(const fs::path& dir, int rc, const std::string& what, const std::string& log) {
@@ -277,7 +276,7 @@ nlohmann::json write_case(const ResolvedScene& rs, const GenerateOptions& opt, c
   std::string initial = to_string(s.initial.velocity), initial_time;
   if (opt.initial_from) {
     const fs::path src = fs::absolute(*opt.initial_from);
-    initial_time = check_initial_source(src, s.name, s.foam.boundary, x_in, x_out).second;
+    initial_time = check_initial_source(src, s.name, s.foam.boundary, x_in, x_out);
     const fs::path view = dir / "mapping_source";
     fs::create_directories(view / initial_time);
     fs::create_directory_symlink(src / "constant", view / "constant");
