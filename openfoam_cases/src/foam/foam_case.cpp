@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <numbers>
 #include <regex>
 #include <stdexcept>
@@ -340,8 +341,8 @@ int solve(const fs::path& dir, int np, bool first) {
                                                       np),
                                           log)
                         : run_in_openfoam(dir, "pimpleFoam -case .", log);
-  if (!first) {
-    write_text_atomic(dir / "log.pimpleFoam", read_text(dir / "log.pimpleFoam") + read_text(dir / log));
+  if (!first) {  // appended, not rewritten: the log of a long run is tens of MB
+    std::ofstream(dir / "log.pimpleFoam", std::ios::app) << read_text(dir / log);
     fs::remove(dir / log);
   }
   return rc;
