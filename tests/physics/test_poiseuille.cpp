@@ -91,3 +91,21 @@ TEST(Poiseuille, LucyKernelMeetsTheSameRequirement) {
   ASSERT_TRUE(r.ok);
   EXPECT_LE(r.metrics["reference"]["profiles"].back()["rel_l2"].get<double>(), 0.005);
 }
+
+TEST(Poiseuille, ProfileHoldsAtTheValveCellReynoldsNumber) {
+  // The valve's numbers in a plane channel (cell Reynolds number 45: transport velocity
+  // and density diffusion on), started in the exact steady state: the profile must stay
+  // within steady Poiseuille's 0.5 % (the viscous time is 47 s, so any drift within a
+  // second is numerical). Measured 2026-12-15: 0.02 % after 2 s; a uniform pressure
+  // level of 28 Pa gave 1.6 % at 0.5 s and 4.2 % at 2 s.
+  const RunResult r = run(load_scene("poiseuille_valve_reynolds.toml", {"run.end_time=1.0", "reference.times=[0.5, 1.0]"}));
+  ASSERT_TRUE(r.ok);
+  const auto& profiles = r.metrics["reference"]["profiles"];
+  ASSERT_EQ(profiles.size(), 2u);
+  for (const auto& p : profiles) EXPECT_LE(p["rel_l2"].get<double>(), 0.005) << "t = " << p["time_s"];
+  // The same scene with that level must fail the requirement (the test can fail).
+  const RunResult bad = run(load_scene("poiseuille_valve_reynolds.toml",
+                                       {"run.end_time=0.5", "reference.times=[0.5]", "numerics.background_pressure=28"}));
+  ASSERT_TRUE(bad.ok);
+  EXPECT_GT(bad.metrics["reference"]["profiles"].back()["rel_l2"].get<double>(), 0.005);
+}

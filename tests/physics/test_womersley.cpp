@@ -13,12 +13,14 @@
 // cycles (2 s, 146 s wall on 2 threads, 2.92e6 particle-steps/s): centreline
 // amplitude +2e-6, phase 0.000 deg, wall shear amplitude -0.07 %, phase -0.30 deg.
 //
-// Start from rest: NOT MET. The start-up transient peaks at 1.8 m/s (c0 = 18 m/s, cell
-// Reynolds number 139, wall shear 5.8 Pa). Measured stop times: delta 0.1: 0.24 s;
-// delta 1: 0.53 s; delta 1.98 (derived now; dt then set by the diffusion bound, 0.55 of
-// the acoustic one, and the transport-velocity pressure scaled by dt_acoustic/dt):
-// 1.46 s, near the second velocity peak, with wall shear within ~3 % of the exact
-// series until then. That test stays DISABLED_.
+// Start from rest: MET since session 7 (2026-12-15). The start-up transient peaks at
+// 1.8 m/s (c0 = 18 m/s, cell Reynolds number 139). Until then it stopped at 0.24 s
+// (delta 0.1), 0.53 s (delta 1), 1.46 s (delta 1.98, derived): the transport-velocity
+// term's momentum correction ((v~ - v) . grad) v amplified velocity differences next
+// to the walls (see sph/transport_velocity.cpp). Without it, measured over the full
+// two cycles (8.4 min on 2 threads): centreline amplitude -7e-8, phase 0.001 deg;
+// wall shear amplitude +0.10 %, phase 0.13 deg; profile rel L2 <= 0.35 % at
+// 0.25/0.5/1.25/1.5 s.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -38,7 +40,7 @@ void expect_womersley_accuracy(const nlohmann::json& ref) {
 }
 }  // namespace
 
-TEST(Womersley, DISABLED_StartupFromRestMatchesExactSeries) {
+TEST(Womersley, StartupFromRestMatchesExactSeries) {
   const ResolvedScene rs = load_scene("womersley.toml");
   ASSERT_GE(rs.derived.particles_across, 98);  // 4 particles in the Stokes layer
   const RunResult r = run_scene(rs, RunOptions{});

@@ -78,9 +78,7 @@ void Simulation::step(double dt) {
     ps_.vx[i] += half * ps_.ax[i];
     ps_.vy[i] += half * ps_.ay[i];
     // Transport velocity v~ = v^{n+1/2} + dt/2 b^n (b = 0 without the transport-velocity term).
-    ps_.sx[i] = half * ps_.bx[i];
-    ps_.sy[i] = half * ps_.by[i];
-    const double tx = ps_.vx[i] + ps_.sx[i], ty = ps_.vy[i] + ps_.sy[i];
+    const double tx = ps_.vx[i] + half * ps_.bx[i], ty = ps_.vy[i] + half * ps_.by[i];
     double x = ps_.x[i] + dt * tx;
     if (x >= L) x -= L;
     else if (x < 0.0) x += L;

@@ -12,7 +12,7 @@ namespace dmhs {
 
 namespace {
 
-constexpr char kMagic[8] = {'D', 'M', 'H', 'S', 'C', 'K', 'P', '3'};
+constexpr char kMagic[8] = {'D', 'M', 'H', 'S', 'C', 'K', 'P', '4'};
 
 struct Writer {
   std::ofstream& o;

@@ -25,9 +25,9 @@ struct ParticleSet {
   // (1 for a complete, continuous support); normalises the SPH operators.
   std::vector<double> moment;
   // Transport-velocity formulation (Adami, Hu & Adams 2013): background-pressure
-  // acceleration b [m/s^2] measured in the force stage, and the transport-velocity
-  // offset s = v_transport - v [m/s] the particle drifts with during the current step.
-  std::vector<double> bx, by, sx, sy;
+  // acceleration b [m/s^2] measured in the force stage; the particle drifts with
+  // v + dt/2 b during the next step.
+  std::vector<double> bx, by;
   // Wall particles: unit normal of the wall surface pointing into the fluid, and the
   // particle's depth below that surface [m] (set from the geometry when generated).
   std::vector<double> wall_nx, wall_ny, wall_depth;
@@ -42,7 +42,7 @@ struct ParticleSet {
   template <class F>
   void for_each_real_array(F&& f) {
     for (auto* v : {&x, &y, &vx, &vy, &ax, &ay, &ux, &uy, &wx, &wy, &rho, &drho, &p, &m, &tau, &moment, &bx, &by,
-                    &sx, &sy, &wall_nx, &wall_ny, &wall_depth, &face})
+                    &wall_nx, &wall_ny, &wall_depth, &face})
       f(*v);
   }
   void resize(std::size_t n);

@@ -222,18 +222,21 @@ ResolvedScene resolve(const Scene& scene) {
                                             : "viscous limit sqrt(nu u_max / (Z Mach^2))";
   }
   d.eos_B = s.fluid.density * d.sound_speed * d.sound_speed / num.eos_exponent;
-  // Pressure level. In the plane channel the pressure is uniform across the flow and
-  // any level only feeds the SPH gradient's zero-order error (so 0). Past the valve's
-  // leaflets the flow separates and the shear layers and jets pull the pressure
-  // down by up to about rho0 u_max^2 / 2; with no positive level the weakly
-  // compressible fluid goes into tension there and tears off the leaflet faces
-  // (measured at 0.9 m/s, 50 across: a void along the leaflet, stop at 0.06 s).
-  // But the level also acts through the zero-order error as lattice-scale noise,
-  // i.e. numerical dissipation (measured at 0.2 m/s, 50 across, 0.2-0.3 s: driving
-  // pressure drop 1.87 / 2.12 / 3.74 Pa for p_b = 0 / 28 / 112 Pa). The default is
-  // the smallest measured level that kept 0.9 m/s stable, a quarter of rho0 u_max^2.
-  d.background_pressure = num.background_pressure.value_or(
-      s.geometry == GeometryKind::valve ? 0.25 * s.fluid.density * d.u_max * d.u_max : 0.0);
+  // Pressure level: none by default. A uniform level p0 does not change the flow but
+  // acts through the zero-order error of the symmetric SPH gradient,
+  //   p0 sum_j m_j (1/rho_i^2 + 1/rho_j^2) grad W_ij,
+  // which is not zero where particle rows slide past each other: it transfers
+  // momentum between the rows like an extra viscosity that grows with p0. Measured in
+  // the plane channel at the valve's numbers (0.2 m/s, Z 12.5 mm, blood, 50 across,
+  // cell Reynolds number 49, Poiseuille start): p0 = 28 Pa (a quarter of rho0 u_max^2,
+  // the former valve default) flattened the profile to a relative L2 error of 4.2 %
+  // after 2 s, p0 = 0 kept it to 0.02 %; in the 0.2 m/s valve the driving pressure
+  // drop came out 2.41 Pa against OpenFOAM's 1.32 Pa (p0 = 28 Pa), 1.42 Pa at 1-2 s
+  // with p0 = 0 (OpenFOAM level 2 at the same times: 1.39 Pa). The level had been
+  // added to keep the 0.9 m/s valve from tearing fluid off its walls; the cause of
+  // that was the transport-velocity momentum correction (see transport_velocity.cpp),
+  // now removed. numerics.background_pressure can still set a level.
+  d.background_pressure = num.background_pressure.value_or(0.0);
 
   // Particle regularisation: needed once the viscous diffusion over one particle
   // spacing is slower than advection across it (cell Reynolds number > 1), where

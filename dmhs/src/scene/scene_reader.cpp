@@ -248,9 +248,12 @@ void read_reference(const toml::table& root, Scene& s) {
                      "initial.velocity = \"rest\" or \"developed\"");
   if (s.reference.exact && s.geometry != GeometryKind::channel)
     throw SceneError("reference.exact: exact solutions exist only for geometry.type = \"channel\"");
-  if (s.reference.exact && s.forcing.kind == ForcingKind::flux_controlled)
-    throw SceneError("reference.exact: no exact solution for flux_controlled forcing; allowed with constant or "
-                     "sinusoidal forcing");
+  // Under flux control the developed (steady Poiseuille) state is exact at all times;
+  // the start from rest depends on the controller's response and has none.
+  if (s.reference.exact && s.forcing.kind == ForcingKind::flux_controlled &&
+      s.initial.velocity != InitialVelocity::developed)
+    throw SceneError("reference.exact: no exact solution for flux_controlled forcing started from rest; allowed "
+                     "with initial.velocity = \"developed\", or with constant or sinusoidal forcing");
 }
 
 Scene build_scene(const toml::table& root) {

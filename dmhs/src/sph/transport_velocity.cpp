@@ -11,13 +11,22 @@
 // the walls). The continuity equation sees the velocity the particles move with (the
 // integrator sets w = v~), so the density stays the one of the particle arrangement.
 //
-// A particle that moves with v~ samples the velocity field along a different path, so
-// its velocity changes by the advective correction
-//   dv_i/dt += ((v~_i - v_i) . grad) v_i,   grad v_i = (1/C_i) sum_j V_j (v_j - v_i) (x) F_ij r_ij
-// (the Galilean-invariant part of Adami's extra stress term div(rho v (v~ - v)) / rho).
-// The remaining part, v div(rho (v~ - v)) / rho, is left out: it is proportional to
-// the velocity itself, and at 1 m/s it turned the lattice-scale oscillation of b in
-// sliding particle rows into 7 % velocity noise within 0.05 s of Womersley flow.
+// The momentum equation is left as it is: Adami's extra stress term
+// div(rho v (v~ - v)) / rho is not applied. Its advective part ((v~ - v) . grad) v
+// was applied until measured unstable next to walls and corners: a particle whose
+// velocity differs by d from its neighbours' sees grad v_i = -d (x) G_i, with
+// G_i = sum_j V_j grad_i W_ij (zero on a full uniform support, not near a wall),
+// while its shift is v~ - v = dt/2 b_i = -(dt p_b / rho) G_i; the term then gives
+//   dd/dt = (dt p_b / rho) |G_i|^2 d,
+// growth at a rate c0^2 dt_acoustic |G_i|^2 that no step size removes (p_b dt is
+// fixed below). Measured at 0.9 m/s in the valve (50 across, no background
+// pressure): a fluid particle at the downstream junction corner gained velocity
+// x1.3 per ms while the shift held it in place, and went into the wall at 0.064 s
+// (the same with dt halved or p_b doubled); without the term the run is clean, and
+// the plane channel at the same cell Reynolds number keeps its Poiseuille profile
+// to 0.02 % over 2 s. The other part, v div(rho (v~ - v)) / rho, is proportional to
+// the velocity itself and turned the lattice-scale oscillation of b in sliding rows
+// into 7 % velocity noise within 0.05 s of Womersley flow.
 // p_b = factor rho0 c0^2 (Adami et al. use p_b = p0, PySPH rho0 c0^2).
 #include "neighbors/pair_visitor.hpp"
 #include "sph/terms.hpp"
@@ -38,33 +47,20 @@ class TransportVelocity final : public PhysicsTerm {
     const std::size_t n = ps.size();
     const double* m = ps.m.data();
     const double* rho = ps.rho.data();
-    const double* ux = ps.ux.data();
-    const double* uy = ps.uy.data();
-    const double* sx = ps.sx.data();
-    const double* sy = ps.sy.data();
-    const double* C = ps.moment.data();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       if (ps.phase[i] != Phase::fluid) continue;
       const double Vi = m[i] / rho[i], Vi2 = Vi * Vi;
       double bx = 0, by = 0;
-      double gxx = 0, gxy = 0, gyx = 0, gyy = 0;  // C_i grad v: g_ab = C_i dv_a/dx_b
       for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
         const double Vj = m[j] / rho[j];
         const double F = k_.F(std::sqrt(r2));
         const double wF = (Vi2 + Vj * Vj) * F;  // (V_i^2 + V_j^2) grad_i W_ij = wF r_ij
         bx -= wF * dx;
         by -= wF * dy;
-        const double dvx = Vj * (ux[j] - ux[i]) * F, dvy = Vj * (uy[j] - uy[i]) * F;
-        gxx += dvx * dx;
-        gxy += dvx * dy;
-        gyx += dvy * dx;
-        gyy += dvy * dy;
       });
       ps.bx[i] = pb_ / m[i] * bx;
       ps.by[i] = pb_ / m[i] * by;
-      ps.ax[i] += (sx[i] * gxx + sy[i] * gxy) / C[i];
-      ps.ay[i] += (sx[i] * gyx + sy[i] * gyy) / C[i];
     }
   }
 
