@@ -169,6 +169,9 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
       const std::string name = fmt::format("particles_{:05d}.vtp", next_snapshot);
       write_snapshot(sim.particles(), sim.time(), name);
       pvd.add(sim.time(), "snapshots/" + name);
+      // The probe series so far, so that a long run can be followed (and is not lost
+      // if it is killed); rewritten atomically, complete again at the end.
+      probes.write_csv(out / "probes.csv");
     }
   };
   auto take_reference_sample = [&]() {

@@ -14,9 +14,8 @@
 //                 domain, and a uniform level p0 would act through the zero-order error of
 //                 the symmetric SPH gradient, p0 sum_j m_j (1/rho_i^2 + 1/rho_j^2) grad W_ij,
 //                 which is not zero when particle rows slide past each other) and replaced by
-//                 numerics.background_pressure (0 by default; a positive level keeps the
-//                 pressure positive where a separating flow would otherwise pull the fluid
-//                 off a wall).
+//                 numerics.background_pressure (0 by default: a positive level acts through
+//                 the same zero-order error as an extra viscosity, see scene/resolve.cpp).
 // Both density terms also measure the kernel second moment
 //   C_i = -(1/2) sum_j V_j r_ij^2 F_ij,
 // which the momentum terms use to normalise their operators.
