@@ -231,8 +231,8 @@ ResolvedScene resolve(const Scene& scene) {
   // cell Reynolds number 49, Poiseuille start): p0 = 28 Pa (a quarter of rho0 u_max^2,
   // the former valve default) flattened the profile to a relative L2 error of 4.2 %
   // after 2 s, p0 = 0 kept it to 0.02 %; in the 0.2 m/s valve the driving pressure
-  // drop came out 2.41 Pa against OpenFOAM's 1.32 Pa (p0 = 28 Pa), 1.42 Pa at 1-2 s
-  // with p0 = 0 (OpenFOAM level 2 at the same times: 1.39 Pa). The level had been
+  // drop came out 2.41 Pa against OpenFOAM's 1.316 Pa (level 3; p0 = 28 Pa), and
+  // 1.299 Pa with p0 = 0 (transport-velocity correction removed). The level had been
   // added to keep the 0.9 m/s valve from tearing fluid off its walls; the cause of
   // that was the transport-velocity momentum correction (see transport_velocity.cpp),
   // now removed. numerics.background_pressure can still set a level.
