@@ -41,7 +41,7 @@ struct DerivedParameters {
   double sound_speed = 0;        // c0 [m/s]
   std::string sound_speed_source;
   double eos_B = 0;              // Tait B = rho0 c0^2 / gamma [Pa]
-  double background_pressure = 0; // p_b [Pa]: level of the fluid pressure (0 channel, rho0 u_max^2 / 4 valve)
+  double background_pressure = 0; // p_b [Pa]: level of the fluid pressure (0 unless the scene sets one)
 
   // Particle regularisation (transport velocity)
   double cell_reynolds = 0;      // u_max dx / nu
