@@ -8,8 +8,11 @@
 #include <numbers>
 #include <string>
 #include <limits>
+#include <map>
 
 #include "geometry/valve_geometry.hpp"
+#include "neighbors/pair_visitor.hpp"
+#include "particles/density_equalisation.hpp"
 #include "particles/valve_particles.hpp"
 #include "sph/kernels.hpp"
 
@@ -157,6 +160,21 @@ TEST(ValveParticles, BodyFittedFluidHasLatticeDensityAlongTheCurvedWall) {
   EXPECT_LE(worst_next_to_arc(ps, false), 0.01);
 }
 
+// The default set-up relaxation: 500 shifting steps (relax_fluid_lattice), then 200
+// density-equalisation steps (equalise_fluid_density); computed once per spacing.
+const ParticleSet& relaxed_set(int across) {
+  static std::map<int, ParticleSet> sets;
+  auto it = sets.find(across);
+  if (it == sets.end()) {
+    const double d = 0.025 / across, rc = 2.6 * d;
+    ParticleSet ps = make_valve_particles(g, d, layers, rc, 1056.0);
+    relax_fluid_lattice(ps, g, d, rc, 500);
+    equalise_fluid_density(ps, g, d, rc, 200);
+    it = sets.emplace(across, std::move(ps)).first;
+  }
+  return it->second;
+}
+
 // At the four junction corners and in the pockets between the leaflets' outer faces
 // and the chamber arc the seams of the set-up (arcs meeting the square lattice) left
 // the chamber 1.9 % short of particles on average (19 % holes): 9.1 % at the corners
@@ -166,8 +184,7 @@ TEST(ValveParticles, BodyFittedFluidHasLatticeDensityAlongTheCurvedWall) {
 // arc 0.17 / 1.6 / 1.1 / 0.88 % after 0 / 50 / 200 / 500 steps (the worst particle sits
 // in the pocket under the upper leaflet). Asserted: the 1 %.
 TEST(ValveParticles, RelaxedFluidHasLatticeDensityAtTheJunctionCorners) {
-  ParticleSet ps = make_valve_particles(g, dx, layers, support, 1056.0);
-  relax_fluid_lattice(ps, g, dx, support, 500);
+  const ParticleSet& ps = relaxed_set(50);
   std::string where;
   EXPECT_LE(worst_next_to_arc(ps, true, &where), 0.01) << where;
   EXPECT_LE(worst_next_to_arc(ps, false, &where), 0.01) << where;
@@ -176,32 +193,43 @@ TEST(ValveParticles, RelaxedFluidHasLatticeDensityAtTheJunctionCorners) {
 // Every fluid particle within one support of any boundary -- flat walls, chamber arc,
 // junction corners, root fillets (concave, radius 2 / 3 / 4 dx at 50 / 75 / 100
 // across), the leaflets' faces and round tips (convex, radius 1 / 1.5 / 2 dx) --
-// against the complete-lattice summation density, after the default 500 relaxation
-// steps. Before the fillet seam point and the body-fitted tip arcs the worst were
+// against the complete-lattice summation density, after the default set-up
+// relaxation. Before the fillet seam point and the body-fitted tip arcs the worst were
 // -2.6 % (fillet seam, 50 across), -3.7 % and -1.8 % (front of the tip, 75 and 100
-// across). Measured 2026-12-15 with both: +1.14 / +1.03 / +1.11 % (worst at 50 and 75
-// across in the fillet pocket, a pocket narrower than the kernel support at 50), so
-// the 1 % holds along the chamber arc and the corners (tests above) but not
-// yet in the fillet pockets. Asserted: half the stability guard's 3 % density limit,
-// so that no set-up starts within reach of the guard.
-TEST(ValveParticles, RelaxedFluidNextToEveryBoundaryIsWithinHalfTheGuardLimit) {
-  for (const int across : {50, 75}) {  // 100 across: 1.11 %, 18 s of set-up, left to scripts/validate
+// across); with both, after the shifting alone, +1.14 / +1.03 / +1.11 % at 50 / 75 /
+// 100 across (one particle in the fillet pocket, narrower than the kernel support at
+// 50 across, 1.1 % over and its neighbours 0.9 % under); the density equalisation
+// then gives 0.29 / 0.58 / 0.38 % (measured 2026-12-16). Asserted: the 1 %.
+// And the equalisation moves particles without packing them: no two fluid particles
+// closer than half a spacing (the lattice has dx), none closer than 0.4 dx to a
+// boundary (the update refuses such moves).
+TEST(ValveParticles, RelaxedFluidNextToEveryBoundaryHasLatticeDensity) {
+  for (const int across : {50, 75}) {  // 100 across: 0.38 % measured, not in the suite (40 s of set-up)
     const double d = 0.025 / across, rc = 2.6 * d;
-    ParticleSet ps = make_valve_particles(g, d, layers, rc, 1056.0);
-    relax_fluid_lattice(ps, g, d, rc, 500);
+    const ParticleSet& ps = relaxed_set(across);
+    NeighborList nl = valve_neighbor_list(ps, g, rc);
+    nl.build(ps);
+    double closest = d;
     const auto rho = summation_density(ps, g, rc);
     const double lattice = lattice_summation_density(1056.0, d, rc);
     double worst = 0;
     std::string where;
     int checked = 0;
     for (std::size_t i = 0; i < ps.size(); ++i) {
-      if (ps.phase[i] != Phase::fluid || g.query(ps.x[i], ps.y[i]).distance >= rc) continue;
+      if (ps.phase[i] != Phase::fluid) continue;
+      for_each_in_support(ps, nl, i, rc * rc, [&](std::uint32_t j, double, double, double r2) {
+        if (ps.phase[j] == Phase::fluid) closest = std::min(closest, std::sqrt(r2));
+      });
+      EXPECT_GE(g.query(ps.x[i], ps.y[i]).distance, 0.4 * d * (1 - 1e-9));
+      if (g.query(ps.x[i], ps.y[i]).distance >= rc) continue;
       ++checked;
       const double dev = rho[i] / lattice - 1.0;
       if (std::abs(dev) > worst)
         worst = std::abs(dev), where = std::to_string(ps.x[i]) + ", " + std::to_string(ps.y[i]);
     }
     EXPECT_GT(checked, 25 * across);  // about two kernel supports of wall per side, 2 sides, 2 leaflets
-    EXPECT_LE(worst, 0.015) << across << " across: worst at (" << where << ")";
+    EXPECT_LE(worst, 0.01) << across << " across: worst at (" << where << ")";
+    EXPECT_GE(closest, 0.5 * d) << across << " across";
   }
 }
+

@@ -105,6 +105,7 @@ void export_geometry(const ResolvedScene& rs, const std::filesystem::path& dir) 
   nlohmann::json r{{"dx_m", d.dx},
                    {"particles", {{"fluid", report.fluid}, {"wall", report.wall}, {"leaflet", report.leaflet}}},
                    {"relaxation_steps", d.relaxation_steps},
+                   {"density_relaxation_steps", d.density_relaxation_steps},
                    {"max_density_deviation_near_curved_wall", report.worst_density_near_curved_wall}};
   write_text_atomic(dir / "setup.json", r.dump(2) + "\n");
 }

@@ -1,6 +1,7 @@
 #include "particles/initial_particles.hpp"
 
 #include "particles/channel_lattice.hpp"
+#include "particles/density_equalisation.hpp"
 #include "particles/valve_particles.hpp"
 
 namespace dmhs {
@@ -25,6 +26,9 @@ ParticleSet make_initial_particles(const ResolvedScene& rs, const DomainShape& s
   if (d.relaxation_steps > 0)
     r.worst_density_near_curved_wall =
         relax_fluid_lattice(ps, *shape.valve(), d.dx, d.support, d.relaxation_steps);
+  if (d.density_relaxation_steps > 0)
+    r.worst_density_near_curved_wall =
+        equalise_fluid_density(ps, *shape.valve(), d.dx, d.support, d.density_relaxation_steps);
   const double C = rs.scene.numerics.gradient_normalization ? d.lattice_moment : 1.0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     ps.p[i] = rs.derived.background_pressure;
@@ -42,6 +46,7 @@ ResolvedScene with_counted_particles(ResolvedScene rs) {
   const DomainShape shape(rs);
   ResolvedScene no_relax = rs;
   no_relax.derived.relaxation_steps = 0;  // counting does not need the relaxed positions
+  no_relax.derived.density_relaxation_steps = 0;
   InitialParticleReport r;
   make_initial_particles(no_relax, shape, [](double) { return 0.0; }, &r);
   auto& d = rs.derived;

@@ -43,14 +43,6 @@ bool clashes(const std::vector<Vec2>& pts, double x, double y, double radius, do
   return false;
 }
 
-/// A neighbour list (no skin) whose cell grid covers every particle of the set.
-NeighborList list_covering(const ParticleSet& ps, double length, double support,
-                           std::vector<LeafletFrame> leaflets) {
-  double ymax = 0;
-  for (double y : ps.y) ymax = std::max(ymax, std::abs(y));
-  return NeighborList(length, -ymax - support, ymax + support, support, 0.0, std::move(leaflets));
-}
-
 /// Probe points on a square grid of spacing dx/4 over the chamber's bounding box
 /// (grown by `margin`), bucketed in the periodic CellGrid of the neighbour search
 /// (cells at least `reach` wide) so that a particle updates only the probes within
@@ -372,9 +364,14 @@ std::vector<LeafletFrame> leaflet_frames(const ValveGeometry& g) {
   return f;
 }
 
+NeighborList valve_neighbor_list(const ParticleSet& ps, const ValveGeometry& g, double support) {
+  double ymax = 0;
+  for (double y : ps.y) ymax = std::max(ymax, std::abs(y));
+  return NeighborList(g.spec().length, -ymax - support, ymax + support, support, 0.0, leaflet_frames(g));
+}
+
 std::vector<double> summation_density(const ParticleSet& ps, const ValveGeometry& g, double support) {
-  const double length = g.spec().length;
-  NeighborList nl = list_covering(ps, length, support, leaflet_frames(g));
+  NeighborList nl = valve_neighbor_list(ps, g, support);
   nl.build(ps);
   const WendlandC2 k(support);
   std::vector<double> rho(ps.size(), 0.0);
@@ -402,8 +399,8 @@ double lattice_summation_density(double rho0, double dx, double support) {
 double relax_fluid_lattice(ParticleSet& ps, const ValveGeometry& g, double dx, double support, int iterations,
                            double beta) {
   const WendlandC2 k(support);
-  const double L = g.spec().length, cap = 0.1 * dx;
-  NeighborList nl = list_covering(ps, L, support, leaflet_frames(g));
+  const double cap = 0.1 * dx;
+  NeighborList nl = valve_neighbor_list(ps, g, support);
   std::vector<double> sx(ps.size()), sy(ps.size());
   for (int it = 0; it < iterations; ++it) {
     nl.build(ps);
@@ -422,16 +419,25 @@ double relax_fluid_lattice(ParticleSet& ps, const ValveGeometry& g, double dx, d
       sx[i] = dxs;
       sy[i] = dys;
     }
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-      if (ps.phase[i] != Phase::fluid) continue;
-      const double x = g.wrap_x(ps.x[i] + sx[i]), y = ps.y[i] + sy[i];
-      const auto q = g.query(x, y);
-      if (q.region == Region::fluid && q.distance >= 0.4 * dx) {
-        ps.x[i] = x;
-        ps.y[i] = y;
-      }
+    apply_fluid_shifts(ps, g, dx, sx, sy);
+  }
+  return worst_density_near_boundaries(ps, g, dx, support);
+}
+
+void apply_fluid_shifts(ParticleSet& ps, const ValveGeometry& g, double dx, const std::vector<double>& sx,
+                        const std::vector<double>& sy) {
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.phase[i] != Phase::fluid) continue;
+    const double x = g.wrap_x(ps.x[i] + sx[i]), y = ps.y[i] + sy[i];
+    const auto q = g.query(x, y);
+    if (q.region == Region::fluid && q.distance >= 0.4 * dx) {
+      ps.x[i] = x;
+      ps.y[i] = y;
     }
   }
+}
+
+double worst_density_near_boundaries(const ParticleSet& ps, const ValveGeometry& g, double dx, double support) {
   const auto rho = summation_density(ps, g, support);
   const double lattice = lattice_summation_density(ps.rho.empty() ? 1.0 : ps.rho[0], dx, support);
   double worst = 0;

@@ -17,6 +17,7 @@
 // extension needs them).
 #include "geometry/valve_geometry.hpp"
 #include "neighbors/leaflet_faces.hpp"
+#include "neighbors/neighbor_list.hpp"
 #include "particles/particle_set.hpp"
 
 namespace dmhs {
@@ -48,6 +49,19 @@ double relax_fluid_lattice(ParticleSet& ps, const ValveGeometry& g, double dx, d
 
 /// The leaflets' frames for the neighbour search (root, direction, length).
 std::vector<LeafletFrame> leaflet_frames(const ValveGeometry& g);
+
+/// A neighbour list (no skin, leaflet faces respected) whose cell grid covers every
+/// particle of the set.
+NeighborList valve_neighbor_list(const ParticleSet& ps, const ValveGeometry& g, double support);
+
+/// Move every fluid particle i by (sx[i], sy[i]) unless that takes it out of the fluid
+/// or closer than 0.4 dx to a boundary (then it stays): the relaxation stages' update.
+void apply_fluid_shifts(ParticleSet& ps, const ValveGeometry& g, double dx, const std::vector<double>& sx,
+                        const std::vector<double>& sy);
+
+/// The largest |rho/rho_lattice - 1| (summation density against the complete
+/// lattice's) of the fluid particles of `ps` within one support of a boundary.
+double worst_density_near_boundaries(const ParticleSet& ps, const ValveGeometry& g, double dx, double support);
 
 /// Summation density rho_i = sum_j m_j W_ij (the particle itself included) of
 /// every particle, Wendland C2 with the given support.

@@ -293,6 +293,7 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
                           {"min_coverage", mapped->min_coverage}};
   if (valve)
     m["setup"] = {{"relaxation_steps", d.relaxation_steps},
+                  {"density_relaxation_steps", d.density_relaxation_steps},
                   {"max_density_deviation_near_boundaries", sim.setup_report().worst_density_near_curved_wall}};
   m["particle_steps"] = particle_steps;
   m["particle_steps_per_second"] = wall > 0 ? particle_steps / wall : 0.0;

@@ -119,6 +119,10 @@ void resolve_valve(const Scene& s, DerivedParameters& d) {
   // Relaxation of the lattice cut by the curved walls: enough shifting steps for a
   // particle to travel a few spacings at the capped step dx/10.
   d.relaxation_steps = s.numerics.relaxation_steps.value_or(500);
+  // Then the density equalisation (particles/density_equalisation.hpp): an explicit
+  // diffusion of the summation density error with D dt = dx^2 / 4 per step; 200 steps
+  // diffuse it over sqrt(4 D t) = 14 dx, several supports.
+  d.density_relaxation_steps = s.numerics.density_relaxation_steps.value_or(200);
   d.exact_counts = false;
 }
 

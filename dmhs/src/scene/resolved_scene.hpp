@@ -23,6 +23,7 @@ struct DerivedParameters {
   double lattice_moment = 1; // kernel second moment C0 on the square lattice (1 = continuous limit)
   double channel_area = 0;   // 2 Z Lx [m^2]: the flux velocity is sum m u / (rho0 channel_area)
   int relaxation_steps = 0;  // set-up relaxation of the fluid lattice next to curved walls (valve)
+  int density_relaxation_steps = 0;  // set-up density equalisation after it (valve)
 
   // Fluid and flow estimates
   double nu = 0;                 // kinematic viscosity [m^2/s]

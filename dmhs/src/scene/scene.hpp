@@ -103,6 +103,7 @@ struct NumericsSpec {
   double skin_factor = 0.15;             // Verlet skin / support radius
   double max_density_deviation = 0.03;   // stability guard limit on |rho/rho0 - 1|
   std::optional<int> relaxation_steps;   // particle set-up relaxation next to curved walls; derived when absent
+  std::optional<int> density_relaxation_steps;  // set-up density equalisation after it; derived when absent
   int guard_interval = 10;               // steps between stability checks
 };
 

@@ -66,7 +66,10 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                       {"skin_factor", n.skin_factor},
                                       {"max_density_deviation", n.max_density_deviation},
                                       {"guard_interval", n.guard_interval}});
-  if (valve) root["numerics"].as_table()->insert("relaxation_steps", d.relaxation_steps);
+  if (valve) {
+    root["numerics"].as_table()->insert("relaxation_steps", d.relaxation_steps);
+    root["numerics"].as_table()->insert("density_relaxation_steps", d.density_relaxation_steps);
+  }
   root.insert("run", toml::table{{"end_time", s.run.end_time},
                                  {"seed", static_cast<int64_t>(s.run.seed)},
                                  {"threads", s.run.threads},
@@ -145,10 +148,10 @@ std::string describe(const ResolvedScene& rs) {
                    d.length, d.columns));
   if (s.geometry == GeometryKind::valve)
     line(fmt::format("  valve           chamber R = {:g} m, leaflets L = {:g} m, t = {:g} m, opening angle {:g} deg, "
-                     "root fillet {:g} m; set-up relaxation {} steps",
+                     "root fillet {:g} m; set-up relaxation {} + {} (density) steps",
                      s.valve.chamber_radius, s.valve.leaflet_length, s.valve.leaflet_thickness,
                      s.valve.opening_angle * 180.0 / std::numbers::pi, s.valve.root_fillet_radius,
-                     d.relaxation_steps));
+                     d.relaxation_steps, d.density_relaxation_steps));
   switch (s.forcing.kind) {
     case ForcingKind::constant: line(fmt::format("  forcing         constant g = {:g} m/s^2", d.g0)); break;
     case ForcingKind::sinusoidal:

@@ -1,0 +1,47 @@
+#include "particles/density_equalisation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "neighbors/pair_visitor.hpp"
+#include "particles/valve_particles.hpp"
+#include "sph/kernels.hpp"
+
+namespace dmhs {
+
+double equalise_fluid_density(ParticleSet& ps, const ValveGeometry& g, double dx, double support, int iterations,
+                              double gamma) {
+  const WendlandC2 k(support);
+  const double rho0 = ps.rho.empty() ? 1.0 : ps.rho[0];
+  const double lattice = lattice_summation_density(rho0, dx, support), cap = 0.05 * dx;
+  NeighborList nl = valve_neighbor_list(ps, g, support);
+  std::vector<double> sx(ps.size()), sy(ps.size());
+  for (int it = 0; it < iterations; ++it) {
+    const std::vector<double> rho = summation_density(ps, g, support);
+    nl.build(ps);
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      sx[i] = sy[i] = 0;
+      if (ps.phase[i] != Phase::fluid) continue;
+      // grad P_i = sum_{j fluid} V_j (P_j - P_i) F(r_ij) r_ij   (grad_i W_ij = F r_ij)
+      const double Pi = rho[i] / lattice;
+      double gx = 0, gy = 0;
+      for_each_in_support(ps, nl, i, support * support, [&](std::uint32_t j, double rx, double ry, double r2) {
+        if (ps.phase[j] != Phase::fluid) return;
+        const double w = ps.m[j] / rho0 * (rho[j] / lattice - Pi) * k.F(std::sqrt(r2));
+        gx += w * rx;
+        gy += w * ry;
+      });
+      // dr_i = -gamma dx^2 grad P_i, at most dx/20 per step
+      double dxs = -gamma * dx * dx * gx, dys = -gamma * dx * dx * gy;
+      const double len = std::hypot(dxs, dys);
+      if (len > cap) dxs *= cap / len, dys *= cap / len;
+      sx[i] = dxs;
+      sy[i] = dys;
+    }
+    apply_fluid_shifts(ps, g, dx, sx, sy);
+  }
+  return worst_density_near_boundaries(ps, g, dx, support);
+}
+
+}  // namespace dmhs
