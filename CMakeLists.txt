@@ -30,6 +30,7 @@ find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 
 add_subdirectory(dmhs)
 add_subdirectory(openfoam_cases)
+add_subdirectory(comparators)
 
 if(DMHS_BUILD_TESTS)
   enable_testing()
