@@ -8,5 +8,5 @@ target_link_libraries(dmhs_core
   PRIVATE dmhs_warnings Eigen3::Eigen ${VTK_LIBRARIES})
 
 add_executable(dmhs app/main.cpp)
-target_link_libraries(dmhs PRIVATE dmhs_core dmhs_foam dmhs_warnings CLI11::CLI11)
+target_link_libraries(dmhs PRIVATE dmhs_core dmhs_foam dmhs_compare dmhs_warnings CLI11::CLI11)
 vtk_module_autoinit(TARGETS dmhs_core MODULES ${VTK_LIBRARIES})

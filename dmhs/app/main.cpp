@@ -4,12 +4,14 @@
 //   dmhs geometry SCENE.toml --out DIR [--set ...]
 //   dmhs foam generate SCENE.toml --out CASE [--level N] [--end-time T] [--initial-from CASE] [--set ...]
 //   dmhs foam run CASE [--np K]
+//   dmhs compare --particles RUN --mesh CASE --out DIR (--time T | --window T0 T1 | --steady) [--method M]
 // Exit codes: 0 success, 1 bad scene or input, 2 bad command line,
 // 3 simulation stopped by the stability guard (or OpenFOAM run failed), 4 output error.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fmt/format.h>
 
+#include "compare/comparison.hpp"
 #include "core/version.hpp"
 #include "foam/foam_case.hpp"
 #include "io/geometry_export.hpp"
@@ -110,6 +112,26 @@ int cmd_foam_run(const fs::path& dir, int np, bool post_only, double until_stead
   return 0;
 }
 
+int cmd_compare(const dmhs::compare::CompareOptions& opt) {
+  nlohmann::json j;
+  try {
+    j = dmhs::compare::run_comparison(opt);
+  } catch (const std::runtime_error& e) {
+    fmt::print(stderr, "dmhs compare: {}\n", e.what());
+    return 1;
+  }
+  fmt::print("dmhs compare: {} cells, {:.1f} % covered; particle against mesh ({}):\n", j["coverage"]["cells"].get<long long>(),
+             100 * j["coverage"]["fraction"].get<double>(), j["interpolation"]["method"].get<std::string>());
+  fmt::print("  {:<14} {:>12} {:>12} {:>12}\n", "region", "|u| rel L2", "tau rel L2", "p rel L2");
+  for (const auto& [region, e] : j["errors"].items())
+    fmt::print("  {:<14} {:>12.4g} {:>12.4g} {:>12.4g}\n", region, e["velocity_magnitude"]["rel_l2"].get<double>(),
+               e["shear_stress"]["rel_l2"].get<double>(), e["pressure_less_mean"]["rel_l2"].get<double>());
+  fmt::print("  interpolation alone (smooth 2D field, {}): rel L2 {:.3g}\n", j["interpolation"]["method"].get<std::string>(),
+             j["interpolation_error"]["smooth_2d"][j["interpolation"]["method"].get<std::string>()]["rel_l2"].get<double>());
+  fmt::print("  written: {}\n", (opt.out / "comparison.json").string());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -172,6 +194,33 @@ int main(int argc, char** argv) {
                        "flow is statistically steady; at most to this simulated time [s]")
       ->check(CLI::PositiveNumber);
 
+  dmhs::compare::CompareOptions cmp;
+  std::string method = "shepard";
+  std::vector<double> window;
+  double at_time = -1;
+  bool steady = false;
+  auto* compare = app.add_subcommand(
+      "compare", "Put a particle run's fields on an OpenFOAM case's mesh and measure the differences");
+  compare->add_option("--particles", cmp.particles, "dmhs run directory")->required()->check(CLI::ExistingDirectory);
+  compare->add_option("--mesh", cmp.mesh, "OpenFOAM case directory (after `dmhs foam run`)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  compare->add_option("--out", cmp.out, "Output directory (comparison.json, comparison.vtu)")->required();
+  auto* o_time = compare->add_option("--time", at_time, "Compare the samples nearest this time [s]")
+                     ->check(CLI::NonNegativeNumber);
+  auto* o_window = compare->add_option("--window", window, "Average both sides over [T0, T1] [s]")->expected(2);
+  auto* o_steady = compare->add_flag("--steady", steady, "Compare the run's mean_fields.vtp with the case's time averages");
+  o_time->excludes(o_window)->excludes(o_steady);
+  o_window->excludes(o_steady);
+  compare->add_option("--time-tolerance", cmp.time_tolerance, "Largest |t_sample - T| accepted with --time [s]")
+      ->check(CLI::PositiveNumber);
+  compare->add_option("--method", method, "Interpolation: shepard or mls")->check(CLI::IsMember({"shepard", "mls"}));
+  compare->add_option("--support", cmp.support, "Interpolation kernel support [m] (default: the run's)")
+      ->check(CLI::PositiveNumber);
+  compare->add_option("--reference-gci", cmp.reference_gci, "Grid-convergence JSON of the mesh study")
+      ->check(CLI::ExistingFile);
+  compare->add_flag("--overwrite", cmp.overwrite, "Replace an earlier comparison in --out");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -183,6 +232,18 @@ int main(int argc, char** argv) {
     if (*run) return cmd_run(scene, sets, out, threads, quiet, resume, overwrite);
     if (*foam_generate) return cmd_foam_generate(scene, sets, out, level, foam_end, overwrite, initial_from);
     if (*foam_run) return cmd_foam_run(case_dir, np, post_only, until_steady);
+    if (*compare) {
+      using Mode = dmhs::compare::CompareOptions::Mode;
+      if (!*o_time && !*o_window && !*o_steady) {
+        fmt::print(stderr, "dmhs compare: give one of --time T, --window T0 T1, --steady\n");
+        return 2;
+      }
+      cmp.mode = *o_time ? Mode::time : *o_window ? Mode::window : Mode::steady;
+      if (*o_time) cmp.t0 = at_time;
+      if (*o_window) cmp.t0 = window[0], cmp.t1 = window[1];
+      cmp.method = dmhs::compare::method_from_name(method);
+      return cmd_compare(cmp);
+    }
   } catch (const dmhs::SceneError& e) {
     fmt::print(stderr, "dmhs: scene error: {}\n", e.what());
     return 1;

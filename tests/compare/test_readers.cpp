@@ -48,7 +48,9 @@ TEST(Readers, FoamCellsHaveTheirPolygonCentroidAndArea) {
     for (const auto& p : xy) pts->InsertNextPoint(p[0], p[1], z);
   vtkNew<vtkUnstructuredGrid> g;
   g->SetPoints(pts);
-  const vtkIdType hex[8] = {0, 1, 2, 3, 6, 7, 8, 9}, wedge[6] = {1, 4, 5, 7, 10, 11};
+  // The hexahedron listed with a side face first (as OpenFOAM's converter may write
+  // it): points 0-1-7-6 lie in the x-z plane y = 0.
+  const vtkIdType hex[8] = {0, 1, 7, 6, 3, 2, 8, 9}, wedge[6] = {1, 4, 5, 7, 10, 11};
   g->InsertNextCell(VTK_HEXAHEDRON, 8, hex);
   g->InsertNextCell(VTK_WEDGE, 6, wedge);
   g->GetCellData()->AddArray(array("U", 3, {1, 2, 0, 3, 4, 0}));

@@ -14,6 +14,8 @@
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -216,9 +218,10 @@ Samples read_foam_cells(const fs::path& vtu, double density) {
   if (r->GetErrorCode() != 0 || !g || g->GetNumberOfCells() == 0)
     throw std::runtime_error(fmt::format("{}: cannot read as a VTK unstructured grid", vtu.string()));
   Samples s;
-  // Centroid and area of each cell's x-y polygon: for the extruded 2D mesh the first
-  // face of a hexahedron (points 0-3) and of a wedge (points 0-2) is one of the two
-  // planes z = const, in order around the cell (shoelace formula).
+  // Centroid and area of each cell's x-y polygon: the points of the cell's lower
+  // plane (z below the cell's mid-plane: 4 of a hexahedron's 8, 3 of a wedge's 6, in
+  // whatever order the converter wrote them), ordered by angle about their mean (the
+  // cells are convex), then the shoelace formula.
   vtkNew<vtkIdList> ids;
   for (vtkIdType c = 0; c < g->GetNumberOfCells(); ++c) {
     const int type = g->GetCellType(c);
@@ -227,25 +230,42 @@ Samples read_foam_cells(const fs::path& vtu, double density) {
       throw std::runtime_error(fmt::format("{}: cell {} has VTK type {} (expected hexahedra and wedges of a "
                                            "one-cell-thick 2D mesh)", vtu.string(), c, type));
     g->GetCellPoints(c, ids);
-    double px[4], py[4];
-    for (int k = 0; k < n; ++k) {
+    double zmin = 1e300, zmax = -1e300;
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k) {
       double p[3];
       g->GetPoint(ids->GetId(k), p);
-      px[k] = p[0];
-      py[k] = p[1];
+      zmin = std::min(zmin, p[2]);
+      zmax = std::max(zmax, p[2]);
     }
+    std::vector<std::array<double, 2>> poly;
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k) {
+      double p[3];
+      g->GetPoint(ids->GetId(k), p);
+      if (p[2] < 0.5 * (zmin + zmax)) poly.push_back({p[0], p[1]});
+    }
+    if (static_cast<int>(poly.size()) != n)
+      throw std::runtime_error(fmt::format("{}: cell {} is not one cell thick in z ({} points in its lower plane, "
+                                           "expected {})", vtu.string(), c, poly.size(), n));
+    double mx = 0, my = 0;
+    for (const auto& q : poly) mx += q[0] / n, my += q[1] / n;
+    std::sort(poly.begin(), poly.end(), [&](const auto& a, const auto& b) {
+      return std::atan2(a[1] - my, a[0] - mx) < std::atan2(b[1] - my, b[0] - mx);
+    });
     double a = 0, cx = 0, cy = 0;
     for (int k = 0; k < n; ++k) {
-      const int l = (k + 1) % n;
-      const double cr = px[k] * py[l] - px[l] * py[k];
+      const auto& p = poly[k];
+      const auto& q = poly[(k + 1) % n];
+      // relative to the mean, for round-off (coordinates ~0.1 m, cells ~1e-4 m)
+      const double px = p[0] - mx, py = p[1] - my, qx = q[0] - mx, qy = q[1] - my;
+      const double cr = px * qy - qx * py;
       a += cr;
-      cx += (px[k] + px[l]) * cr;
-      cy += (py[k] + py[l]) * cr;
+      cx += (px + qx) * cr;
+      cy += (py + qy) * cr;
     }
     a *= 0.5;
-    s.x.push_back(cx / (6 * a));
-    s.y.push_back(cy / (6 * a));
-    s.weight.push_back(std::abs(a));
+    s.x.push_back(mx + cx / (6 * a));
+    s.y.push_back(my + cy / (6 * a));
+    s.weight.push_back(a);
   }
   vtkCellData* cd = g->GetCellData();
   s.fields["velocity"] = copy_field(array_or_throw(cd, "U", vtu), 2);
