@@ -2,8 +2,8 @@
 """Evaluate the validation thresholds against the metrics.json of each case.
 
 Every check names a case (an output folder), a metric (a path into metrics.json,
-with [k] for list entries, [-1] for the last, or the special forms listed below)
-and a limit. Prints a table, writes summary.json, exits 1 if any check fails or
+or into the file the check names with `file`, e.g. comparison.json; with [k] for
+list entries, [-1] for the last, or the special forms listed below) and a limit. Prints a table, writes summary.json, exits 1 if any check fails or
 cannot be evaluated. Standard library only (Python 3.11 tomllib).
 """
 import argparse
@@ -35,8 +35,9 @@ def evaluate(check, results):
         eb = lookup(json.loads((results / b / "metrics.json").read_text()), path)
         return math.log2(ea / eb)
     m = re.fullmatch(r"max_abs\((.+)\[\*\]\.(\w+)\)", metric)
-    metrics = json.loads((results / check["case"] / "metrics.json").read_text())
-    if metrics.get("status") != "ok":
+    name = check.get("file", "metrics.json")
+    metrics = json.loads((results / check["case"] / name).read_text())
+    if name == "metrics.json" and metrics.get("status") != "ok":
         raise RuntimeError(f"run status {metrics.get('status')}: {metrics.get('failure', {}).get('what', '')}")
     if m:
         return max(abs(e[m.group(2)]) for e in lookup(metrics, m.group(1)))
@@ -55,7 +56,7 @@ def main():
     for check in spec["check"]:
         if args.level not in check.get("levels", ["default", "full"]):
             continue
-        row = {k: check.get(k) for k in ("name", "case", "metric", "max", "min", "source")}
+        row = {k: check.get(k) for k in ("name", "case", "file", "metric", "max", "min", "source")}
         try:
             value = evaluate(check, args.results)
             ok = ("max" not in check or value <= check["max"]) and ("min" not in check or value >= check["min"])

@@ -122,9 +122,9 @@ int cmd_compare(const dmhs::compare::CompareOptions& opt) {
   }
   fmt::print("dmhs compare: {} cells, {:.1f} % covered; particle against mesh ({}):\n", j["coverage"]["cells"].get<long long>(),
              100 * j["coverage"]["fraction"].get<double>(), j["interpolation"]["method"].get<std::string>());
-  fmt::print("  {:<14} {:>12} {:>12} {:>12}\n", "region", "|u| rel L2", "tau rel L2", "p rel L2");
+  fmt::print("  {:<24} {:>12} {:>12} {:>12}\n", "region", "|u| rel L2", "tau rel L2", "p rel L2");
   for (const auto& [region, e] : j["errors"].items())
-    fmt::print("  {:<14} {:>12.4g} {:>12.4g} {:>12.4g}\n", region, e["velocity_magnitude"]["rel_l2"].get<double>(),
+    fmt::print("  {:<24} {:>12.4g} {:>12.4g} {:>12.4g}\n", region, e["velocity_magnitude"]["rel_l2"].get<double>(),
                e["shear_stress"]["rel_l2"].get<double>(), e["pressure_less_mean"]["rel_l2"].get<double>());
   fmt::print("  interpolation alone (smooth 2D field, {}): rel L2 {:.3g}\n", j["interpolation"]["method"].get<std::string>(),
              j["interpolation_error"]["smooth_2d"][j["interpolation"]["method"].get<std::string>()]["rel_l2"].get<double>());

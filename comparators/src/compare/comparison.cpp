@@ -253,7 +253,7 @@ json run_comparison(const CompareOptions& opt) {
   const auto part = part_mean.mean();
 
   // Errors of the particle fields against the mesh's, per region.
-  const auto regions = valve_regions(info, cells.x, cells.y);
+  const auto regions = valve_regions(info, cells.x, cells.y, cells.weight);
   const auto pu = component(part.at("velocity"), 0), pv = component(part.at("velocity"), 1);
   const auto mu = component(mesh.at("velocity"), 0), mv = component(mesh.at("velocity"), 1);
   const auto pmag = magnitude(part.at("velocity")), mmag = magnitude(mesh.at("velocity"));
@@ -329,7 +329,7 @@ json run_comparison(const CompareOptions& opt) {
     dtau[i] = ptau[i] - mtau[i];
     cov[i] = part_mean.covered[i];
     for (std::size_t k = 1; k < regions.size(); ++k)
-      if (regions[k].mask[i]) region[i] = static_cast<double>(k);
+      if (regions[k].mask[i] && !regions[k].name.starts_with("station_")) region[i] = static_cast<double>(k);
   }
   auto* cd = grid->GetCellData();
   cd->AddArray(cell_array("particle_velocity", pvel, 3));
@@ -343,7 +343,7 @@ json run_comparison(const CompareOptions& opt) {
   cd->AddArray(cell_array("mesh_pressure_less_mean", mp));
   cd->AddArray(cell_array("covered", cov));
   cd->AddArray(cell_array("min_kernel_sum", part_mean.min_kernel_sum));
-  cd->AddArray(cell_array("region", region));  // 0 other, then the order of j["errors"] after "fluid"
+  cd->AddArray(cell_array("region", region));  // 0 other, then vtu.region_codes_from_1
 
   fs::create_directories(opt.out);
   const fs::path vtu = opt.out / "comparison.vtu", tmp = opt.out / ".comparison.vtu.tmp";
@@ -354,8 +354,12 @@ json run_comparison(const CompareOptions& opt) {
   if (writer->Write() != 1) throw std::runtime_error("cannot write " + tmp.string());
   fs::rename(tmp, vtu);
   json regions_legend = json::array();
-  for (std::size_t k = 1; k < regions.size(); ++k) regions_legend.push_back(regions[k].name);
+  for (std::size_t k = 1; k < regions.size(); ++k)
+    if (!regions[k].name.starts_with("station_")) regions_legend.push_back(regions[k].name);
   j["vtu"] = {{"file", vtu.string()}, {"region_codes_from_1", regions_legend}};
+  json stations = json::array();  // upstream to downstream
+  for (const auto& [name, xs] : valve_stations(info)) stations.push_back({{"name", name}, {"x_m", xs}});
+  j["stations"] = stations;
   write_atomic_text(opt.out / "comparison.json", j.dump(2) + "\n");
   return j;
 }

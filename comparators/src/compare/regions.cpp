@@ -5,8 +5,17 @@
 
 namespace dmhs::compare {
 
+std::vector<std::pair<std::string, double>> valve_stations(const ParticleRunInfo& info) {
+  if (!info.valve) return {};
+  const double Z = info.half_width, R = info.chamber_radius, xc = 0.5 * info.length, a = std::sqrt(R * R - Z * Z);
+  return {{"upstream", xc - a - Z},
+          {"leaflet_tip", xc - a + info.leaflet_length * std::cos(info.opening_angle)},
+          {"chamber_centre", xc},
+          {"downstream", xc + a + Z}};
+}
+
 std::vector<Region> valve_regions(const ParticleRunInfo& info, const std::vector<double>& x,
-                                  const std::vector<double>& y) {
+                                  const std::vector<double>& y, const std::vector<double>& area) {
   const std::size_t n = x.size();
   std::vector<Region> r{{"fluid", std::vector<char>(n, 1)}};
   if (!info.valve) return r;
@@ -27,6 +36,11 @@ std::vector<Region> valve_regions(const ParticleRunInfo& info, const std::vector
   r.push_back(std::move(chamber));
   r.push_back(std::move(band));
   r.push_back(std::move(channel));
+  for (const auto& [name, xs] : valve_stations(info)) {
+    Region st{"station_" + name, std::vector<char>(n, 0)};
+    for (std::size_t i = 0; i < n; ++i) st.mask[i] = std::abs(x[i] - xs) < 0.5 * std::sqrt(area[i]);
+    r.push_back(std::move(st));
+  }
   return r;
 }
 

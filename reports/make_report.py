@@ -1,0 +1,162 @@
+#!/usr/bin/python3
+"""The validation report: one self-contained HTML page from a scripts/validate folder.
+
+Reads RESULTS/summary.json (reports/check_thresholds.py), every RESULTS/<case>/metrics.json
+(particle runs) and every RESULTS/<case>/comparison.json (dmhs compare), makes the
+comparison figures (reports/comparison_figures.py) and writes OUT/index.html with the
+figures embedded (base64 PNG) and copied beside it:
+  * the threshold table (value, limit, pass/fail, where the limit comes from);
+  * per comparison: |u| with vectors and shear stress from both methods side by side
+    with a difference panel, velocity profiles at the stations, the error table per
+    region and station (relative L2 and maximum errors), the interpolation error alone
+    for both methods on exact fields, the coverage, the reference's uncertainty (GCI)
+    and the run costs of both sides;
+  * per particle run: status, simulated time, wall time, particle-steps per second.
+
+Example:
+  reports/make_report.py --results out/validate --out out/validate/report
+"""
+import argparse
+import base64
+import html
+import json
+import os
+import pathlib
+import subprocess
+import sys
+
+HERE = pathlib.Path(__file__).resolve().parent
+
+
+def fmt(v, spec=".4g"):
+    if v is None:
+        return "n/a"
+    if isinstance(v, (int, float)):
+        return format(v, spec)
+    return html.escape(str(v))
+
+
+def table(header, rows):
+    out = ["<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header) + "</tr>"]
+    for r in rows:
+        out.append("<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>")
+    return "\n".join(out + ["</table>"])
+
+
+def embed(png, alt):
+    data = base64.b64encode(png.read_bytes()).decode()
+    return f'<img alt="{html.escape(alt)}" src="data:image/png;base64,{data}" style="max-width:100%">'
+
+
+def checks_section(summary):
+    rows = []
+    for c in summary["checks"]:
+        limit = f"&le; {c['max']:g}" if c.get("max") is not None else f"&ge; {c['min']:g}"
+        verdict = '<b class="pass">pass</b>' if c["passed"] else f'<b class="fail">FAIL</b> {fmt(c.get("error", ""))}'
+        rows.append([fmt(c["name"]), fmt(c["case"]), fmt(c.get("value")), limit, verdict, fmt(c.get("source"))])
+    n, failed = len(summary["checks"]), summary["failed"]
+    head = f"<p>{n - failed} of {n} checks passed (level <code>{html.escape(summary['level'])}</code>).</p>"
+    return head + table(["check", "case", "value", "limit", "result", "source of the limit"], rows)
+
+
+def comparison_section(case, comp_dir, out_dir, checks):
+    j = json.loads((comp_dir / "comparison.json").read_text())
+    fig_dir = out_dir / case
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    subprocess.run([sys.executable, str(HERE / "comparison_figures.py"), str(comp_dir), "--out", str(fig_dir)],
+                   check=True, stdout=subprocess.DEVNULL)
+    when = {"time": f"at t = {j.get('time_s')} s", "window": f"averaged over {j.get('window_s')} s",
+            "steady": "time averages (statistically steady)"}[j["mode"]]
+    mi, ip = j["mesh_info"], j["interpolation"]
+    parts = [f"<h2>{html.escape(case)}</h2>",
+             f"<p>Particles <code>{html.escape(j['particles'])}</code> against the mesh "
+             f"<code>{html.escape(j['mesh'])}</code> ({mi['cells']} cells, level {mi['level']}, "
+             f"{html.escape(str(mi['boundary']))} boundary), {when}; particle samples at "
+             f"{fmt(j['particle_sample_times_s'])} s, mesh samples at {fmt(j['mesh_sample_times_s'])} s. "
+             f"Interpolation {ip['method']} (support {ip['support_m']:.3g} m, particle spacing "
+             f"{ip['particle_spacing_m']:.3g} m); coverage {100 * j['coverage']['fraction']:.1f} % of the cells "
+             f"({j['coverage']['cells'] - j['coverage']['cells_covered']} flagged, not filled).</p>"]
+    mine = [c for c in checks if c["case"] == case]
+    if mine:
+        parts.append("<h3>Thresholds</h3>" + table(
+            ["check", "value", "limit", "result"],
+            [[fmt(c["name"]), fmt(c.get("value")),
+              f"&le; {c['max']:g}" if c.get("max") is not None else f"&ge; {c['min']:g}",
+              '<b class="pass">pass</b>' if c["passed"] else '<b class="fail">FAIL</b>'] for c in mine]))
+    for png, alt in [("velocity.png", "velocity magnitude and vectors"), ("shear_stress.png", "shear stress"),
+                     ("profiles.png", "velocity profiles at the stations")]:
+        if (fig_dir / png).exists():
+            parts.append(f"<h3>{alt}</h3>" + embed(fig_dir / png, alt))
+    rows = []
+    for region, e in j["errors"].items():
+        rows.append([fmt(region), fmt(e["velocity_magnitude"]["rel_l2"]), fmt(e["velocity_magnitude"]["rel_max"]),
+                     fmt(e["u"]["rel_l2"]), fmt(e["v"]["rel_l2"]), fmt(e["shear_stress"]["rel_l2"]),
+                     fmt(e["shear_stress"]["rel_max"]), fmt(e["pressure_less_mean"]["rel_l2"]),
+                     fmt(e["velocity_magnitude"]["points"], "d")])
+    parts.append("<h3>Errors of the particle fields against the mesh (relative)</h3>" + table(
+        ["region", "|u| L2", "|u| max", "u L2", "v L2", "tau L2", "tau max", "p - mean L2", "cells"], rows))
+    rows = []
+    for field, by_method in j["interpolation_error"].items():
+        for method, e in by_method.items():
+            rows.append([fmt(field), fmt(method), fmt(e["rel_l2"]), fmt(e["rel_max"]), fmt(e["points"], "d")])
+    parts.append("<h3>Interpolation error alone</h3><p>Exact fields sampled at the particle positions and "
+                 "interpolated onto the same cells: the part of the errors above that the interpolation "
+                 "contributes.</p>" + table(["exact field", "method", "rel L2", "rel max", "cells"], rows))
+    ru = j.get("reference_uncertainty")
+    if ru:
+        rows = []
+        if "velocity_stations" in ru:
+            vs = ru["velocity_stations"]
+            rows.append(["|U| at the velocity stations", f"median {fmt(vs['median_gci_fine'])}, "
+                         f"max {fmt(vs['max_gci_fine'])} ({vs['points']} points)", ""])
+        for name, q in ru.get("scalars", {}).items():
+            rows.append([fmt(name), fmt(q["gci_fine"]), "reliable" if q.get("reliable") else "not asymptotic"])
+        parts.append(f"<h3>Uncertainty of the mesh reference (GCI, fine level; {fmt(ru.get('kind'))}, levels "
+                     f"{fmt(ru.get('levels'))})</h3>" + table(["quantity", "GCI (relative)", "note"], rows))
+    c = j["costs"]
+    parts.append("<h3>Run costs</h3>" + table(
+        ["side", "wall time [s]", "steps", "size"],
+        [["particles", fmt(c.get("particle_wall_s")), fmt(c.get("particle_steps")),
+          fmt((c.get("particles") or {}).get("total")) + " particles"],
+         ["mesh (OpenFOAM)", fmt(c.get("mesh_solver_wall_s")), fmt(c.get("mesh_time_steps")),
+          f"{mi['cells']} cells"]]))
+    return "\n".join(parts)
+
+
+def runs_section(results):
+    rows = []
+    for d in sorted(p for p in results.iterdir() if (p / "metrics.json").exists()):
+        m = json.loads((d / "metrics.json").read_text())
+        rows.append([fmt(d.name), fmt(m.get("status")), fmt(m.get("simulated_time_s")), fmt(m.get("wall_time_s")),
+                     fmt((m.get("particles") or {}).get("total")), fmt(m.get("particle_steps_per_second"), ".3g")])
+    return "<h2>Particle runs</h2>" + table(
+        ["case", "status", "simulated [s]", "wall [s]", "particles", "particle-steps/s"], rows)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--results", required=True, type=pathlib.Path)
+    ap.add_argument("--out", type=pathlib.Path, default=None)
+    a = ap.parse_args()
+    out = a.out or a.results / "report"
+    summary_file = a.results / "summary.json"
+    if not summary_file.exists():
+        sys.exit(f"make_report: {summary_file} not found (run reports/check_thresholds.py first)")
+    summary = json.loads(summary_file.read_text())
+    out.mkdir(parents=True, exist_ok=True)
+    body = ["<h1>dmhs validation report</h1>", checks_section(summary)]
+    for d in sorted(p for p in a.results.iterdir() if (p / "comparison.json").exists()):
+        body.append(comparison_section(d.name, d, out, summary["checks"]))
+    body.append(runs_section(a.results))
+    page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>dmhs validation report</title><style>"
+            "body{font-family:sans-serif;max-width:1100px;margin:auto} table{border-collapse:collapse;margin:1em 0}"
+            "td,th{border:1px solid #999;padding:3px 6px;font-size:90%} .pass{color:#070} .fail{color:#b00}"
+            "</style></head><body>" + "\n".join(body) + "</body></html>\n")
+    tmp = out / ".index.html.tmp"
+    tmp.write_text(page)
+    os.replace(tmp, out / "index.html")
+    print(f"make_report: {out / 'index.html'}")
+
+
+if __name__ == "__main__":
+    main()
