@@ -77,3 +77,10 @@ add_test(NAME foam_paper_with_prescribed_force_refused COMMAND ${EXPECT} 1 "foam
   ${OUT}/foam_bad_paper ${DMHS_BIN} foam generate ${SC}/foam_channel_constant_g.toml --out ${OUT}/foam_bad_paper
   --set foam.boundary=\"paper\")
 set_tests_properties(foam_bad_scene_refused foam_paper_with_prescribed_force_refused PROPERTIES LABELS foam)
+
+# The validation chain on the coarse suite: runs, OpenFOAM level 0, comparison,
+# thresholds and report (scripts/validate --level ci), and refused bad comparisons.
+add_test(NAME validate_ci_suite_produces_report COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_validation_ci.sh ${DMHS_BIN} ${OUT}/validate_ci)
+set_tests_properties(validate_ci_suite_produces_report PROPERTIES LABELS foam TIMEOUT 600)
+add_test(NAME cli_help_compare COMMAND ${DMHS_BIN} compare --help)
+set_tests_properties(cli_help_compare PROPERTIES PASS_REGULAR_EXPRESSION "Usage" LABELS cli)
