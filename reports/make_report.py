@@ -33,6 +33,8 @@ def fmt(v, spec=".4g"):
         return "n/a"
     if isinstance(v, (int, float)):
         return format(v, spec)
+    if isinstance(v, list) and all(isinstance(x, (int, float)) for x in v):
+        return "(" + ", ".join(format(x, ".4g") for x in v) + ")"
     return html.escape(str(v))
 
 
@@ -95,6 +97,26 @@ def comparison_section(case, comp_dir, out_dir, checks):
                      fmt(e["velocity_magnitude"]["points"], "d")])
     parts.append("<h3>Errors of the particle fields against the mesh (relative)</h3>" + table(
         ["region", "|u| L2", "|u| max", "u L2", "v L2", "tau L2", "tau max", "p - mean L2", "cells"], rows))
+    ws = j.get("wall_shear_stress") or {}
+    rows = []
+    for patch, w in ws.items():
+        if "errors" not in w:
+            continue
+        for side in ("upper", "lower"):
+            for kind in ("raw", "filtered"):
+                q = w[side][kind]
+                pp, mp = q.get("particle_peak") or {}, q.get("mesh_peak") or {}
+                rows.append([fmt(patch), side, kind, fmt(pp.get("value_pa")), fmt(pp.get("at_m")),
+                             fmt(mp.get("value_pa")), fmt(mp.get("at_m")), fmt(q.get("peak_rel_difference")),
+                             fmt(q.get("peak_distance_m")), fmt(w["errors"]["rel_l2"])])
+    if rows:
+        width = next((w.get("filter_width_m") for w in ws.values() if "filter_width_m" in w), None)
+        parts.append("<h3>Wall shear stress on the walls and leaflets</h3><p>Particles: their shear stress "
+                     "extrapolated to each boundary face by first-order MLS from the fluid on the face's side; "
+                     "mesh: |wallShearStress|. Raw peaks sit on corners where the wall shear stress is singular "
+                     f"(resolution-dependent); 'filtered' averages over {fmt(width)} m along the boundary.</p>" +
+                     table(["patch", "side", "peak", "particle peak [Pa]", "at [m]", "mesh peak [Pa]", "at [m]",
+                            "peak rel. diff.", "peak distance [m]", "rel L2 along patch"], rows))
     rows = []
     for field, by_method in j["interpolation_error"].items():
         for method, e in by_method.items():

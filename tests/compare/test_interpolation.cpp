@@ -35,6 +35,13 @@ void set_field(Samples& s, const std::string& name, double (*f)(double, double))
   s.fields[name] = fl;
 }
 
+InterpolationOptions opts(Method m, double support) {
+  InterpolationOptions o;
+  o.method = m;
+  o.support = support;
+  return o;
+}
+
 double constant(double, double) { return 3.7; }
 double linear(double x, double y) { return 2.0 + 300.0 * x - 500.0 * y; }  // O(1) over the box
 
@@ -54,7 +61,7 @@ TEST(Interpolation, ShepardReproducesAConstantExactlyNextToAWall) {
   set_field(s, "f", constant);
   std::vector<double> tx, ty;
   targets(tx, ty);
-  const auto r = interpolate(s, tx, ty, {"f"}, {Method::shepard, rc});
+  const auto r = interpolate(s, tx, ty, {"f"}, opts(Method::shepard, rc));
   ASSERT_EQ(r.covered_count, tx.size());  // the wall row has S ~ 1/2 > 0.2
   for (std::size_t i = 0; i < tx.size(); ++i) EXPECT_NEAR(r.fields.at("f").at(i), 3.7, 1e-13);
 }
@@ -64,8 +71,8 @@ TEST(Interpolation, MlsReproducesALinearFieldExactlyNextToAWallAndShepardDoesNot
   set_field(s, "f", linear);
   std::vector<double> tx, ty;
   targets(tx, ty);
-  const auto mls = interpolate(s, tx, ty, {"f"}, {Method::mls, rc});
-  const auto shep = interpolate(s, tx, ty, {"f"}, {Method::shepard, rc});
+  const auto mls = interpolate(s, tx, ty, {"f"}, opts(Method::mls, rc));
+  const auto shep = interpolate(s, tx, ty, {"f"}, opts(Method::shepard, rc));
   ASSERT_EQ(mls.covered_count, tx.size());
   double worst_mls = 0, worst_shepard = 0;
   for (std::size_t i = 0; i < tx.size(); ++i) {
@@ -83,7 +90,7 @@ TEST(Interpolation, PointsOutsideTheParticlesAreFlaggedNotFilled) {
   set_field(s, "f", constant);
   const std::vector<double> tx{10 * dx, 10 * dx, 10 * dx}, ty{-0.5 * rc, -0.95 * rc, -2 * rc};
   for (const Method m : {Method::shepard, Method::mls}) {
-    const auto r = interpolate(s, tx, ty, {"f"}, {m, rc});
+    const auto r = interpolate(s, tx, ty, {"f"}, opts(m, rc));
     EXPECT_EQ(r.covered_count, 0u) << method_name(m);  // kernel sums well below 0.2 (0.07 at half a support)
     for (std::size_t i = 0; i < tx.size(); ++i) EXPECT_TRUE(std::isnan(r.fields.at("f").at(i)));
     EXPECT_LT(r.kernel_sum[0], 0.2);
@@ -96,7 +103,7 @@ TEST(Interpolation, PeriodicImagesCompleteTheSupportAcrossTheEnds) {
   Samples s = irregular_cloud(Lx, 12 * dx);
   set_field(s, "f", linear);
   const std::vector<double> tx{0.1 * dx, Lx - 0.1 * dx, 10 * dx}, ty{6 * dx, 6 * dx, 6 * dx};
-  InterpolationOptions o{Method::shepard, rc};
+  InterpolationOptions o = opts(Method::shepard, rc);
   o.period_x = Lx;
   const auto r = interpolate(s, tx, ty, {"f"}, o);
   o.period_x = 0;
@@ -116,6 +123,33 @@ TEST(Interpolation, PeriodicImagesCompleteTheSupportAcrossTheEnds) {
     EXPECT_NEAR(open.kernel_sum[i], S_open, 1e-12 * S) << i;
   }
   EXPECT_LT(open.kernel_sum[0], 0.8 * r.kernel_sum[0]);  // the images are a real part of the support
+}
+
+// A thin plate (two spacings thick, like the leaflet at 50 across) with fluid on both
+// sides carrying different values, and a support of 4 dx (`--support`): a point on
+// the upper face with the one-sided support sees only the upper fluid; without it
+// the kernel reaches through the plate.
+TEST(Interpolation, OneSidedSupportDoesNotSeeThroughAThinPlate) {
+  Samples s;
+  for (double x = 0.5 * dx; x < 20 * dx; x += dx)
+    for (double y = 0.5 * dx; y < 6 * dx; y += dx)
+      for (const double side : {1.0, -1.0}) {
+        s.x.push_back(x);
+        s.y.push_back(side * (dx + y));  // plate |y| < dx
+        s.weight.push_back(dx * dx);
+      }
+  Field f{1, {}};
+  for (std::size_t i = 0; i < s.size(); ++i) f.values.push_back(s.y[i] > 0 ? 1.0 : -1.0);
+  s.fields["f"] = f;
+  const std::vector<double> tx{10 * dx}, ty{dx};  // on the upper face
+  InterpolationOptions o = opts(Method::mls, 4 * dx);
+  const auto through = interpolate(s, tx, ty, {"f"}, o);
+  o.fluid_nx = {0.0};
+  o.fluid_ny = {1.0};
+  const auto one_sided = interpolate(s, tx, ty, {"f"}, o);
+  ASSERT_EQ(one_sided.covered_count, 1u);
+  EXPECT_NEAR(one_sided.fields.at("f").at(0), 1.0, 1e-12);
+  EXPECT_LT(through.fields.at("f").at(0), 0.9);  // the lower fluid leaks in through the plate
 }
 
 TEST(Interpolation, WendlandKernelIsNormalisedIn2D) {

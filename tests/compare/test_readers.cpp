@@ -16,6 +16,7 @@
 #include <vtkXMLPolyDataWriter.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "compare/readers.hpp"
@@ -75,6 +76,36 @@ TEST(Readers, FoamCellsHaveTheirPolygonCentroidAndArea) {
   EXPECT_EQ(s.field("pressure").at(1), -1000.0);
   EXPECT_THROW(s.field("mean_velocity"), std::runtime_error);
   EXPECT_THROW(read_foam_cells(f.parent_path() / "missing.vtu", 1.0), std::runtime_error);
+  fs::remove_all(f.parent_path());
+}
+
+TEST(Readers, PatchFacesHaveTheirTraceCentreLengthNormalAndWallShearInPa) {
+  // One face of a one-cell-thick mesh: the segment (1,1) -> (4,5) (length 5) extruded in z.
+  vtkNew<vtkPoints> pts;
+  pts->InsertNextPoint(1, 1, 0);
+  pts->InsertNextPoint(4, 5, 0);
+  pts->InsertNextPoint(4, 5, 0.1);
+  pts->InsertNextPoint(1, 1, 0.1);
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(pts);
+  poly->AllocateEstimate(1, 4);
+  const vtkIdType quad[4] = {0, 1, 2, 3};
+  poly->InsertNextCell(VTK_QUAD, 4, quad);
+  poly->GetCellData()->AddArray(array("wallShearStress", 3, {3e-3, 4e-3, 0}));  // kinematic, |.| = 5e-3
+  const fs::path f = temp_dir("patch") / "walls.vtp";
+  vtkNew<vtkXMLPolyDataWriter> w;
+  w->SetFileName(f.c_str());
+  w->SetInputData(poly);
+  ASSERT_EQ(w->Write(), 1);
+  const Samples s = read_foam_patch(f, 1000.0);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NEAR(s.x[0], 2.5, 1e-14);
+  EXPECT_NEAR(s.y[0], 3.0, 1e-14);
+  EXPECT_NEAR(s.weight[0], 5.0, 1e-14);
+  EXPECT_NEAR(s.field("wall_shear_stress").at(0), 5.0, 1e-12);
+  // normal perpendicular to the trace (3, 4) / 5, either sign
+  EXPECT_NEAR(std::abs(s.field("normal").at(0, 0) * 3 + s.field("normal").at(0, 1) * 4), 0.0, 1e-14);
+  EXPECT_NEAR(std::hypot(s.field("normal").at(0, 0), s.field("normal").at(0, 1)), 1.0, 1e-14);
   fs::remove_all(f.parent_path());
 }
 

@@ -31,8 +31,14 @@ for region in ("fluid", "chamber", "near_leaflet", "channel", "station_upstream"
 for f in ("poiseuille_shape", "smooth_2d"):
     for m in ("shepard", "mls"):
         assert j["interpolation_error"][f][m]["rel_l2"] >= 0
+for patch in ("walls", "leaflets"):
+    w = j["wall_shear_stress"][patch]
+    assert w["faces"] > 0 and w["faces_covered"] == w["faces"], f"{patch}: faces not covered"
+    for side in ("upper", "lower"):
+        assert w[side]["filtered"]["peak_distance_m"] >= 0
 html = (out / "report" / "index.html").read_text()
 assert "checks passed" in html and "data:image/png;base64" in html and "Interpolation error alone" in html
+assert "Wall shear stress on the walls and leaflets" in html
 print(f"ok: {len(ci)} checks evaluated and passed; report {len(html)} bytes")
 PY
 # A time with no sample near it, and a window with none in it: refused, nothing written.

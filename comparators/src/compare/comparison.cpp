@@ -19,6 +19,7 @@
 #include "compare/metrics.hpp"
 #include "compare/readers.hpp"
 #include "compare/regions.hpp"
+#include "compare/wall_shear.hpp"
 
 namespace dmhs::compare {
 
@@ -238,18 +239,15 @@ json run_comparison(const CompareOptions& opt) {
   // Particle side, interpolated onto the cell centroids.
   const std::vector<std::string> names{"velocity", "pressure", "shear_stress"};
   Mean part_mean;
-  Samples last_particles;
-  if (steady) {
-    last_particles = read_particle_mean_fields(opt.particles / "mean_fields.vtp", info.dx);
-    const auto r = interpolate(last_particles, cells.x, cells.y, names, io);
+  std::vector<Samples> particle_samples;
+  if (steady) particle_samples.push_back(read_particle_mean_fields(opt.particles / "mean_fields.vtp", info.dx));
+  else
+    for (const auto& f : particle_files) particle_samples.push_back(read_particle_snapshot(f.file));
+  for (const Samples& p : particle_samples) {
+    const auto r = interpolate(p, cells.x, cells.y, names, io);
     part_mean.add(r.fields, r.covered, &r.kernel_sum);
-  } else {
-    for (const auto& f : particle_files) {
-      last_particles = read_particle_snapshot(f.file);
-      const auto r = interpolate(last_particles, cells.x, cells.y, names, io);
-      part_mean.add(r.fields, r.covered, &r.kernel_sum);
-    }
   }
+  const Samples& last_particles = particle_samples.back();
   const auto part = part_mean.mean();
 
   // Errors of the particle fields against the mesh's, per region.
@@ -278,6 +276,15 @@ json run_comparison(const CompareOptions& opt) {
     area += cells.weight[i];
     if (part_mean.covered[i]) ++covered, covered_area += cells.weight[i];
   }
+  std::vector<fs::path> wall_vtus;
+  if (steady) {
+    for (const auto& f : mesh_all)
+      if (f.time >= foam.average_start - 1e-9) wall_vtus.push_back(f.file);
+  } else {
+    for (const auto& f : mesh_files) wall_vtus.push_back(f.file);
+  }
+  const json wall_shear = wall_shear_comparison(wall_vtus, foam.density, cells, particle_samples, io,
+                                                info.valve ? info.leaflet_thickness : 2 * info.dx);
   json times_p = json::array(), times_m = json::array();
   for (const auto& f : particle_files) times_p.push_back(f.time);
   for (const auto& f : mesh_files) times_m.push_back(f.time);
@@ -301,6 +308,7 @@ json run_comparison(const CompareOptions& opt) {
            {"fraction", cells.size() ? static_cast<double>(covered) / static_cast<double>(cells.size()) : 0.0},
            {"area_fraction", area > 0 ? covered_area / area : 0.0}}},
          {"errors", errors},
+         {"wall_shear_stress", wall_shear},
          {"interpolation_error", interpolation_error(last_particles, cells, io, info, regions.front().mask)},
          {"reference_uncertainty", reference_uncertainty(opt.reference_gci)}};
   const json pm = read_json_or_null(opt.particles / "metrics.json"), fs_ = read_json_or_null(opt.mesh / "status.json");

@@ -66,6 +66,8 @@ Interpolated interpolate(const Samples& from, const std::vector<double>& tx, con
                          const std::vector<std::string>& names, const InterpolationOptions& opt) {
   if (!(opt.support > 0)) throw std::runtime_error("interpolation support must be positive");
   if (from.size() == 0) throw std::runtime_error("interpolation: no source samples");
+  if (!opt.fluid_nx.empty() && (opt.fluid_nx.size() != tx.size() || opt.fluid_ny.size() != tx.size()))
+    throw std::runtime_error("interpolation: one normal per target point needed");
   std::vector<const Field*> src;
   Interpolated out;
   for (const auto& n : names) {
@@ -91,9 +93,11 @@ Interpolated interpolate(const Samples& from, const std::vector<double>& tx, con
     // Kernel sum S and, for MLS, the scaled moment matrix M = sum w p p^T.
     double S = 0;
     Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+    const bool one_sided = !opt.fluid_nx.empty();
     for (vtkIdType a = 0; a < n; ++a) {
       const auto j = static_cast<std::size_t>(ids->GetId(a));
       const double rx = sp.x[j] - tx[i], ry = sp.y[j] - ty[i];
+      if (one_sided && rx * opt.fluid_nx[i] + ry * opt.fluid_ny[i] <= 0) continue;
       const double w = from.weight[sp.source[j]] * wendland_c2_2d(std::hypot(rx, ry), rc);
       S += w;
       const Eigen::Vector3d p(1.0, rx / rc, ry / rc);
@@ -115,6 +119,7 @@ Interpolated interpolate(const Samples& from, const std::vector<double>& tx, con
       const auto j = static_cast<std::size_t>(ids->GetId(a));
       const std::size_t k = sp.source[j];
       const double rx = sp.x[j] - tx[i], ry = sp.y[j] - ty[i];
+      if (one_sided && rx * opt.fluid_nx[i] + ry * opt.fluid_ny[i] <= 0) continue;
       const double w = from.weight[k] * wendland_c2_2d(std::hypot(rx, ry), rc);
       const double cj = w * (row[0] + row[1] * rx / rc + row[2] * ry / rc);
       for (std::size_t f = 0; f < dst.size(); ++f)

@@ -32,6 +32,10 @@ struct InterpolationOptions {
   double period_x = 0;        // periodic length along x [m]; 0 = not periodic
   double min_kernel_sum = 0.2;
   double max_condition = 1e4;  // MLS: largest / smallest eigenvalue of the scaled moment matrix
+  // Optional one-sided support: with a unit normal (fluid_nx[i], fluid_ny[i]) per target
+  // pointing into the fluid, only particles with (x_j - x_i) . n_i > 0 count (a point on
+  // a thin leaflet must not see the fluid on its other side). Empty: all particles.
+  std::vector<double> fluid_nx, fluid_ny;
 };
 
 struct Interpolated {

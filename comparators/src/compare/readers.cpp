@@ -201,6 +201,7 @@ FoamCaseInfo read_foam_case_info(const fs::path& case_dir) {
     i.density = j.at("density_kg_per_m3").get<double>();
     i.length = j.at("periodic_length_m").get<double>();
     i.level = j.value("level", -1);
+    i.average_start = j.value("average_start_s", 0.0);
     i.cells = j.value("cells", 0LL);
     i.boundary = j.value("boundary", "");
     return i;
@@ -280,6 +281,49 @@ Samples read_foam_cells(const fs::path& vtu, double density) {
     s.fields["mean_pressure"] = std::move(pm);
   }
   if (cd->GetArray("mean_shear_stress")) s.fields["mean_shear_stress"] = copy_field(cd->GetArray("mean_shear_stress"), 1);
+  return s;
+}
+
+Samples read_foam_patch(const fs::path& vtp, double density) {
+  const auto r = read_vtp(vtp);
+  vtkPolyData* poly = r->GetOutput();
+  vtkDataArray* wss = array_or_throw(poly->GetCellData(), "wallShearStress", vtp);
+  Samples s;
+  Field tau{1, {}}, normal{2, {}};
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < poly->GetNumberOfCells(); ++c) {
+    poly->GetCellPoints(c, ids);
+    // The face spans the mesh's thickness in z: its x-y trace is the segment between
+    // the extreme points; centre, length and normal (perpendicular to it) from them.
+    double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300}, mean[2] = {0, 0};
+    std::vector<std::array<double, 2>> pts;
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k) {
+      double p[3];
+      poly->GetPoint(ids->GetId(k), p);
+      pts.push_back({p[0], p[1]});
+      mean[0] += p[0] / static_cast<double>(ids->GetNumberOfIds());
+      mean[1] += p[1] / static_cast<double>(ids->GetNumberOfIds());
+    }
+    // the two most distant points of the trace
+    double best = -1;
+    for (const auto& a : pts)
+      for (const auto& b : pts) {
+        const double d = std::hypot(a[0] - b[0], a[1] - b[1]);
+        if (d > best) best = d, lo[0] = a[0], lo[1] = a[1], hi[0] = b[0], hi[1] = b[1];
+      }
+    if (!(best > 0))
+      throw std::runtime_error(fmt::format("{}: face {} has no extent in the x-y plane", vtp.string(), c));
+    s.x.push_back(mean[0]);
+    s.y.push_back(mean[1]);
+    s.weight.push_back(best);
+    normal.values.push_back(-(hi[1] - lo[1]) / best);
+    normal.values.push_back((hi[0] - lo[0]) / best);
+    double w[3];
+    wss->GetTuple(c, w);
+    tau.values.push_back(density * std::hypot(w[0], w[1], w[2]));
+  }
+  s.fields["wall_shear_stress"] = std::move(tau);
+  s.fields["normal"] = std::move(normal);
   return s;
 }
 

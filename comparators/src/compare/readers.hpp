@@ -49,6 +49,7 @@ std::vector<TimedFile> read_foam_series(const std::filesystem::path& case_dir);
 /// Density and periodic length of an OpenFOAM case (dmhs_case.json).
 struct FoamCaseInfo {
   double density = 0, length = 0;
+  double average_start = 0;  // start of the fieldAverage window [s]
   int level = -1;
   long long cells = 0;
   std::string boundary;
@@ -60,5 +61,11 @@ FoamCaseInfo read_foam_case_info(const std::filesystem::path& case_dir);
 /// "shear_stress" [Pa], and where present "mean_velocity" (2), "mean_pressure",
 /// "mean_shear_stress".
 Samples read_foam_cells(const std::filesystem::path& vtu, double density);
+
+/// Faces of one boundary patch (internal.vtu's folder / boundary / PATCH.vtp): the
+/// face centre in the x-y plane, weight = the face's length in that plane [m], fields
+/// "wall_shear_stress" (|wallShearStress| times the density [Pa]) and "normal" (2, the
+/// face's unit normal in the x-y plane, sign as written: orient it before use).
+Samples read_foam_patch(const std::filesystem::path& vtp, double density);
 
 }  // namespace dmhs::compare
