@@ -117,6 +117,14 @@ def comparison_section(case, comp_dir, out_dir, checks):
                      f"(resolution-dependent); 'filtered' averages over {fmt(width)} m along the boundary.</p>" +
                      table(["patch", "side", "peak", "particle peak [Pa]", "at [m]", "mesh peak [Pa]", "at [m]",
                             "peak rel. diff.", "peak distance [m]", "rel L2 along patch"], rows))
+    vc = j.get("vortex_centres") or {}
+    rows = [[cap, fmt(c["particles_m"]), fmt(c["particles_swirl_m_per_s"]), fmt(c["mesh_m"]),
+             fmt(c["mesh_swirl_m_per_s"]), fmt(c["distance_m"])] for cap, c in vc.items() if c]
+    if rows:
+        parts.append("<h3>Vortex centres in the chamber caps</h3><p>The strongest rotation centre of each cap "
+                     "(every quadrant of a ring of one to two leaflet thicknesses turning the same way about a "
+                     "slow centre; swirl = smallest quadrant-mean tangential velocity, + counter-clockwise).</p>" +
+                     table(["cap", "particles [m]", "swirl [m/s]", "mesh [m]", "swirl [m/s]", "distance [m]"], rows))
     rows = []
     for field, by_method in j["interpolation_error"].items():
         for method, e in by_method.items():

@@ -39,6 +39,7 @@ gtest_discover_tests(dmhs_physics_tests PROPERTIES LABELS physics TIMEOUT 900 DI
 add_subdirectory(integration)
 
 # The comparator library alone (it links neither solver).
-add_executable(dmhs_compare_tests compare/test_interpolation.cpp compare/test_metrics.cpp compare/test_readers.cpp)
+add_executable(dmhs_compare_tests compare/test_interpolation.cpp compare/test_metrics.cpp compare/test_readers.cpp
+  compare/test_vortex_centres.cpp)
 target_link_libraries(dmhs_compare_tests PRIVATE dmhs_compare dmhs_warnings GTest::gtest_main ${VTK_LIBRARIES})
 gtest_discover_tests(dmhs_compare_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

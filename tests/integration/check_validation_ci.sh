@@ -36,6 +36,7 @@ for patch in ("walls", "leaflets"):
     assert w["faces"] > 0 and w["faces_covered"] == w["faces"], f"{patch}: faces not covered"
     for side in ("upper", "lower"):
         assert w[side]["filtered"]["peak_distance_m"] >= 0
+assert set(j["vortex_centres"]) == {"upper", "lower"}
 html = (out / "report" / "index.html").read_text()
 assert "checks passed" in html and "data:image/png;base64" in html and "Interpolation error alone" in html
 assert "Wall shear stress on the walls and leaflets" in html

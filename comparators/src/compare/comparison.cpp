@@ -19,6 +19,7 @@
 #include "compare/metrics.hpp"
 #include "compare/readers.hpp"
 #include "compare/regions.hpp"
+#include "compare/vortex_centres.hpp"
 #include "compare/wall_shear.hpp"
 
 namespace dmhs::compare {
@@ -309,6 +310,7 @@ json run_comparison(const CompareOptions& opt) {
            {"area_fraction", area > 0 ? covered_area / area : 0.0}}},
          {"errors", errors},
          {"wall_shear_stress", wall_shear},
+         {"vortex_centres", vortex_centres(info, cells, pu, pv, mu, mv)},
          {"interpolation_error", interpolation_error(last_particles, cells, io, info, regions.front().mask)},
          {"reference_uncertainty", reference_uncertainty(opt.reference_gci)}};
   const json pm = read_json_or_null(opt.particles / "metrics.json"), fs_ = read_json_or_null(opt.mesh / "status.json");
