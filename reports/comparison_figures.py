@@ -104,6 +104,7 @@ def main():
     pv, mv = arr["particle_velocity"], arr["mesh_velocity"]
     pmag, mmag = np.hypot(pv[:, 0], pv[:, 1]), np.hypot(mv[:, 0], mv[:, 1])
     label = {"time": f"t = {j.get('time_s')} s", "window": f"mean over {j.get('window_s')} s",
+             "phase": f"phase {(j.get('phase') or {}).get('phase')}",
              "steady": "time average"}[j["mode"]]
     triple(polys, centres, pmag, mmag, pmag - mmag, "|u|", "m/s", os.path.join(out, "velocity.png"), label,
            vel=(pv, mv))

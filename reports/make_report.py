@@ -67,7 +67,9 @@ def comparison_section(case, comp_dir, out_dir, checks):
     fig_dir.mkdir(parents=True, exist_ok=True)
     subprocess.run([sys.executable, str(HERE / "comparison_figures.py"), str(comp_dir), "--out", str(fig_dir)],
                    check=True, stdout=subprocess.DEVNULL)
+    ph = j.get("phase") or {}
     when = {"time": f"at t = {j.get('time_s')} s", "window": f"averaged over {j.get('window_s')} s",
+            "phase": f"phase {ph.get('phase')} of cycles of {ph.get('period_s')} s over {j.get('window_s')} s",
             "steady": "time averages (statistically steady)"}[j["mode"]]
     mi, ip = j["mesh_info"], j["interpolation"]
     parts = [f"<h2>{html.escape(case)}</h2>",

@@ -4,7 +4,8 @@
 //   dmhs geometry SCENE.toml --out DIR [--set ...]
 //   dmhs foam generate SCENE.toml --out CASE [--level N] [--end-time T] [--initial-from CASE] [--set ...]
 //   dmhs foam run CASE [--np K]
-//   dmhs compare --particles RUN --mesh CASE --out DIR (--time T | --window T0 T1 | --steady) [--method M]
+//   dmhs compare --particles RUN --mesh CASE --out DIR (--time T | --window T0 T1 [--phase PHI PERIOD] | --steady)
+//                [--method M]
 // Exit codes: 0 success, 1 bad scene or input, 2 bad command line,
 // 3 simulation stopped by the stability guard (or OpenFOAM run failed), 4 output error.
 #include <CLI/CLI.hpp>
@@ -210,6 +211,13 @@ int main(int argc, char** argv) {
                      ->check(CLI::NonNegativeNumber);
   auto* o_window = compare->add_option("--window", window, "Average both sides over [T0, T1] [s]")->expected(2);
   auto* o_steady = compare->add_flag("--steady", steady, "Compare the run's mean_fields.vtp with the case's time averages");
+  std::vector<double> phase;
+  auto* o_phase = compare->add_option("--phase", phase,
+                                      "PHI PERIOD: with --window, average the samples at phase PHI in [0, 1) of "
+                                      "cycles of PERIOD [s] (within --time-tolerance)")
+                      ->expected(2);
+  o_phase->needs(o_window);
+  o_phase->excludes(o_time)->excludes(o_steady);
   o_time->excludes(o_window)->excludes(o_steady);
   o_window->excludes(o_steady);
   compare->add_option("--time-tolerance", cmp.time_tolerance, "Largest |t_sample - T| accepted with --time [s]")
@@ -238,7 +246,8 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "dmhs compare: give one of --time T, --window T0 T1, --steady\n");
         return 2;
       }
-      cmp.mode = *o_time ? Mode::time : *o_window ? Mode::window : Mode::steady;
+      cmp.mode = *o_time ? Mode::time : *o_phase ? Mode::phase : *o_window ? Mode::window : Mode::steady;
+      if (*o_phase) cmp.phase = phase[0], cmp.period = phase[1];
       if (*o_time) cmp.t0 = at_time;
       if (*o_window) cmp.t0 = window[0], cmp.t1 = window[1];
       cmp.method = dmhs::compare::method_from_name(method);

@@ -42,6 +42,15 @@ assert "checks passed" in html and "data:image/png;base64" in html and "Interpol
 assert "Wall shear stress on the walls and leaflets" in html
 print(f"ok: {len(ci)} checks evaluated and passed; report {len(html)} bytes")
 PY
+# Phase matching: the samples at phase 1/2 of 0.2 s cycles in [0, 0.2] s are those at 0.1 s.
+"$dmhs" compare --particles "$out/valve_ci" --mesh "$out/foam_valve_ci" --out "$out/phase" --window 0 0.2 \
+  --phase 0.5 0.2 >/dev/null || fail "phase comparison failed"
+/usr/bin/python3 -c "
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j['mode'] == 'phase' and j['particle_sample_times_s'] == [0.1], j['particle_sample_times_s']
+assert len(j['mesh_sample_times_s']) == 1 and abs(j['mesh_sample_times_s'][0] - 0.1) < 1e-6
+" "$out/phase/comparison.json" || fail "phase selection"
 # A time with no sample near it, and a window with none in it: refused, nothing written.
 "$here/expect_failure.sh" 1 "nearest (mesh|particle) sample is at" "$out/bad_time" \
   "$dmhs" compare --particles "$out/valve_ci" --mesh "$out/foam_valve_ci" --out "$out/bad_time" --time 0.17 ||

@@ -46,8 +46,20 @@ std::vector<TimedFile> select_times(const std::vector<TimedFile>& all, const Com
   }
   const double eps = 1e-9 * std::max(1.0, std::abs(o.t1));
   std::vector<TimedFile> in;
-  for (const auto& f : all)
-    if (f.time >= o.t0 - eps && f.time <= o.t1 + eps) in.push_back(f);
+  for (const auto& f : all) {
+    if (f.time < o.t0 - eps || f.time > o.t1 + eps) continue;
+    if (o.mode == CompareOptions::Mode::phase) {
+      // distance to the nearest time at phase phi: t = (k + phi) P
+      const double k = std::round(f.time / o.period - o.phase);
+      if (std::abs(f.time - (k + o.phase) * o.period) > o.time_tolerance) continue;
+    }
+    in.push_back(f);
+  }
+  if (in.empty() && o.mode == CompareOptions::Mode::phase)
+    throw std::runtime_error(fmt::format("--phase {:g} --period {:g} s: no {} sample within {:g} s of that phase in "
+                                         "[{:g}, {:g}] s (samples from {:g} to {:g} s)",
+                                         o.phase, o.period, side, o.time_tolerance, o.t0, o.t1, all.front().time,
+                                         all.back().time));
   if (in.empty())
     throw std::runtime_error(fmt::format("--window {:g} {:g} s: no {} sample in it (samples from {:g} to {:g} s)", o.t0,
                                          o.t1, side, all.front().time, all.back().time));
@@ -193,8 +205,11 @@ void write_atomic_text(const fs::path& target, const std::string& text) {
 }  // namespace
 
 json run_comparison(const CompareOptions& opt) {
-  if (opt.mode == CompareOptions::Mode::window && !(opt.t1 > opt.t0))
+  if ((opt.mode == CompareOptions::Mode::window || opt.mode == CompareOptions::Mode::phase) && !(opt.t1 > opt.t0))
     throw std::runtime_error(fmt::format("--window {:g} {:g}: the end must be later than the start", opt.t0, opt.t1));
+  if (opt.mode == CompareOptions::Mode::phase && (!(opt.period > 0) || opt.phase < 0 || opt.phase >= 1))
+    throw std::runtime_error(fmt::format("--phase {:g} --period {:g}: allowed phase [0, 1) and period > 0", opt.phase,
+                                         opt.period));
   if (fs::exists(opt.out / "comparison.json") && !opt.overwrite)
     throw std::runtime_error(fmt::format("--out {}: holds an earlier comparison; pass --overwrite to replace it",
                                          opt.out.string()));
@@ -289,12 +304,19 @@ json run_comparison(const CompareOptions& opt) {
   json times_p = json::array(), times_m = json::array();
   for (const auto& f : particle_files) times_p.push_back(f.time);
   for (const auto& f : mesh_files) times_m.push_back(f.time);
-  const char* mode = steady ? "steady" : opt.mode == CompareOptions::Mode::time ? "time" : "window";
+  const char* mode = steady                                   ? "steady"
+                     : opt.mode == CompareOptions::Mode::time  ? "time"
+                     : opt.mode == CompareOptions::Mode::phase ? "phase"
+                                                               : "window";
   json j{{"particles", opt.particles.string()},
          {"mesh", opt.mesh.string()},
          {"mode", mode},
          {"time_s", opt.mode == CompareOptions::Mode::time ? json(opt.t0) : json(nullptr)},
-         {"window_s", opt.mode == CompareOptions::Mode::window ? json{opt.t0, opt.t1} : json(nullptr)},
+         {"window_s", opt.mode == CompareOptions::Mode::window || opt.mode == CompareOptions::Mode::phase
+                          ? json{opt.t0, opt.t1}
+                          : json(nullptr)},
+         {"phase", opt.mode == CompareOptions::Mode::phase ? json{{"phase", opt.phase}, {"period_s", opt.period}}
+                                                            : json(nullptr)},
          {"particle_sample_times_s", steady ? json("mean_fields.vtp") : times_p},
          {"mesh_sample_times_s", steady ? json("fieldAverage means at the last written time") : times_m},
          {"interpolation",

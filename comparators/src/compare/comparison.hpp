@@ -2,7 +2,9 @@
 // One comparison of a particle run against an OpenFOAM case on the mesh's cells:
 //  1. time matching: `time` (the snapshot and the written mesh time nearest T, each
 //     within the tolerance), `window` (every snapshot and every mesh time in
-//     [t0, t1], each side averaged over its own samples), or `steady` (the run's
+//     [t0, t1], each side averaged over its own samples), `phase` (every sample at
+//     phase phi of a cycle of period P, within the tolerance, over all cycles in
+//     [t0, t1]: phase averages of a pulsatile flow) or `steady` (the run's
 //     mean_fields.vtp against the case's fieldAverage means);
 //  2. the particle fields (velocity, pressure, shear stress) interpolated onto the
 //     cell centroids (interpolation.hpp; a cell counts as covered only if it is covered
@@ -25,8 +27,9 @@ namespace dmhs::compare {
 
 struct CompareOptions {
   std::filesystem::path particles, mesh, out;
-  enum class Mode { time, window, steady } mode = Mode::window;
+  enum class Mode { time, window, phase, steady } mode = Mode::window;
   double t0 = 0, t1 = 0;          // window [t0, t1], or the time t0 [s]
+  double period = 0, phase = 0;   // mode phase: cycle period [s] and phase in [0, 1)
   double time_tolerance = 1e-3;   // mode time: largest |t_sample - t0| accepted [s]
   Method method = Method::shepard;
   double support = 0;             // interpolation support [m]; 0: the run's kernel support
