@@ -33,11 +33,7 @@ double equalise_fluid_density(ParticleSet& ps, const ValveGeometry& g, double dx
         gy += w * ry;
       });
       // dr_i = -gamma dx^2 grad P_i, at most dx/20 per step
-      double dxs = -gamma * dx * dx * gx, dys = -gamma * dx * dx * gy;
-      const double len = std::hypot(dxs, dys);
-      if (len > cap) dxs *= cap / len, dys *= cap / len;
-      sx[i] = dxs;
-      sy[i] = dys;
+      store_capped_shift(sx, sy, i, -gamma * dx * dx * gx, -gamma * dx * dx * gy, cap);
     }
     apply_fluid_shifts(ps, g, dx, sx, sy);
   }

@@ -413,11 +413,7 @@ double relax_fluid_lattice(ParticleSet& ps, const ValveGeometry& g, double dx, d
         gx += V * F * rx;
         gy += V * F * ry;
       });
-      double dxs = -beta * support * support * gx, dys = -beta * support * support * gy;
-      const double len = std::hypot(dxs, dys);
-      if (len > cap) dxs *= cap / len, dys *= cap / len;
-      sx[i] = dxs;
-      sy[i] = dys;
+      store_capped_shift(sx, sy, i, -beta * support * support * gx, -beta * support * support * gy, cap);
     }
     apply_fluid_shifts(ps, g, dx, sx, sy);
   }

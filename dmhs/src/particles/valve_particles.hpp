@@ -15,6 +15,9 @@
 //    (neighbors/leaflet_faces.hpp: fluid sees a leaflet through its nearest face).
 // Wall particles carry depth and normal from the geometry (the quadratic wall
 // extension needs them).
+#include <cmath>
+#include <vector>
+
 #include "geometry/valve_geometry.hpp"
 #include "neighbors/leaflet_faces.hpp"
 #include "neighbors/neighbor_list.hpp"
@@ -53,6 +56,15 @@ std::vector<LeafletFrame> leaflet_frames(const ValveGeometry& g);
 /// A neighbour list (no skin, leaflet faces respected) whose cell grid covers every
 /// particle of the set.
 NeighborList valve_neighbor_list(const ParticleSet& ps, const ValveGeometry& g, double support);
+
+/// Store the shift (dxs, dys) of particle i in (sx, sy), scaled down to length `cap` if longer.
+inline void store_capped_shift(std::vector<double>& sx, std::vector<double>& sy, std::size_t i, double dxs, double dys,
+                               double cap) {
+  const double len = std::hypot(dxs, dys);
+  const double f = len > cap ? cap / len : 1.0;
+  sx[i] = f * dxs;
+  sy[i] = f * dys;
+}
 
 /// Move every fluid particle i by (sx[i], sy[i]) unless that takes it out of the fluid
 /// or closer than 0.4 dx to a boundary (then it stays): the relaxation stages' update.
