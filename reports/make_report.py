@@ -95,7 +95,7 @@ def comparison_section(case, comp_dir, out_dir, checks):
     for region, e in j["errors"].items():
         rows.append([fmt(region), fmt(e["velocity_magnitude"]["rel_l2"]), fmt(e["velocity_magnitude"]["rel_max"]),
                      fmt(e["u"]["rel_l2"]), fmt(e["v"]["rel_l2"]), fmt(e["shear_stress"]["rel_l2"]),
-                     fmt(e["shear_stress"]["rel_max"]), fmt(e["pressure_less_mean"]["rel_l2"]),
+                     fmt(e["shear_stress"]["rel_max"]), fmt(e["pressure_less_mean"].get("rel_l2")),
                      fmt(e["velocity_magnitude"]["points"], "d")])
     parts.append("<h3>Errors of the particle fields against the mesh (relative)</h3>" + table(
         ["region", "|u| L2", "|u| max", "u L2", "v L2", "tau L2", "tau max", "p - mean L2", "cells"], rows))
@@ -155,14 +155,40 @@ def comparison_section(case, comp_dir, out_dir, checks):
     return "\n".join(parts)
 
 
+def overview_section(comparisons):
+    """One row per comparison: the numbers a reader compares across resolutions and set-ups."""
+    rows = []
+    for case, j in comparisons:
+        e = j["errors"]
+        lf = ((j.get("wall_shear_stress") or {}).get("leaflets") or {})
+        peaks = [lf.get(s, {}).get("filtered", {}).get("peak_rel_difference") for s in ("upper", "lower")]
+        dist = [lf.get(s, {}).get("filtered", {}).get("peak_distance_m") for s in ("upper", "lower")]
+        pk = [p for p in peaks if p is not None]
+        dk = [d for d in dist if d is not None]
+        rows.append([fmt(case), fmt(j["mode"]), fmt(j["mesh_info"]["boundary"]), fmt(j["mesh_info"]["level"]),
+                     fmt(j["interpolation"]["particle_spacing_m"], ".3g"), fmt(j["interpolation"]["method"]),
+                     fmt(e["fluid"]["velocity_magnitude"]["rel_l2"]),
+                     fmt((e.get("channel") or e["fluid"])["velocity_magnitude"]["rel_l2"]),
+                     fmt(e["fluid"]["shear_stress"]["rel_l2"]),
+                     fmt(max(pk, key=abs) if pk else None), fmt(max(dk) if dk else None),
+                     fmt(j["coverage"]["fraction"])])
+    return "<h2>All comparisons</h2><p>Relative errors of the particle fields against the mesh; leaflet wall " \
+        "shear stress peak averaged over one leaflet thickness (worse side).</p>" + table(
+            ["comparison", "mode", "mesh boundary", "mesh level", "particle dx [m]", "interpolation",
+             "|u| L2 fluid", "|u| L2 channel", "tau L2 fluid", "leaflet WSS peak diff.", "peak distance [m]",
+             "coverage"], rows)
+
+
 def runs_section(results):
     rows = []
     for d in sorted(p for p in results.iterdir() if (p / "metrics.json").exists()):
         m = json.loads((d / "metrics.json").read_text())
+        note = (d / "REUSED.txt").read_text().strip() if (d / "REUSED.txt").exists() else ""
         rows.append([fmt(d.name), fmt(m.get("status")), fmt(m.get("simulated_time_s")), fmt(m.get("wall_time_s")),
-                     fmt((m.get("particles") or {}).get("total")), fmt(m.get("particle_steps_per_second"), ".3g")])
+                     fmt((m.get("particles") or {}).get("total")), fmt(m.get("particle_steps_per_second"), ".3g"),
+                     fmt(m.get("threads")), fmt(note)])
     return "<h2>Particle runs</h2>" + table(
-        ["case", "status", "simulated [s]", "wall [s]", "particles", "particle-steps/s"], rows)
+        ["case", "status", "simulated [s]", "wall [s]", "particles", "particle-steps/s", "threads", "note"], rows)
 
 
 def main():
@@ -177,7 +203,10 @@ def main():
     summary = json.loads(summary_file.read_text())
     out.mkdir(parents=True, exist_ok=True)
     body = ["<h1>dmhs validation report</h1>", checks_section(summary)]
-    for d in sorted(p for p in a.results.iterdir() if (p / "comparison.json").exists()):
+    comps = sorted(p for p in a.results.iterdir() if (p / "comparison.json").exists())
+    if len(comps) > 1:
+        body.append(overview_section([(d.name, json.loads((d / "comparison.json").read_text())) for d in comps]))
+    for d in comps:
         body.append(comparison_section(d.name, d, out, summary["checks"]))
     body.append(runs_section(a.results))
     page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>dmhs validation report</title><style>"

@@ -124,9 +124,12 @@ int cmd_compare(const dmhs::compare::CompareOptions& opt) {
   fmt::print("dmhs compare: {} cells, {:.1f} % covered; particle against mesh ({}):\n", j["coverage"]["cells"].get<long long>(),
              100 * j["coverage"]["fraction"].get<double>(), j["interpolation"]["method"].get<std::string>());
   fmt::print("  {:<24} {:>12} {:>12} {:>12}\n", "region", "|u| rel L2", "tau rel L2", "p rel L2");
-  for (const auto& [region, e] : j["errors"].items())
-    fmt::print("  {:<24} {:>12.4g} {:>12.4g} {:>12.4g}\n", region, e["velocity_magnitude"]["rel_l2"].get<double>(),
-               e["shear_stress"]["rel_l2"].get<double>(), e["pressure_less_mean"]["rel_l2"].get<double>());
+  for (const auto& [region, e] : j["errors"].items()) {
+    const auto& p = e["pressure_less_mean"];  // not compared in the paper variant
+    fmt::print("  {:<24} {:>12.4g} {:>12.4g} {:>12}\n", region, e["velocity_magnitude"]["rel_l2"].get<double>(),
+               e["shear_stress"]["rel_l2"].get<double>(),
+               p.contains("rel_l2") ? fmt::format("{:.4g}", p["rel_l2"].get<double>()) : std::string("n/a"));
+  }
   fmt::print("  interpolation alone (smooth 2D field, {}): rel L2 {:.3g}\n", j["interpolation"]["method"].get<std::string>(),
              j["interpolation_error"]["smooth_2d"][j["interpolation"]["method"].get<std::string>()]["rel_l2"].get<double>());
   fmt::print("  written: {}\n", (opt.out / "comparison.json").string());

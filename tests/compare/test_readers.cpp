@@ -18,6 +18,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "compare/readers.hpp"
 
@@ -140,4 +141,28 @@ TEST(Readers, ParticleSnapshotKeepsTheFluidWithVolumeMassOverDensity) {
   EXPECT_EQ(s.field("velocity").at(1, 0), 5.0);
   EXPECT_EQ(s.field("shear_stress").at(1), 0.3);
   fs::remove_all(f.parent_path());
+}
+
+// The case description: the paper variant's extent along the channel (x_range_m) is
+// read so that the comparator can restrict itself to the particle run's periodic
+// domain; a case without it spans [0, periodic length].
+TEST(Readers, FoamCaseInfoReadsTheBoundaryVariantAndTheExtentAlongTheChannel) {
+  const fs::path d = temp_dir("caseinfo");
+  {
+    std::ofstream(d / "dmhs_case.json") << R"({"density_kg_per_m3": 1056, "periodic_length_m": 0.086,
+      "boundary": "paper", "x_range_m": [-0.01, 0.096], "level": 2, "cells": 7, "average_start_s": 0.5})";
+  }
+  const FoamCaseInfo paper = read_foam_case_info(d);
+  EXPECT_EQ(paper.boundary, "paper");
+  EXPECT_DOUBLE_EQ(paper.x_min, -0.01);
+  EXPECT_DOUBLE_EQ(paper.x_max, 0.096);
+  EXPECT_DOUBLE_EQ(paper.length, 0.086);
+  {
+    std::ofstream(d / "dmhs_case.json") << R"({"density_kg_per_m3": 1056, "periodic_length_m": 0.086,
+      "boundary": "matched"})";
+  }
+  const FoamCaseInfo matched = read_foam_case_info(d);
+  EXPECT_DOUBLE_EQ(matched.x_min, 0.0);
+  EXPECT_DOUBLE_EQ(matched.x_max, 0.086);
+  fs::remove_all(d);
 }

@@ -265,8 +265,22 @@ json run_comparison(const CompareOptions& opt) {
   const Samples& last_particles = particle_samples.back();
   const auto part = part_mean.mean();
 
-  // Errors of the particle fields against the mesh's, per region.
-  const auto regions = valve_regions(info, cells.x, cells.y, cells.weight);
+  // Errors of the particle fields against the mesh's, per region. A `paper` case
+  // (inlet and outlet instead of periodic ends) may reach beyond the particle run's
+  // periodic domain [0, Lx]: only the cells inside it are compared (with the
+  // default inlet and outlet lengths that is every cell).
+  auto regions = valve_regions(info, cells.x, cells.y, cells.weight);
+  const double eps = 1e-9 * info.length;
+  std::vector<char> inside(cells.size(), 1);
+  std::size_t outside = 0;
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    if (cells.x[i] < -eps || cells.x[i] > info.length + eps) inside[i] = 0, ++outside;
+  for (auto& r : regions)
+    for (std::size_t i = 0; i < cells.size(); ++i) r.mask[i] = r.mask[i] && inside[i];
+  // With inlet and outlet the pressure falls along the channel by the drive, which
+  // the periodic particle pressure carries as a body force instead: the pressure
+  // fields are compared only in the matched variant.
+  const bool compare_pressure = foam.boundary != "paper";
   const auto pu = component(part.at("velocity"), 0), pv = component(part.at("velocity"), 1);
   const auto mu = component(mesh.at("velocity"), 0), mv = component(mesh.at("velocity"), 1);
   const auto pmag = magnitude(part.at("velocity")), mmag = magnitude(mesh.at("velocity"));
@@ -283,11 +297,17 @@ json run_comparison(const CompareOptions& opt) {
                       {"u", norms(pu, mu, "m/s")},
                       {"v", norms(pv, mv, "m/s")},
                       {"shear_stress", norms(ptau, mtau, "Pa")},
-                      {"pressure_less_mean", norms(pp, mp, "Pa")}};
+                      {"pressure_less_mean",
+                       compare_pressure ? norms(pp, mp, "Pa")
+                                        : json{{"note", "not compared: the paper variant's pressure carries the "
+                                                        "drive as a mean gradient, the periodic particle run's "
+                                                        "as a body force"}}}};
   }
-  std::size_t covered = 0;
+  std::size_t covered = 0, compared = 0;
   double area = 0, covered_area = 0;
   for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (!inside[i]) continue;
+    ++compared;
     area += cells.weight[i];
     if (part_mean.covered[i]) ++covered, covered_area += cells.weight[i];
   }
@@ -323,11 +343,16 @@ json run_comparison(const CompareOptions& opt) {
            {"support_m", io.support},
            {"min_kernel_sum", io.min_kernel_sum},
            {"particle_spacing_m", info.dx}}},
-         {"mesh_info", {{"cells", cells.size()}, {"level", foam.level}, {"boundary", foam.boundary}}},
+         {"mesh_info",
+          {{"cells", cells.size()},
+           {"level", foam.level},
+           {"boundary", foam.boundary},
+           {"x_range_m", {foam.x_min, foam.x_max}}}},
          {"coverage",
           {{"cells_covered", covered},
-           {"cells", cells.size()},
-           {"fraction", cells.size() ? static_cast<double>(covered) / static_cast<double>(cells.size()) : 0.0},
+           {"cells", compared},
+           {"cells_outside_particle_domain", outside},
+           {"fraction", compared ? static_cast<double>(covered) / static_cast<double>(compared) : 0.0},
            {"area_fraction", area > 0 ? covered_area / area : 0.0}}},
          {"errors", errors},
          {"wall_shear_stress", wall_shear},

@@ -204,6 +204,11 @@ FoamCaseInfo read_foam_case_info(const fs::path& case_dir) {
     i.average_start = j.value("average_start_s", 0.0);
     i.cells = j.value("cells", 0LL);
     i.boundary = j.value("boundary", "");
+    i.x_max = i.length;
+    if (j.contains("x_range_m")) {
+      i.x_min = j["x_range_m"].at(0).get<double>();
+      i.x_max = j["x_range_m"].at(1).get<double>();
+    }
     return i;
   } catch (const std::exception& e) {
     throw std::runtime_error(fmt::format("{}: {}", f.string(), e.what()));

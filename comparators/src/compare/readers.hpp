@@ -52,7 +52,8 @@ struct FoamCaseInfo {
   double average_start = 0;  // start of the fieldAverage window [s]
   int level = -1;
   long long cells = 0;
-  std::string boundary;
+  std::string boundary;  // "matched" (periodic ends) or "paper" (inlet and outlet)
+  double x_min = 0, x_max = 0;  // the mesh's extent along the channel [m]
 };
 FoamCaseInfo read_foam_case_info(const std::filesystem::path& case_dir);
 
