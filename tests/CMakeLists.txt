@@ -44,3 +44,7 @@ add_executable(dmhs_compare_tests compare/test_interpolation.cpp compare/test_me
   compare/test_vortex_centres.cpp)
 target_link_libraries(dmhs_compare_tests PRIVATE dmhs_compare dmhs_warnings GTest::gtest_main ${VTK_LIBRARIES})
 gtest_discover_tests(dmhs_compare_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The leaflet chain against Debian's LAMMPS (lmp, installed by scripts/bootstrap).
+dmhs_gtest(dmhs_lammps_tests lammps/test_lammps_crosscheck.cpp)
+gtest_discover_tests(dmhs_lammps_tests PROPERTIES LABELS lammps TIMEOUT 120 DISCOVERY_TIMEOUT 60)
