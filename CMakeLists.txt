@@ -32,6 +32,22 @@ add_subdirectory(dmhs)
 add_subdirectory(openfoam_cases)
 add_subdirectory(comparators)
 
+# The deal.II continuum reference of the leaflet (reference_cases/dealii_leaflet), a
+# separate CMake project because deal.II sets its own compiler flags; built when
+# deal.II is installed (scripts/bootstrap installs it), and its ctest runs then.
+find_path(DMHS_DEALII_CONFIG_DIR deal.IIConfig.cmake PATHS /usr/share/cmake/deal.II /usr/lib/cmake/deal.II)
+if(DMHS_DEALII_CONFIG_DIR)
+  include(ExternalProject)
+  ExternalProject_Add(dealii_leaflet
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}/reference_cases/dealii_leaflet
+    BINARY_DIR ${CMAKE_BINARY_DIR}/dealii_leaflet
+    CMAKE_ARGS -DCMAKE_BUILD_TYPE=Release -DDEAL_II_DIR=${DMHS_DEALII_CONFIG_DIR}
+    INSTALL_COMMAND "")
+  set(DMHS_DEALII_LEAFLET ${CMAKE_BINARY_DIR}/dealii_leaflet/leaflet_strip)
+else()
+  message(STATUS "deal.II not found: the leaflet's continuum reference and its ctest are skipped")
+endif()
+
 if(DMHS_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

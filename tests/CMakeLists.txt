@@ -48,3 +48,11 @@ gtest_discover_tests(dmhs_compare_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT
 # The leaflet chain against Debian's LAMMPS (lmp, installed by scripts/bootstrap).
 dmhs_gtest(dmhs_lammps_tests lammps/test_lammps_crosscheck.cpp)
 gtest_discover_tests(dmhs_lammps_tests PROPERTIES LABELS lammps TIMEOUT 120 DISCOVERY_TIMEOUT 60)
+
+# The leaflet chain against the deal.II continuum reference, when deal.II is there.
+if(DMHS_DEALII_LEAFLET)
+  dmhs_gtest(dmhs_dealii_tests dealii/test_leaflet_vs_dealii.cpp)
+  target_compile_definitions(dmhs_dealii_tests PRIVATE DMHS_DEALII_LEAFLET="${DMHS_DEALII_LEAFLET}")
+  add_dependencies(dmhs_dealii_tests dealii_leaflet)
+  gtest_discover_tests(dmhs_dealii_tests PROPERTIES LABELS dealii TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+endif()

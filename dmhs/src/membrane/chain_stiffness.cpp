@@ -14,7 +14,11 @@ ChainStiffness stiffness_of(const BeamSection& s, double spacing) {
   return {s.EA / (2.0 * spacing), s.EI / (2.0 * spacing)};
 }
 
-BeamSection plate_section(double E, double d) { return {E * d, E * d * d * d / 12.0}; }
+BeamSection plate_section(double E, double d, double nu) {
+  if (!(nu > -1.0 && nu < 0.5)) throw std::invalid_argument("Poisson's ratio must lie in (-1, 0.5)");
+  const double Ep = E / (1.0 - nu * nu);
+  return {Ep * d, Ep * d * d * d / 12.0};
+}
 
 PlateEquivalent plate_of(const ChainStiffness& k, double spacing) {
   if (!(k.k_bond > 0) || !(k.k_hinge >= 0)) throw std::invalid_argument("chain stiffness must be positive");

@@ -28,8 +28,10 @@ struct BeamSection {
 BeamSection section_of(const ChainStiffness& k, double spacing);
 /// k_b = EA / (2 l), k_a = EI / (2 l).
 ChainStiffness stiffness_of(const BeamSection& s, double spacing);
-/// The section of a plate of Young's modulus E [Pa] and thickness d [m]: EA = E d, EI = E d^3 / 12.
-BeamSection plate_section(double youngs_modulus, double thickness);
+/// The section of a plate of Young's modulus E [Pa], thickness d [m] and Poisson's
+/// ratio nu, bent in plane strain (a leaflet spanning the valve's depth):
+/// EA = E' d, EI = E' d^3 / 12 with E' = E / (1 - nu^2) (nu = 0: a beam).
+BeamSection plate_section(double youngs_modulus, double thickness, double poisson_ratio = 0.0);
 /// Thickness d = sqrt(12 k_a / k_b) and modulus E = 2 k_b l / d of the plate a chain represents.
 struct PlateEquivalent {
   double thickness = 0;      // [m]
