@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "scene/resolved_scene.hpp"
 #include "scene/scene_error.hpp"
@@ -153,4 +154,65 @@ end_time = 1.0
   EXPECT_NEAR(rs.derived.womersley, 0.0125 * std::sqrt(2 * std::numbers::pi / (0.0035 / 1056.0)), 1e-9);
   // Default resolution puts >= 4 particles in the Stokes layer.
   EXPECT_LE(rs.derived.dx, rs.derived.stokes_layer / 4.0);
+}
+
+namespace {
+const char* kFlexibleValve = R"(
+[fluid]
+density = 1056.0
+viscosity = 0.0035
+[geometry]
+type = "valve"
+half_width = 0.0125
+[membrane]
+model = "mass_spring"
+youngs_modulus = 1.0e6
+poisson_ratio = 0.3
+[forcing]
+type = "flux_controlled"
+mean_velocity = 0.2
+[run]
+end_time = 0.1
+)";
+}  // namespace
+
+// The material maps to the chain by EA = 2 k_b l, EI = 2 k_a l with the plane-strain
+// modulus; the resolved scene carries k_b, k_a at its own spacing and re-resolves to
+// the same chain; k_b, k_a given at another spacing keep EA and EI.
+TEST(SceneReader, MembraneMaterialMapsToTheChainAndRoundTrips) {
+  const ResolvedScene a = resolve(read_scene_string(kFlexibleValve));
+  const MembraneDerived& m = a.derived.membrane;
+  const double t = 0.001, L = 0.016, Ep = 1e6 / (1 - 0.09);
+  EXPECT_NEAR(m.EI, Ep * t * t * t / 12, 1e-12 * m.EI);
+  EXPECT_NEAR(m.EA, Ep * t, 1e-12 * m.EA);
+  EXPECT_NEAR(m.spacing, L / (m.free_beads + 0.5), 1e-15);
+  EXPECT_NEAR(m.k_hinge, m.EI / (2 * m.spacing), 1e-12 * m.k_hinge);
+  EXPECT_NEAR(m.k_bond, m.EA / (2 * m.spacing), 1e-12 * m.k_bond);
+  EXPECT_NEAR(m.thickness_equivalent, t, 1e-12);
+  const ResolvedScene b = resolve(read_scene_string(resolved_scene_toml(a)));
+  EXPECT_NEAR(b.derived.membrane.k_hinge, m.k_hinge, 1e-12 * m.k_hinge);
+  EXPECT_NEAR(b.derived.membrane.EI, m.EI, 1e-12 * m.EI);
+  // The same chain given by k's at twice the spacing: half the k's, same EA and EI.
+  std::ostringstream ks;
+  ks.precision(17);
+  ks << "k_bond = " << m.k_bond / 2 << "\nk_hinge = " << m.k_hinge / 2 << "\nk_spacing = " << 2 * m.spacing;
+  std::string by_k = kFlexibleValve;
+  by_k.replace(by_k.find("youngs_modulus = 1.0e6"), 22, ks.str());
+  const ResolvedScene c = resolve(read_scene_string(by_k));
+  EXPECT_NEAR(c.derived.membrane.EI, m.EI, 1e-9 * m.EI);
+  EXPECT_NEAR(c.derived.membrane.k_bond, m.k_bond, 1e-9 * m.k_bond);
+}
+
+TEST(SceneReader, MembraneStiffnessInputIsCheckedByName) {
+  EXPECT_NE(error_of(kFlexibleValve, {"membrane.flexural_rigidity=1e-4"}).find("exactly one of"), std::string::npos);
+  std::string rigid = kFlexibleValve;
+  rigid.replace(rigid.find("\"mass_spring\""), 13, "\"rigid\"");
+  EXPECT_NE(error_of(rigid).find("model = \"mass_spring\""), std::string::npos) << error_of(rigid);
+  std::string no_hinge = kFlexibleValve;
+  no_hinge.replace(no_hinge.find("youngs_modulus = 1.0e6"), 22, "k_bond = 10.0");
+  EXPECT_NE(error_of(no_hinge).find("k_bond and k_hinge go together"), std::string::npos) << error_of(no_hinge);
+  EXPECT_NE(error_of(kFlexibleValve, {"membrane.poisson_ratio=0.6"}).find("membrane.poisson_ratio"), std::string::npos);
+  std::string channel = kValid;
+  channel += "[membrane]\nmodel = \"rigid\"\n";
+  EXPECT_NE(error_of(channel).find("[membrane]: only allowed"), std::string::npos) << error_of(channel);
 }

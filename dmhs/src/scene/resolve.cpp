@@ -6,7 +6,9 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "exact/beam_theory.hpp"
 #include "exact/channel_exact.hpp"
+#include "membrane/chain_stiffness.hpp"
 #include "scene/resolved_scene.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/valve_spec.hpp"
@@ -126,6 +128,46 @@ void resolve_valve(const Scene& s, DerivedParameters& d) {
   d.exact_counts = false;
 }
 
+}  // namespace
+
+namespace {
+// The leaflet chain: bead spacing from the particle spacing, stiffness from the
+// scene's input through EA = 2 k_b l, EI = 2 k_a l (membrane/chain_stiffness.hpp).
+MembraneDerived resolve_membrane(const Scene& s, double dx) {
+  using namespace membrane;
+  const MembraneSpec& m = s.membrane;
+  MembraneDerived r;
+  const double L = s.valve.leaflet_length, t = s.valve.leaflet_thickness;
+  r.free_beads = std::max(2, static_cast<int>(std::lround(L / dx - 0.5)));
+  r.spacing = L / (r.free_beads + 0.5);
+  BeamSection sec;
+  if (m.k_bond) {
+    const double lk = m.k_spacing.value_or(r.spacing);
+    sec = section_of({*m.k_bond, *m.k_hinge}, lk);
+    r.stiffness_source = fmt::format("k_bond = {:g} N/m^2, k_hinge = {:g} N at spacing {:g} m", *m.k_bond,
+                                     *m.k_hinge, lk);
+  } else if (m.youngs_modulus) {
+    sec = plate_section(*m.youngs_modulus, t, m.poisson_ratio);
+    r.stiffness_source = fmt::format("E = {:g} Pa, nu = {:g}, thickness {:g} m (plane strain)", *m.youngs_modulus,
+                                     m.poisson_ratio, t);
+  } else {
+    const double Ep = 12.0 * *m.flexural_rigidity / (t * t * t);
+    sec = {Ep * t, *m.flexural_rigidity};
+    r.stiffness_source = fmt::format("F = {:g} N m, thickness {:g} m", *m.flexural_rigidity, t);
+  }
+  r.EA = sec.EA;
+  r.EI = sec.EI;
+  const ChainStiffness k = stiffness_of(sec, r.spacing);
+  r.k_bond = k.k_bond;
+  r.k_hinge = k.k_hinge;
+  const PlateEquivalent pe = plate_of(k, r.spacing);
+  r.thickness_equivalent = pe.thickness;
+  r.modulus_equivalent = pe.youngs_modulus;
+  r.solid_density = m.density.value_or(s.fluid.density);
+  r.mass_per_length = r.solid_density * t;
+  r.frequency_vacuum = exact::cantilever_first_frequency(r.EI, r.mass_per_length, L);
+  return r;
+}
 }  // namespace
 
 ResolvedScene resolve(const Scene& scene) {
@@ -298,6 +340,8 @@ ResolvedScene resolve(const Scene& scene) {
   // 0.41 s instead of 0.53 s, like halving p_b).
   d.transport_pressure = d.transport_factor * s.fluid.density * d.sound_speed * d.sound_speed *
                          std::max(1.0, d.dt_acoustic / d.dt);
+  if (s.geometry == GeometryKind::valve && s.membrane.model == MembraneModel::mass_spring)
+    d.membrane = resolve_membrane(s, d.dx);
   d.steps = static_cast<long long>(std::ceil(s.run.end_time / d.dt - 1e-9));
   d.cost_particle_steps = static_cast<double>(d.steps) * static_cast<double>(d.n_fluid + d.n_wall);
   d.probe_interval = s.output.probe_interval > 0 ? s.output.probe_interval : s.run.end_time / 1000.0;

@@ -8,6 +8,21 @@
 
 namespace dmhs {
 
+/// The leaflets' mass-spring chain (membrane.model = "mass_spring"), derived from the
+/// scene's stiffness input and the particle spacing.
+struct MembraneDerived {
+  int free_beads = 0;            // N per leaflet: beads at (k + 1/2) l from the clamp, tip at L
+  double spacing = 0;            // l = L / (N + 1/2) [m], N = round(L / dx - 1/2)
+  double EA = 0, EI = 0;         // axial [N/m] and flexural [N m] rigidity per depth
+  double k_bond = 0, k_hinge = 0;  // k_b = EA / (2 l) [N/m^2], k_a = EI / (2 l) [N] at this spacing
+  double thickness_equivalent = 0; // sqrt(12 k_a / k_b) [m]: the plate the chain represents
+  double modulus_equivalent = 0;   // E' = EA / d [Pa] (plane strain: E / (1 - nu^2))
+  double solid_density = 0;      // [kg/m^3]
+  double mass_per_length = 0;    // rho_s t [kg/m^2]
+  double frequency_vacuum = 0;   // first natural frequency of the clamped leaflet in vacuum [Hz]
+  std::string stiffness_source;  // which input gave the stiffness
+};
+
 struct DerivedParameters {
   // Lattice and kernel
   double dx = 0;             // particle spacing [m]
@@ -67,6 +82,7 @@ struct DerivedParameters {
   double average_interval = 0;   // [s] between samples of the time average
   long long n_leaflet = 0;       // leaflet particles (counted in n_wall)
   bool exact_counts = false;     // n_fluid / n_wall counted from the particle set (else estimated)
+  MembraneDerived membrane;      // membrane.model = "mass_spring"
 };
 
 struct ResolvedScene {

@@ -136,6 +136,25 @@ struct FoamSpec {
   double end_time = 0;               // [s] simulated time of the case (0: run.end_time)
 };
 
+/// [membrane] (valve scenes): the leaflets rigid (fixed wall particles) or a
+/// mass-spring bead chain (membrane/chain_stiffness.hpp). The chain's stiffness comes
+/// from exactly one of: k_bond and k_hinge (LAMMPS convention, at the bead spacing
+/// k_spacing, default the run's own), the plate's Young's modulus E (with the valve's
+/// leaflet thickness and poisson_ratio, bent in plane strain), or the flexural
+/// rigidity F = EI per depth (with the leaflet thickness for the axial stiffness).
+enum class MembraneModel { rigid, mass_spring };
+
+struct MembraneSpec {
+  MembraneModel model = MembraneModel::rigid;
+  std::optional<double> k_bond;             // k_b [N/m^2]
+  std::optional<double> k_hinge;            // k_a [N]
+  std::optional<double> k_spacing;          // bead spacing the given k_b, k_a belong to [m]
+  std::optional<double> youngs_modulus;     // E [Pa]
+  std::optional<double> flexural_rigidity;  // F = EI per depth [N m]
+  double poisson_ratio = 0;                 // nu (with youngs_modulus)
+  std::optional<double> density;            // solid density [kg/m^3]; default: the fluid's
+};
+
 struct Scene {
   std::string name;
   std::string description;
@@ -143,6 +162,7 @@ struct Scene {
   ChannelSpec channel;
   GeometryKind geometry = GeometryKind::channel;
   ValveSpec valve;  // geometry == valve
+  MembraneSpec membrane;  // geometry == valve
   ForcingSpec forcing;
   InitialSpec initial;
   ResolutionSpec resolution;
@@ -158,5 +178,6 @@ std::string to_string(ForcingKind k);
 std::string to_string(InitialVelocity v);
 std::string to_string(KernelKind k);
 std::string to_string(DensityMethod d);
+std::string to_string(MembraneModel m);
 
 }  // namespace dmhs

@@ -26,6 +26,7 @@ std::string to_string(InitialVelocity v) {
 }
 std::string to_string(KernelKind k) { return k == KernelKind::wendland_c2 ? "wendland_c2" : "lucy"; }
 std::string to_string(DensityMethod d) { return d == DensityMethod::continuity ? "continuity" : "summation"; }
+std::string to_string(MembraneModel m) { return m == MembraneModel::rigid ? "rigid" : "mass_spring"; }
 
 namespace {
 
@@ -84,6 +85,37 @@ void read_geometry(const toml::table& root, Scene& s) {
   }
   valve.finish();
   sec.finish();
+}
+
+void read_membrane(const toml::table& root, Scene& s) {
+  auto sec = section(root, "membrane", false);
+  if (s.geometry != GeometryKind::valve) {
+    if (sec.present()) throw SceneError("[membrane]: only allowed with geometry.type = \"valve\"");
+    return;
+  }
+  auto& m = s.membrane;
+  m.model = sec.choice("model", {"rigid", "mass_spring"}, "rigid") == "rigid" ? MembraneModel::rigid
+                                                                             : MembraneModel::mass_spring;
+  m.k_bond = sec.optional_number("k_bond", Range::open_closed(0, 1e15), "N/m^2");
+  m.k_hinge = sec.optional_number("k_hinge", Range::open_closed(0, 1e15), "N");
+  m.k_spacing = sec.optional_number("k_spacing", Range::open_closed(0, 1), "m");
+  m.youngs_modulus = sec.optional_number("youngs_modulus", Range::open_closed(0, 1e13), "Pa");
+  m.flexural_rigidity = sec.optional_number("flexural_rigidity", Range::open_closed(0, 1e9), "N m");
+  m.poisson_ratio = sec.number("poisson_ratio", Range::closed(0, 0.4999), "", 0.0);
+  m.density = sec.optional_number("density", Range::open_closed(0, 1e5), "kg/m^3");
+  sec.finish();
+  if (m.model == MembraneModel::rigid) {
+    if (m.k_bond || m.k_hinge || m.youngs_modulus || m.flexural_rigidity)
+      throw SceneError("[membrane]: stiffness given for model = \"rigid\"; set model = \"mass_spring\"");
+    return;
+  }
+  const int given = (m.k_bond || m.k_hinge ? 1 : 0) + (m.youngs_modulus ? 1 : 0) + (m.flexural_rigidity ? 1 : 0);
+  if (given != 1)
+    throw SceneError("[membrane]: model = \"mass_spring\" needs exactly one of: k_bond and k_hinge, "
+                     "youngs_modulus, flexural_rigidity");
+  if ((m.k_bond.has_value()) != (m.k_hinge.has_value()))
+    throw SceneError("[membrane]: k_bond and k_hinge go together (allowed: both > 0)");
+  if (m.k_spacing && !m.k_bond) throw SceneError("[membrane].k_spacing: only with k_bond and k_hinge");
 }
 
 void read_forcing(const toml::table& root, Scene& s) {
@@ -261,7 +293,7 @@ void read_reference(const toml::table& root, Scene& s) {
 Scene build_scene(const toml::table& root) {
   static const std::vector<std::string> sections = {"scene",      "fluid",    "geometry", "forcing", "initial",
                                                     "resolution", "numerics", "run",      "output",  "reference",
-                                                    "valve",      "averaging", "foam",     "derived"};
+                                                    "valve",      "averaging", "foam",     "membrane", "derived"};
   for (const auto& [k, v] : root) {
     bool ok = false;
     for (const auto& s : sections) ok = ok || s == k.str();
@@ -277,6 +309,7 @@ Scene build_scene(const toml::table& root) {
   }
   read_fluid(root, s);
   read_geometry(root, s);
+  read_membrane(root, s);
   read_forcing(root, s);
   read_initial(root, s);
   read_resolution(root, s);

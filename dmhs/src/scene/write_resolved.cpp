@@ -87,6 +87,19 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
     if (s.averaging.start) a.insert("start", *s.averaging.start);
     root.insert("averaging", a);
   }
+  if (valve) {
+    const auto& m = s.membrane;
+    toml::table t{{"model", to_string(m.model)}};
+    if (m.model == MembraneModel::mass_spring) {
+      // The stiffness as the chain at this run's spacing uses it (re-running the
+      // resolved scene gives the same chain).
+      t.insert("k_bond", d.membrane.k_bond);
+      t.insert("k_hinge", d.membrane.k_hinge);
+      t.insert("k_spacing", d.membrane.spacing);
+      t.insert("density", d.membrane.solid_density);
+    }
+    root.insert("membrane", t);
+  }
   root.insert("foam", toml::table{{"boundary", s.foam.boundary},
                                   {"inlet_length", s.foam.inlet_length},
                                   {"outlet_length", s.foam.outlet_length},
@@ -199,6 +212,19 @@ std::string describe(const ResolvedScene& rs) {
   line(fmt::format("  particles       {} fluid + {} wall ({} layers{}) = {}{}", d.n_fluid, d.n_wall, d.wall_layers,
                    d.n_leaflet > 0 ? fmt::format(", {} in the leaflets", d.n_leaflet) : std::string(),
                    d.n_fluid + d.n_wall, d.exact_counts ? "" : " (estimated from the areas)"));
+  if (s.geometry == GeometryKind::valve && s.membrane.model == MembraneModel::mass_spring) {
+    // Both sides of the chain-to-plate mapping EA = 2 k_b l, EI = 2 k_a l.
+    const MembraneDerived& m = d.membrane;
+    line(fmt::format("  membrane        mass-spring chain, {} free beads per leaflet at l = {:.4g} m; from {}",
+                     m.free_beads, m.spacing, m.stiffness_source));
+    line(fmt::format("                  continuum: EA = {:.5g} N/m, EI = F = {:.5g} N m  <->  chain: k_b = EA/(2 l) = "
+                     "{:.5g} N/m^2, k_a = EI/(2 l) = {:.5g} N",
+                     m.EA, m.EI, m.k_bond, m.k_hinge));
+    line(fmt::format("                  plate of the chain: d = sqrt(12 k_a/k_b) = {:.4g} m (leaflet {:.4g} m), E' = "
+                     "2 k_b l/d = {:.5g} Pa; rho_s {:g} kg/m^3, first frequency in vacuum {:.4g} Hz",
+                     m.thickness_equivalent, s.valve.leaflet_thickness, m.modulus_equivalent, m.solid_density,
+                     m.frequency_vacuum));
+  }
   if (s.averaging.enabled)
     line(fmt::format("  averaging       window {:g} s from {}, samples every {:.4g} s", s.averaging.window,
                      s.averaging.start ? fmt::format("t = {:g} s", *s.averaging.start)
