@@ -6,16 +6,22 @@
 //   dmhs foam run CASE [--np K]
 //   dmhs compare --particles RUN --mesh CASE --out DIR (--time T | --window T0 T1 [--phase PHI PERIOD] | --steady)
 //                [--method M]
+//   dmhs export-lammps SCENE.toml --out DIR [--leaflet K] [--steps N] [--perturb A] [--seed S] [--overwrite]
 // Exit codes: 0 success, 1 bad scene or input, 2 bad command line,
 // 3 simulation stopped by the stability guard (or OpenFOAM run failed), 4 output error.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
 
 #include "compare/comparison.hpp"
 #include "core/version.hpp"
 #include "foam/foam_case.hpp"
 #include "io/geometry_export.hpp"
+#include "io/lammps_export.hpp"
+#include "membrane/leaflet_chain.hpp"
 #include "particles/initial_particles.hpp"
 #include "physics/physics_term.hpp"
 #include "run/run_scene.hpp"
@@ -138,6 +144,44 @@ int cmd_compare(const dmhs::compare::CompareOptions& opt) {
 
 }  // namespace
 
+// One leaflet of a mass-spring valve scene as LAMMPS files, displaced from rest by a
+// seeded uniform random perturbation of `perturb` bead spacings, with the time step
+// half the chain's velocity-Verlet limit (membrane/mass_spring_chain.hpp).
+struct ExportLammpsOptions {
+  int leaflet = 0, steps = 1000;
+  double perturb = 1e-3;
+  long long seed = -1;  // -1: run.seed
+  bool overwrite = false;
+};
+
+int cmd_export_lammps(const std::string& scene, const std::vector<std::string>& sets, const fs::path& out,
+                      const ExportLammpsOptions& o) {
+  const dmhs::ResolvedScene rs = dmhs::resolve(dmhs::read_scene_file(scene, sets));
+  const auto spec = dmhs::membrane::leaflet_chain_spec(rs, o.leaflet);
+  if (fs::exists(out / "leaflet.data") && !o.overwrite)
+    throw std::runtime_error(fmt::format("--out {}: holds an earlier export; pass --overwrite", out.string()));
+  auto chain = dmhs::membrane::clamped_chain(spec);
+  const auto seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : rs.scene.run.seed;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (std::size_t i = 0; i < chain.size(); ++i) {
+    if (chain.fixed[i]) continue;
+    chain.x[i] += o.perturb * spec.spacing * u(rng);
+    chain.y[i] += o.perturb * spec.spacing * u(rng);
+  }
+  const double dt = 0.5 * dmhs::membrane::stable_time_step(chain);
+  dmhs::io::write_lammps_leaflet(chain, out, {dt, o.steps, "trajectory.txt"});
+  const nlohmann::json info{{"scene", rs.scene.name}, {"leaflet", o.leaflet},   {"beads", chain.size()},
+                            {"free_beads", spec.free_beads}, {"spacing_m", spec.spacing}, {"k_bond", spec.k.k_bond},
+                            {"k_hinge", spec.k.k_hinge},     {"dt_s", dt},              {"steps", o.steps},
+                            {"perturbation_spacings", o.perturb}, {"seed", seed}};
+  std::ofstream(out / "dmhs_leaflet.json") << info.dump(2) << "\n";
+  fmt::print("dmhs export-lammps: {} beads (k_b {:.5g} N/m^2, k_a {:.5g} N), dt {:.4g} s, {} steps -> {}\n"
+             "  run: cd {} && lmp -in in.leaflet\n",
+             chain.size(), spec.k.k_bond, spec.k.k_hinge, dt, o.steps, out.string(), out.string());
+  return 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"dmhs: discrete multi-physics solver for blood flow through flexible valves"};
   app.set_version_flag("--version", std::string("dmhs ") + dmhs::kVersion);
@@ -232,6 +276,20 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   compare->add_flag("--overwrite", cmp.overwrite, "Replace an earlier comparison in --out");
 
+  ExportLammpsOptions lmp;
+  auto* export_lammps = app.add_subcommand(
+      "export-lammps", "Write one leaflet of a mass-spring valve scene as a LAMMPS data file and input script");
+  export_lammps->add_option("scene", scene, "Scene file (TOML)")->required();
+  export_lammps->add_option("--out", out, "Output directory")->required();
+  export_lammps->add_option("--set", sets, "Override a scene value: section.key=value (repeatable)");
+  export_lammps->add_option("--leaflet", lmp.leaflet, "0 upper, 1 lower")->check(CLI::Range(0, 1));
+  export_lammps->add_option("--steps", lmp.steps, "Steps LAMMPS runs")->check(CLI::Range(1, 100000000));
+  export_lammps->add_option("--perturb", lmp.perturb, "Random start displacement [bead spacings]")
+      ->check(CLI::Range(0.0, 0.1));
+  export_lammps->add_option("--seed", lmp.seed, "Seed of the perturbation (default: run.seed)")
+      ->check(CLI::Range(0LL, 1LL << 62));
+  export_lammps->add_flag("--overwrite", lmp.overwrite, "Replace an earlier export in --out");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -240,6 +298,7 @@ int main(int argc, char** argv) {
   try {
     if (*check) return cmd_check(scene, sets);
     if (*geometry) return cmd_geometry(scene, sets, out);
+    if (*export_lammps) return cmd_export_lammps(scene, sets, out, lmp);
     if (*run) return cmd_run(scene, sets, out, threads, quiet, resume, overwrite);
     if (*foam_generate) return cmd_foam_generate(scene, sets, out, level, foam_end, overwrite, initial_from);
     if (*foam_run) return cmd_foam_run(case_dir, np, post_only, until_steady);

@@ -84,3 +84,15 @@ add_test(NAME validate_ci_suite_produces_report COMMAND ${CMAKE_CURRENT_SOURCE_D
 set_tests_properties(validate_ci_suite_produces_report PROPERTIES LABELS foam TIMEOUT 600)
 add_test(NAME cli_help_compare COMMAND ${DMHS_BIN} compare --help)
 set_tests_properties(cli_help_compare PROPERTIES PASS_REGULAR_EXPRESSION "Usage" LABELS cli)
+
+# Mass-spring leaflets: dmhs check prints both sides of the chain mapping;
+# export-lammps writes a leaflet that Debian's lmp runs; a rigid-leaflet scene is refused.
+add_test(NAME cli_check_prints_membrane_mapping COMMAND ${DMHS_BIN} check ${SC}/valve_mass_spring.toml)
+set_tests_properties(cli_check_prints_membrane_mapping PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "EI = F = .*k_a = EI/\\(2 l\\) = .*d = sqrt\\(12 k_a/k_b\\) = 0.001 m")
+add_test(NAME cli_export_lammps_runs_in_lmp COMMAND sh -c
+  "'${DMHS_BIN}' export-lammps '${SC}/valve_mass_spring.toml' --out '${OUT}/lammps_leaflet' --overwrite && cd '${OUT}/lammps_leaflet' && lmp -in in.leaflet -log log.lammps -screen none && grep -q 'ITEM: ATOMS' trajectory.txt")
+set_tests_properties(cli_export_lammps_runs_in_lmp PROPERTIES LABELS "cli;lammps")
+add_test(NAME cli_export_lammps_refuses_rigid_leaflets COMMAND ${EXPECT} 1 "membrane.model" ${OUT}/lammps_rigid
+  ${DMHS_BIN} export-lammps ${DMHS_SCENES}/valve_fixed_0.2.toml --out ${OUT}/lammps_rigid)
+set_tests_properties(cli_export_lammps_refuses_rigid_leaflets PROPERTIES LABELS cli)

@@ -19,10 +19,6 @@ void write_lammps_leaflet(const membrane::MassSpringChain& c, const fs::path& di
   const double phi0 = c.hinge_rest[0];
   for (double a : c.hinge_rest)
     if (a != phi0) throw std::invalid_argument("write_lammps_leaflet: hinges of different rest turns");
-  if (!(std::abs(phi0) > 0.01))
-    throw std::invalid_argument(fmt::format("write_lammps_leaflet: rest turn {:g} rad; LAMMPS' angle harmonic "
-                                            "clamps sin(theta) at 0.001, so the cross-check needs |phi0| > 0.01",
-                                            phi0));
   if (!(run.dt > 0) || run.steps < 1) throw std::invalid_argument("write_lammps_leaflet: need dt > 0 and steps >= 1");
   // Masses by type: type k+1 for the k-th distinct mass.
   std::vector<double> masses;
@@ -62,6 +58,9 @@ void write_lammps_leaflet(const membrane::MassSpringChain& c, const fs::path& di
     if (!c.fixed[i]) free_ids += fmt::format(" {}", i + 1);
   auto f = fmt::output_file((dir / "in.leaflet").string());
   f.print("# dmhs leaflet chain: bond harmonic, angle harmonic, nve on the free beads (clamped beads fixed)\n");
+  if (std::abs(phi0) < 0.01)
+    f.print("# note: straight at rest; LAMMPS' angle harmonic clamps sin(theta) at 0.001, so hinges within\n"
+            "# 1 mrad of straight are weaker here than in dmhs (whose hinge uses the signed turning angle)\n");
   f.print("units si\ndimension 2\nboundary s s p\natom_style angle\natom_modify map array\n");
   f.print("read_data leaflet.data\n");
   f.print("bond_style harmonic\nbond_coeff 1 {:.17g} {:.17g}\n", c.k.k_bond, c.bond_rest[0]);

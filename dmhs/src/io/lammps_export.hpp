@@ -23,8 +23,8 @@ struct LammpsRun {
 };
 
 /// Writes DIR/leaflet.data and DIR/in.leaflet. Every bond must have the same rest
-/// length and every hinge the same rest turn (one bond and one angle type), and the
-/// hinges must be bent (|phi0| > 0.01 rad); throws otherwise.
+/// length and every hinge the same rest turn (one bond and one angle type); throws
+/// otherwise. A straight leaflet gets a note on LAMMPS' clamp in the input script.
 void write_lammps_leaflet(const membrane::MassSpringChain& c, const std::filesystem::path& dir, const LammpsRun& run);
 
 }  // namespace dmhs::io
