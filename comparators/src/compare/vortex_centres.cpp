@@ -32,9 +32,14 @@ nlohmann::json vortex_centres(const ParticleRunInfo& info, const Samples& cells,
       return side * y > Z + t && std::hypot(x - xc, y) < R - t &&
              segment_distance(x, y, rx, ry, ex, ey, info.leaflet_length) > 1.5 * t;
     };
-    std::vector<std::size_t> cap;
-    for (std::size_t i = 0; i < cells.size(); ++i)
+    // Candidate centres in the cap; ring cells also in the channel next to it (a
+    // vortex sitting a leaflet thickness above the channel line turns partly in the
+    // channel's shear layer).
+    std::vector<std::size_t> cap, near;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
       if (side * cells.y[i] > Z && std::hypot(cells.x[i] - xc, cells.y[i]) < R) cap.push_back(i);
+      if (side * cells.y[i] > Z - 8 * t && std::abs(cells.x[i] - xc) < R + 8 * t) near.push_back(i);
+    }
     struct Best {
       std::size_t cell;
       double swirl;
@@ -43,31 +48,35 @@ nlohmann::json vortex_centres(const ParticleRunInfo& info, const Samples& cells,
       Best best{cells.size(), 0.0};
       for (const std::size_t c : cap) {
         if (!interior(c) || std::isnan(mag[c])) continue;
-        // ring t < r < 2t in four quadrants: mean tangential velocity and mean speed of each
-        double wq[4] = {0, 0, 0, 0}, uq[4] = {0, 0, 0, 0};
-        int nq[4] = {0, 0, 0, 0};
-        for (const std::size_t k : cap) {
-          const double dx = cells.x[k] - cells.x[c], dy = cells.y[k] - cells.y[c], r = std::hypot(dx, dy);
-          if (r <= t || r >= 2 * t || std::isnan(mag[k])) continue;
-          const int q = (dx >= 0 ? 0 : 1) + (dy >= 0 ? 0 : 2);
-          wq[q] += (dx * vy[k] - dy * vx[k]) / r;
-          uq[q] += mag[k];
-          ++nq[q];
-        }
-        double score = 1e300, sign = 0, ring_speed = 0;
-        bool rotating = true;
-        for (int q = 0; q < 4 && rotating; ++q) {
-          if (nq[q] < 2) {
-            rotating = false;
-            break;
+        // Rings r0 < r < 2 r0 (r0 = t, 2t, 4t: a compact forming vortex or the large,
+        // sheared recirculation of the steady cap) in four quadrants: mean tangential
+        // velocity and mean speed of each.
+        for (const double r0 : {t, 2 * t, 4 * t}) {
+          double wq[4] = {0, 0, 0, 0}, uq[4] = {0, 0, 0, 0};
+          int nq[4] = {0, 0, 0, 0};
+          for (const std::size_t k : near) {
+            const double dx = cells.x[k] - cells.x[c], dy = cells.y[k] - cells.y[c], r = std::hypot(dx, dy);
+            if (r <= r0 || r >= 2 * r0 || std::isnan(mag[k])) continue;
+            const int q = (dx >= 0 ? 0 : 1) + (dy >= 0 ? 0 : 2);
+            wq[q] += (dx * vy[k] - dy * vx[k]) / r;
+            uq[q] += mag[k];
+            ++nq[q];
           }
-          const double w = wq[q] / nq[q], u = uq[q] / nq[q];
-          if (sign == 0) sign = w > 0 ? 1 : -1;
-          rotating = w * sign > 0.7 * u;  // every quadrant turns the same way, mostly tangentially
-          score = std::min(score, std::abs(w));
-          ring_speed += 0.25 * u;
+          double score = 1e300, sign = 0, ring_speed = 0;
+          bool rotating = true;
+          for (int q = 0; q < 4 && rotating; ++q) {
+            if (nq[q] < 2) {
+              rotating = false;
+              break;
+            }
+            const double w = wq[q] / nq[q], u = uq[q] / nq[q];
+            if (sign == 0) sign = w > 0 ? 1 : -1;
+            rotating = w * sign > 0.7 * u;  // every quadrant turns the same way, mostly tangentially
+            score = std::min(score, std::abs(w));
+            ring_speed += 0.25 * u;
+          }
+          if (rotating && mag[c] < 0.5 * ring_speed && score > std::abs(best.swirl)) best = {c, sign * score};
         }
-        if (rotating && mag[c] < 0.5 * ring_speed && score > std::abs(best.swirl)) best = {c, sign * score};
       }
       return best;
     };
