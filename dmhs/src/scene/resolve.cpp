@@ -9,6 +9,7 @@
 #include "exact/beam_theory.hpp"
 #include "exact/channel_exact.hpp"
 #include "membrane/chain_stiffness.hpp"
+#include "membrane/mass_spring_chain.hpp"
 #include "scene/resolved_scene.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/valve_spec.hpp"
@@ -340,8 +341,15 @@ ResolvedScene resolve(const Scene& scene) {
   // 0.41 s instead of 0.53 s, like halving p_b).
   d.transport_pressure = d.transport_factor * s.fluid.density * d.sound_speed * d.sound_speed *
                          std::max(1.0, d.dt_acoustic / d.dt);
-  if (s.geometry == GeometryKind::valve && s.membrane.model == MembraneModel::mass_spring)
+  if (s.geometry == GeometryKind::valve && s.membrane.model == MembraneModel::mass_spring) {
     d.membrane = resolve_membrane(s, d.dx);
+    // The chain's own stability limit (its stiffest bead: membrane::stable_time_step,
+    // with a factor 1/2), and how many chain steps one fluid step needs.
+    const membrane::ClampedChainSpec spec{0, 0, 0, d.membrane.free_beads, d.membrane.spacing,
+                                          d.membrane.mass_per_length, {d.membrane.k_bond, d.membrane.k_hinge}, 0};
+    d.membrane.dt_limit = 0.5 * membrane::stable_time_step(membrane::clamped_chain(spec));
+    d.membrane.substeps = std::max(1, static_cast<int>(std::ceil(d.dt / d.membrane.dt_limit - 1e-9)));
+  }
   d.steps = static_cast<long long>(std::ceil(s.run.end_time / d.dt - 1e-9));
   d.cost_particle_steps = static_cast<double>(d.steps) * static_cast<double>(d.n_fluid + d.n_wall);
   d.probe_interval = s.output.probe_interval > 0 ? s.output.probe_interval : s.run.end_time / 1000.0;

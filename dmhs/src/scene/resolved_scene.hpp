@@ -20,6 +20,8 @@ struct MembraneDerived {
   double solid_density = 0;      // [kg/m^3]
   double mass_per_length = 0;    // rho_s t [kg/m^2]
   double frequency_vacuum = 0;   // first natural frequency of the clamped leaflet in vacuum [Hz]
+  double dt_limit = 0;           // the chain's own velocity-Verlet step: half of 2 / omega_max [s]
+  int substeps = 1;              // chain steps per fluid step: ceil(dt / dt_limit)
   std::string stiffness_source;  // which input gave the stiffness
 };
 

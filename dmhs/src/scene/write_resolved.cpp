@@ -224,6 +224,10 @@ std::string describe(const ResolvedScene& rs) {
                      "2 k_b l/d = {:.5g} Pa; rho_s {:g} kg/m^3, first frequency in vacuum {:.4g} Hz",
                      m.thickness_equivalent, s.valve.leaflet_thickness, m.modulus_equivalent, m.solid_density,
                      m.frequency_vacuum));
+    line(fmt::format("                  chain step limit {:.4g} s: {}", m.dt_limit,
+                     m.substeps > 1 ? fmt::format("{} chain sub-steps per fluid step (the chain's limit is active)",
+                                                  m.substeps)
+                                    : std::string("one chain step per fluid step (the fluid's limit is active)")));
   }
   if (s.averaging.enabled)
     line(fmt::format("  averaging       window {:g} s from {}, samples every {:.4g} s", s.averaging.window,
