@@ -275,6 +275,9 @@ int main(int argc, char** argv) {
   compare->add_option("--reference-gci", cmp.reference_gci, "Grid-convergence JSON of the mesh study")
       ->check(CLI::ExistingFile);
   compare->add_flag("--overwrite", cmp.overwrite, "Replace an earlier comparison in --out");
+  compare->add_flag("--steady-snapshots", cmp.steady_snapshots,
+                    "With --steady: the particle snapshots inside the run's averaging window instead of "
+                    "mean_fields.vtp (Shepard-sampled at fixed points, zeroth order next to walls)");
 
   ExportLammpsOptions lmp;
   auto* export_lammps = app.add_subcommand(

@@ -223,6 +223,20 @@ json run_comparison(const CompareOptions& opt) {
   const auto mesh_files = steady ? std::vector<TimedFile>{mesh_all.back()} : select_times(mesh_all, opt, "mesh");
   std::vector<TimedFile> particle_files;
   if (!steady) particle_files = select_times(read_particle_series(opt.particles), opt, "particle");
+  if (steady && opt.steady_snapshots) {
+    const json m = read_json_or_null(opt.particles / "metrics.json");
+    const json* a = m.is_object() && m.contains("valve") && m["valve"].contains("averaging") ? &m["valve"]["averaging"]
+                                                                                             : nullptr;
+    if (!a || !a->value("complete", false))
+      throw std::runtime_error(fmt::format("--steady-snapshots: {} has no completed averaging window in metrics.json",
+                                           opt.particles.string()));
+    const double t0 = a->at("start_s").get<double>(), t1 = t0 + a->at("window_s").get<double>();
+    for (const auto& f : read_particle_series(opt.particles))
+      if (f.time >= t0 - 1e-9 && f.time <= t1 + 1e-9) particle_files.push_back(f);
+    if (particle_files.empty())
+      throw std::runtime_error(fmt::format("--steady-snapshots: no snapshot of {} in its averaging window [{:g}, {:g}] s",
+                                           opt.particles.string(), t0, t1));
+  }
 
   InterpolationOptions io;
   io.method = opt.method;
@@ -255,7 +269,8 @@ json run_comparison(const CompareOptions& opt) {
   const std::vector<std::string> names{"velocity", "pressure", "shear_stress"};
   Mean part_mean;
   std::vector<Samples> particle_samples;
-  if (steady) particle_samples.push_back(read_particle_mean_fields(opt.particles / "mean_fields.vtp", info.dx));
+  if (steady && !opt.steady_snapshots)
+    particle_samples.push_back(read_particle_mean_fields(opt.particles / "mean_fields.vtp", info.dx));
   else
     for (const auto& f : particle_files) particle_samples.push_back(read_particle_snapshot(f.file));
   for (const Samples& p : particle_samples) {
@@ -336,7 +351,7 @@ json run_comparison(const CompareOptions& opt) {
                           : json(nullptr)},
          {"phase", opt.mode == CompareOptions::Mode::phase ? json{{"phase", opt.phase}, {"period_s", opt.period}}
                                                             : json(nullptr)},
-         {"particle_sample_times_s", steady ? json("mean_fields.vtp") : times_p},
+         {"particle_sample_times_s", steady && !opt.steady_snapshots ? json("mean_fields.vtp") : times_p},
          {"mesh_sample_times_s", steady ? json("fieldAverage means at the last written time") : times_m},
          {"interpolation",
           {{"method", method_name(io.method)},

@@ -5,7 +5,8 @@
 //     [t0, t1], each side averaged over its own samples), `phase` (every sample at
 //     phase phi of a cycle of period P, within the tolerance, over all cycles in
 //     [t0, t1]: phase averages of a pulsatile flow) or `steady` (the run's
-//     mean_fields.vtp against the case's fieldAverage means);
+//     mean_fields.vtp, or its snapshots inside its averaging window, against the
+//     case's fieldAverage means);
 //  2. the particle fields (velocity, pressure, shear stress) interpolated onto the
 //     cell centroids (interpolation.hpp; a cell counts as covered only if it is covered
 //     at every sample);
@@ -35,6 +36,11 @@ struct CompareOptions {
   double support = 0;             // interpolation support [m]; 0: the run's kernel support
   std::filesystem::path reference_gci;  // optional grid-convergence JSON of the mesh study
   bool overwrite = false;
+  // mode steady: the particle side from the snapshots inside the run's averaging
+  // window (metrics.json valve.averaging) instead of mean_fields.vtp, whose means are
+  // Shepard-sampled at fixed points during the run (zeroth order: biased next to
+  // walls, and interpolated a second time here).
+  bool steady_snapshots = false;
 };
 
 /// Run the comparison; returns what comparison.json holds. Throws std::runtime_error
