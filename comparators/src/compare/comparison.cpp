@@ -329,7 +329,8 @@ json run_comparison(const CompareOptions& opt) {
   std::vector<fs::path> wall_vtus;
   if (steady) {
     for (const auto& f : mesh_all)
-      if (f.time >= foam.average_start - 1e-9) wall_vtus.push_back(f.file);
+      // (the initial state, t = 0, carries no wall shear stress)
+      if (f.time >= foam.average_start - 1e-9 && f.time > 0) wall_vtus.push_back(f.file);
   } else {
     for (const auto& f : mesh_files) wall_vtus.push_back(f.file);
   }
