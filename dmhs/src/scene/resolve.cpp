@@ -129,12 +129,11 @@ void resolve_valve(const Scene& s, DerivedParameters& d) {
   d.exact_counts = false;
 }
 
-}  // namespace
-
-namespace {
 // The leaflet chain: bead spacing from the particle spacing, stiffness from the
-// scene's input through EA = 2 k_b l, EI = 2 k_a l (membrane/chain_stiffness.hpp).
-MembraneDerived resolve_membrane(const Scene& s, double dx) {
+// scene's input through EA = 2 k_b l, EI = 2 k_a l (membrane/chain_stiffness.hpp),
+// and the chain's own stability limit (its stiffest bead: membrane::stable_time_step,
+// with a factor 1/2) with the chain steps one fluid step of dt needs.
+MembraneDerived resolve_membrane(const Scene& s, double dx, double dt) {
   using namespace membrane;
   const MembraneSpec& m = s.membrane;
   MembraneDerived r;
@@ -151,9 +150,8 @@ MembraneDerived resolve_membrane(const Scene& s, double dx) {
     sec = plate_section(*m.youngs_modulus, t, m.poisson_ratio);
     r.stiffness_source = fmt::format("E = {:g} Pa, nu = {:g}, thickness {:g} m (plane strain)", *m.youngs_modulus,
                                      m.poisson_ratio, t);
-  } else {
-    const double Ep = 12.0 * *m.flexural_rigidity / (t * t * t);
-    sec = {Ep * t, *m.flexural_rigidity};
+  } else {  // the plate of that rigidity and the leaflet's thickness
+    sec = plate_section(12.0 * *m.flexural_rigidity / (t * t * t), t);
     r.stiffness_source = fmt::format("F = {:g} N m, thickness {:g} m", *m.flexural_rigidity, t);
   }
   r.EA = sec.EA;
@@ -167,8 +165,12 @@ MembraneDerived resolve_membrane(const Scene& s, double dx) {
   r.solid_density = m.density.value_or(s.fluid.density);
   r.mass_per_length = r.solid_density * t;
   r.frequency_vacuum = exact::cantilever_first_frequency(r.EI, r.mass_per_length, L);
+  const ClampedChainSpec spec{0, 0, 0, r.free_beads, r.spacing, r.mass_per_length, k, 0};
+  r.dt_limit = 0.5 * stable_time_step(clamped_chain(spec));
+  r.substeps = std::max(1, static_cast<int>(std::ceil(dt / r.dt_limit - 1e-9)));
   return r;
 }
+
 }  // namespace
 
 ResolvedScene resolve(const Scene& scene) {
@@ -341,15 +343,8 @@ ResolvedScene resolve(const Scene& scene) {
   // 0.41 s instead of 0.53 s, like halving p_b).
   d.transport_pressure = d.transport_factor * s.fluid.density * d.sound_speed * d.sound_speed *
                          std::max(1.0, d.dt_acoustic / d.dt);
-  if (s.geometry == GeometryKind::valve && s.membrane.model == MembraneModel::mass_spring) {
-    d.membrane = resolve_membrane(s, d.dx);
-    // The chain's own stability limit (its stiffest bead: membrane::stable_time_step,
-    // with a factor 1/2), and how many chain steps one fluid step needs.
-    const membrane::ClampedChainSpec spec{0, 0, 0, d.membrane.free_beads, d.membrane.spacing,
-                                          d.membrane.mass_per_length, {d.membrane.k_bond, d.membrane.k_hinge}, 0};
-    d.membrane.dt_limit = 0.5 * membrane::stable_time_step(membrane::clamped_chain(spec));
-    d.membrane.substeps = std::max(1, static_cast<int>(std::ceil(d.dt / d.membrane.dt_limit - 1e-9)));
-  }
+  if (s.geometry == GeometryKind::valve && s.membrane.model == MembraneModel::mass_spring)
+    d.membrane = resolve_membrane(s, d.dx, d.dt);
   d.steps = static_cast<long long>(std::ceil(s.run.end_time / d.dt - 1e-9));
   d.cost_particle_steps = static_cast<double>(d.steps) * static_cast<double>(d.n_fluid + d.n_wall);
   d.probe_interval = s.output.probe_interval > 0 ? s.output.probe_interval : s.run.end_time / 1000.0;
