@@ -23,7 +23,8 @@ dmhs_gtest(dmhs_unit_tests
   unit/test_valve_particles.cpp
   unit/test_flow_statistics.cpp
   unit/test_foam_case_files.cpp
-  unit/test_mass_spring_chain.cpp)
+  unit/test_mass_spring_chain.cpp
+  unit/test_leaflet_coupling.cpp)
 target_link_libraries(dmhs_unit_tests PRIVATE dmhs_foam)
 gtest_discover_tests(dmhs_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

@@ -61,7 +61,7 @@ TEST(NeighborList, CellOrderIsAPermutationSortedByCell) {
 // A leaflet is seen through the face nearest to the fluid particle: above / below
 // the plate, beyond the tip, upstream of the root (leaflet_faces.hpp).
 TEST(LeafletFaces, FluidSeesALeafletThroughItsNearestFace) {
-  const dmhs::LeafletFrame f{0.01, 0.0, 1.0, 0.0, 0.005};  // root (10 mm, 0), along +x, 5 mm long
+  const dmhs::LeafletFrame f = dmhs::straight_leaflet_frame(0.01, 0.0, 1.0, 0.0, 0.005);  // root (10 mm, 0), along +x, 5 mm long
   const double period = 0.05;
   using dmhs::LeafletFace;
   EXPECT_EQ(dmhs::nearest_leaflet_face(f, 0.012, 0.001, period), LeafletFace::upper);
@@ -69,7 +69,7 @@ TEST(LeafletFaces, FluidSeesALeafletThroughItsNearestFace) {
   EXPECT_EQ(dmhs::nearest_leaflet_face(f, 0.0151, 0.0, period), LeafletFace::tip);
   EXPECT_EQ(dmhs::nearest_leaflet_face(f, 0.0099, 0.0002, period), LeafletFace::root);
   // Periodic minimum image: a point just below x = 0 sees the same frame from the far side.
-  const dmhs::LeafletFrame g{0.001, 0.0, 1.0, 0.0, 0.005};
+  const dmhs::LeafletFrame g = dmhs::straight_leaflet_frame(0.001, 0.0, 1.0, 0.0, 0.005);
   EXPECT_EQ(dmhs::nearest_leaflet_face(g, 0.0495, 0.0, period), LeafletFace::root);
   // A copy's face code selects exactly one of the four copies of a site.
   const std::vector<dmhs::LeafletFrame> frames = {f};

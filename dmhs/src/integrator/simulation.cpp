@@ -1,6 +1,7 @@
 #include "integrator/simulation.hpp"
 
 #include "core/deterministic_reduce.hpp"
+#include "membrane/leaflet_chain.hpp"
 #include "particles/valve_particles.hpp"
 #include <algorithm>
 #include <cmath>
@@ -16,6 +17,37 @@ NeighborList neighbor_list_for(const ResolvedScene& rs, const DomainShape& shape
   return NeighborList(rs.derived.length, -ymax, ymax, rs.derived.support, rs.derived.skin,
                       shape.valve() ? leaflet_frames(*shape.valve()) : std::vector<LeafletFrame>{});
 }
+/// The flexible leaflets of a valve scene with membrane.model = "mass_spring".
+std::optional<membrane::LeafletCoupling> leaflets_for(const ResolvedScene& rs, const DomainShape& shape,
+                                                      const ParticleSet& ps) {
+  if (!shape.valve() || !shape.flexible_leaflets()) return std::nullopt;
+  // The root fillet (geometry/valve_geometry.hpp) is a fixed wall fitted to the
+  // leaflet's outer face up to its tangent point; the leaflet is held straight up to
+  // half a spacing beyond it (more beads fixed), so the fillet never parts from it.
+  const ValveGeometry& g = *shape.valve();
+  std::vector<membrane::MassSpringChain> chains;
+  for (int k = 0; k < 2; ++k) {
+    auto c = membrane::clamped_chain(membrane::leaflet_chain_spec(rs, k));
+    if (g.spec().root_fillet_radius > 0) {
+      const Vec2 r0 = g.leaflet_root(k), r1 = g.leaflet_tip(k), fc = g.fillet_centre(k);
+      const double L = std::hypot(r1.x - r0.x, r1.y - r0.y), ex = (r1.x - r0.x) / L, ey = (r1.y - r0.y) / L;
+      const double a_fix = (fc.x - r0.x) * ex + (fc.y - r0.y) * ey + 0.5 * rs.derived.dx;
+      for (std::size_t i = 0; i + 1 < c.size(); ++i)
+        if ((c.x[i] - r0.x) * ex + (c.y[i] - r0.y) * ey <= a_fix) c.fixed[i] = 1;
+    }
+    chains.push_back(std::move(c));
+  }
+  const MembraneDerived& m = rs.derived.membrane;
+  membrane::LeafletCouplingParams p;
+  p.contact_distance = m.contact_distance;
+  p.contact_stiffness = m.contact_stiffness;
+  p.wall_clearance = m.wall_clearance;
+  p.substeps = m.substeps;
+  p.period = rs.derived.length;
+  p.walls = shape.valve();
+  return membrane::LeafletCoupling(std::move(chains), leaflet_frames(*shape.valve()), ps, p);
+}
+
 }  // namespace
 
 Simulation::Simulation(const ResolvedScene& rs, const std::function<double(double)>& initial_u)
@@ -24,12 +56,50 @@ Simulation::Simulation(const ResolvedScene& rs, const std::function<double(doubl
       ps_(make_initial_particles(rs, shape_, initial_u, &setup_)),
       nl_(neighbor_list_for(rs, shape_, ps_)),
       forcing_(rs),
+      leaflets_(leaflets_for(rs, shape_, ps_)),
+      crossings_(rs.derived.length, rs.derived.support),
       continuity_(rs.scene.numerics.density == DensityMethod::continuity) {
   const TermRegistry registry = builtin_terms();
   for (const auto& name : terms_for(rs_)) terms_.push_back(registry.create(name, rs_));
   update_neighbors(true);
   density_stage(rs_.derived.dt, false);
   force_stage(rs_.derived.dt);
+  watch_crossings();
+}
+
+Simulation::Simulation(const ResolvedScene& rs, ParticleSet ps, std::optional<membrane::LeafletCoupling> leaflets)
+    : rs_(rs),
+      shape_(rs),
+      ps_(std::move(ps)),
+      nl_(neighbor_list_for(rs, shape_, ps_)),
+      forcing_(rs),
+      leaflets_(std::move(leaflets)),
+      crossings_(rs.derived.length, rs.derived.support),
+      continuity_(rs.scene.numerics.density == DensityMethod::continuity) {
+  const TermRegistry registry = builtin_terms();
+  for (const auto& name : terms_for(rs_)) terms_.push_back(registry.create(name, rs_));
+  update_neighbors(true);
+  density_stage(rs_.derived.dt, false);
+  force_stage(rs_.derived.dt);
+  watch_crossings();
+}
+
+void Simulation::watch_crossings() {
+  if (!shape_.valve() && !leaflets_) return;
+  crossings_.update(ps_, leaflets_ ? leaflets_->frames() : nl_.leaflets(), t_);
+}
+
+std::array<double, 2> Simulation::momentum() const {
+  const std::size_t n = ps_.size();
+  std::array<double, 2> p{
+      deterministic_sum(n, [&](std::size_t i) { return ps_.phase[i] == Phase::fluid ? ps_.m[i] * ps_.vx[i] : 0.0; }),
+      deterministic_sum(n, [&](std::size_t i) { return ps_.phase[i] == Phase::fluid ? ps_.m[i] * ps_.vy[i] : 0.0; })};
+  if (leaflets_) {
+    const auto q = leaflets_->momentum();
+    p[0] += q[0];
+    p[1] += q[1];
+  }
+  return p;
 }
 
 std::vector<std::string> Simulation::term_names() const {
@@ -40,6 +110,7 @@ std::vector<std::string> Simulation::term_names() const {
 
 void Simulation::update_neighbors(bool force) {
   if (!force && !nl_.needs_rebuild(ps_)) return;
+  if (leaflets_) nl_.set_leaflets(leaflets_->frames());
   ps_.permute(nl_.cell_order(ps_));
   nl_.build(ps_);
 }
@@ -66,6 +137,7 @@ void Simulation::force_stage(double dt) {
   const StepContext ctx{t_, dt, gx_, 0.0, nl_};
   for (auto& term : terms_)
     if (term->stage() == Stage::force) term->apply(ps_, ctx);
+  if (leaflets_) leaflets_->gather_fluid_forces(ps_);
 }
 
 void Simulation::step(double dt) {
@@ -91,6 +163,11 @@ void Simulation::step(double dt) {
     ps_.ux[i] = ps_.vx[i] + half * ps_.ax[i];
     ps_.uy[i] = ps_.vy[i] + half * ps_.ay[i];
   }
+  if (leaflets_) {
+    leaflets_->kick(half);
+    leaflets_->advance(dt);
+    leaflets_->place_copies(ps_, dt);
+  }
   t_ += dt;
   ++step_;
   update_neighbors(false);
@@ -102,7 +179,9 @@ void Simulation::step(double dt) {
     ps_.vx[i] += half * ps_.ax[i];
     ps_.vy[i] += half * ps_.ay[i];
   }
+  if (leaflets_) leaflets_->kick(half);
   forcing_.observe(dt, flux_velocity());
+  watch_crossings();
 }
 
 double Simulation::bulk_velocity() const {
@@ -129,10 +208,11 @@ void Simulation::set_fluid_velocity(const std::vector<double>& u, const std::vec
   force_stage(rs_.derived.dt);
 }
 
-void Simulation::restore(ParticleSet ps, double t, long long step) {
+void Simulation::restore(ParticleSet ps, double t, long long step, const std::vector<double>& leaflet_state) {
   ps_ = std::move(ps);
   t_ = t;
   step_ = step;
+  if (leaflets_) leaflets_->set_state(leaflet_state);
   update_neighbors(true);
   density_stage(rs_.derived.dt, false);
   force_stage(rs_.derived.dt);

@@ -13,10 +13,20 @@
 // artificial viscosity to survive. Terms run in order within their stage; the
 // neighbour list is rebuilt (after re-sorting particles by cell) when a particle
 // has moved half the skin.
+//
+// Flexible leaflets (membrane/leaflet_coupling.hpp) ride along: the fluid's force
+// kicks their beads with the fluid's half kicks, the chain's own forces advance them
+// (sub-cycled) during the drift, and their copies are placed on the new shape before
+// the neighbour list and the density and force stages see them. Every step the
+// fluid particles are checked for leaflet crossings (integrator/leaflet_crossings.hpp).
+#include <array>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "forcing/body_force_schedule.hpp"
+#include "integrator/leaflet_crossings.hpp"
+#include "membrane/leaflet_coupling.hpp"
 #include "geometry/domain_shape.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "particles/initial_particles.hpp"
@@ -31,6 +41,11 @@ class Simulation {
   /// Builds the particle set of the scene's geometry with the given initial velocity
   /// profile u(y) (channel part only) and evaluates the forces at t = 0.
   Simulation(const ResolvedScene& rs, const std::function<double(double)>& initial_u);
+
+  /// A prepared particle set (tests: a closed box) with the scene's physics terms and
+  /// optionally flexible leaflets whose copies are in `ps`; no body force is implied
+  /// beyond the scene's forcing.
+  Simulation(const ResolvedScene& rs, ParticleSet ps, std::optional<membrane::LeafletCoupling> leaflets);
 
   void step(double dt);
 
@@ -57,13 +72,21 @@ class Simulation {
   /// forces; only before the first step.
   void set_fluid_velocity(const std::vector<double>& u, const std::vector<double>& v);
 
-  /// Restore a state (from a checkpoint): particles, time, step count.
-  void restore(ParticleSet ps, double t, long long step);
+  /// Restore a state (from a checkpoint): particles, time, step count, leaflet beads.
+  void restore(ParticleSet ps, double t, long long step, const std::vector<double>& leaflet_state = {});
+
+  /// The flexible leaflets, or null (rigid leaflets, plane channel).
+  const membrane::LeafletCoupling* leaflets() const { return leaflets_ ? &*leaflets_ : nullptr; }
+  /// Fluid particles found on the wrong side of a leaflet so far (integrator/leaflet_crossings.hpp).
+  const LeafletCrossings& crossings() const { return crossings_; }
+  /// Total momentum of the fluid and the free leaflet beads [kg m/s per depth].
+  std::array<double, 2> momentum() const;
 
  private:
   void update_neighbors(bool force);
   void density_stage(double dt, bool integrate);
   void force_stage(double dt);
+  void watch_crossings();
 
   ResolvedScene rs_;
   DomainShape shape_;
@@ -72,6 +95,8 @@ class Simulation {
   NeighborList nl_;
   std::vector<std::unique_ptr<PhysicsTerm>> terms_;
   BodyForceSchedule forcing_;
+  std::optional<membrane::LeafletCoupling> leaflets_;
+  LeafletCrossings crossings_;
   bool continuity_;
   double t_ = 0, gx_ = 0;
   long long step_ = 0;

@@ -12,7 +12,7 @@ namespace dmhs {
 
 namespace {
 
-constexpr char kMagic[8] = {'D', 'M', 'H', 'S', 'C', 'K', 'P', '4'};
+constexpr char kMagic[8] = {'D', 'M', 'H', 'S', 'C', 'K', 'P', '5'};
 
 struct Writer {
   std::ofstream& o;
@@ -85,6 +85,7 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointData& c
     ps.for_each_real_array([&](std::vector<double>& v) { w.vec(v); });
     w.vec(ps.phase);
     w.vec(ps.id);
+    w.vec(c.leaflet_state);
     if (!o) throw std::runtime_error(fmt::format("error while writing {}", tmp.string()));
   }
   commit_file(tmp, path);
@@ -120,6 +121,7 @@ CheckpointData read_checkpoint(const std::filesystem::path& path) {
   c.particles.for_each_real_array([&](std::vector<double>& v) { v = r.vec<double>(); });
   c.particles.phase = r.vec<Phase>();
   c.particles.id = r.vec<std::int32_t>();
+  c.leaflet_state = r.vec<double>();
   return c;
 }
 

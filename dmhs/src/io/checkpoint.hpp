@@ -24,6 +24,7 @@ struct CheckpointData {
   std::vector<std::pair<double, std::string>> pvd_entries;
   std::string records_json;  // serialized per-time reference records
   ParticleSet particles;
+  std::vector<double> leaflet_state;  // flexible leaflets' beads (membrane/leaflet_coupling.hpp); empty otherwise
 };
 
 void write_checkpoint(const std::filesystem::path& path, const CheckpointData& c);

@@ -4,11 +4,22 @@
 // extrapolated from the fluid above it. Every leaflet site therefore carries one
 // particle per face (upper, lower, tip cap, root cap), and a fluid particle sees a
 // leaflet only through the face nearest to it: the face of the region it lies in,
-// in the leaflet's own frame (a along the centre segment from the root, s across):
+// in the leaflet's own frame (a along the centre line from the root, s across):
 //   a > L: tip cap;  a < 0: root cap;  otherwise upper (s >= 0) or lower (s < 0).
 // Each fluid particle thus sees every leaflet site exactly once, through one copy,
 // and each copy extrapolates its ghost state only from the fluid of its face.
+//
+// A rigid leaflet's centre line is one straight segment. A flexible leaflet's is
+// the polyline of its bead chain (membrane/leaflet_coupling.hpp), updated as the
+// leaflet bends; "nearest face" is then taken from the nearest segment: beyond the
+// last segment's end the tip, before the first segment's start the root, otherwise
+// the side of the nearest segment (left of root-to-tip: upper). A flexible leaflet
+// may be thinner than the kernel support, so fluid on one side could see fluid on
+// the other through it: with `cut_through` set, two fluid particles whose joining
+// segment crosses the centre line are not neighbours (neighbors/neighbor_list.hpp).
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace dmhs {
@@ -19,18 +30,96 @@ struct LeafletFrame {
   double x0 = 0, y0 = 0;  // root of the centre segment [m]
   double ex = 1, ey = 0;  // unit vector from root to tip
   double length = 0;      // centre-segment length L [m]
+  // Curved centre line (flexible leaflets): points from the root (first) to the tip
+  // (last), x unwrapped (continuous along the line); empty for a straight leaflet.
+  std::vector<double> px, py;
+  bool cut_through = false;  // fluid-fluid pairs across the centre line are cut
+  // Bounding box of the centre line [m] (curved lines; set by set_centre_line).
+  double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
+
+  /// Make the frame curved with the given centre line (at least two points).
+  void set_centre_line(std::vector<double> x, std::vector<double> y) {
+    px = std::move(x);
+    py = std::move(y);
+    xmin = *std::min_element(px.begin(), px.end());
+    xmax = *std::max_element(px.begin(), px.end());
+    ymin = *std::min_element(py.begin(), py.end());
+    ymax = *std::max_element(py.begin(), py.end());
+  }
 };
+
+/// A straight (rigid) leaflet's frame.
+inline LeafletFrame straight_leaflet_frame(double x0, double y0, double ex, double ey, double length,
+                                           bool cut_through = true) {
+  LeafletFrame f;
+  f.x0 = x0;
+  f.y0 = y0;
+  f.ex = ex;
+  f.ey = ey;
+  f.length = length;
+  f.cut_through = cut_through;
+  return f;
+}
 
 /// Face code stored per particle (ParticleSet::face): 0 for anything that is not a
 /// leaflet copy, else 1 + 4 k + face for leaflet k.
 inline double leaflet_face_code(int leaflet, LeafletFace f) { return 1.0 + 4.0 * leaflet + static_cast<int>(f); }
 
+/// x - x_ref under the periodic minimum image.
+inline double periodic_dx(double x, double x_ref, double period) {
+  double dx = x - x_ref;
+  if (dx > 0.5 * period) dx -= period;
+  else if (dx < -0.5 * period) dx += period;
+  return dx;
+}
+
+/// Nearest point of a curved centre line to (x, y) (already unwrapped next to the
+/// line): segment index, unclamped parameter t along it (0 at its start, 1 at its
+/// end), squared distance to the clamped nearest point, and the side (cross product
+/// of the segment direction and the offset; >= 0: left).
+struct CentreLinePoint {
+  std::size_t segment = 0;
+  double t = 0, distance2 = std::numeric_limits<double>::infinity(), side = 0;
+};
+
+inline CentreLinePoint nearest_on_centre_line(const LeafletFrame& f, double x, double y) {
+  CentreLinePoint best;
+  for (std::size_t k = 0; k + 1 < f.px.size(); ++k) {
+    const double sx = f.px[k + 1] - f.px[k], sy = f.py[k + 1] - f.py[k];
+    const double qx = x - f.px[k], qy = y - f.py[k];
+    const double t = (qx * sx + qy * sy) / (sx * sx + sy * sy);
+    const double tc = std::clamp(t, 0.0, 1.0);
+    const double rx = qx - tc * sx, ry = qy - tc * sy, d2 = rx * rx + ry * ry;
+    if (d2 < best.distance2) best = {k, t, d2, sx * qy - sy * qx};
+  }
+  // Nearest to an inner vertex (the end of one segment, the start of the next): the
+  // side from the vertex's own tangent, the mean of the two segment directions (either
+  // segment alone gives the wrong side for points on the outside of a kink).
+  const std::size_t last = f.px.size() - 2;
+  std::size_t v = f.px.size();  // the vertex, if any
+  if (best.t >= 1 && best.segment < last) v = best.segment + 1;
+  else if (best.t <= 0 && best.segment > 0) v = best.segment;
+  if (v < f.px.size()) {
+    const double ax = f.px[v] - f.px[v - 1], ay = f.py[v] - f.py[v - 1];
+    const double bx = f.px[v + 1] - f.px[v], by = f.py[v + 1] - f.py[v];
+    const double la = std::hypot(ax, ay), lb = std::hypot(bx, by);
+    const double tx = ax / la + bx / lb, ty = ay / la + by / lb;
+    best.side = tx * (y - f.py[v]) - ty * (x - f.px[v]);
+  }
+  return best;
+}
+
 /// The face of `frame` nearest to the point (x, y); `period` is the periodic length
 /// along x (minimum image).
 inline LeafletFace nearest_leaflet_face(const LeafletFrame& frame, double x, double y, double period) {
-  double dx = x - frame.x0;
-  if (dx > 0.5 * period) dx -= period;
-  else if (dx < -0.5 * period) dx += period;
+  if (!frame.px.empty()) {
+    const double ux = frame.px[0] + periodic_dx(x, frame.px[0], period);
+    const CentreLinePoint c = nearest_on_centre_line(frame, ux, y);
+    if (c.segment + 2 == frame.px.size() && c.t > 1) return LeafletFace::tip;
+    if (c.segment == 0 && c.t < 0) return LeafletFace::root;
+    return c.side >= 0 ? LeafletFace::upper : LeafletFace::lower;
+  }
+  const double dx = periodic_dx(x, frame.x0, period);
   const double dy = y - frame.y0;
   const double a = dx * frame.ex + dy * frame.ey, s = -dx * frame.ey + dy * frame.ex;
   if (a > frame.length) return LeafletFace::tip;
@@ -43,6 +132,35 @@ inline bool sees_leaflet_copy(const std::vector<LeafletFrame>& frames, double co
                               double period) {
   const int c = static_cast<int>(code) - 1;
   return static_cast<int>(nearest_leaflet_face(frames[static_cast<std::size_t>(c / 4)], x, y, period)) == c % 4;
+}
+
+/// True if the segment from (xa, ya) to (xb, yb) (xb unwrapped next to xa) crosses
+/// the centre line of `frame` (the polyline, or the straight centre segment).
+inline bool crosses_centre_line(const LeafletFrame& f, double xa, double ya, double xb, double yb, double period) {
+  const bool curved = !f.px.empty();
+  const double rx = curved ? f.px[0] : f.x0;
+  const double ux = rx + periodic_dx(xa, rx, period);
+  xb += ux - xa;
+  xa = ux;
+  const double bx0 = curved ? f.xmin : std::min(f.x0, f.x0 + f.length * f.ex);
+  const double bx1 = curved ? f.xmax : std::max(f.x0, f.x0 + f.length * f.ex);
+  const double by0 = curved ? f.ymin : std::min(f.y0, f.y0 + f.length * f.ey);
+  const double by1 = curved ? f.ymax : std::max(f.y0, f.y0 + f.length * f.ey);
+  if (std::max(xa, xb) < bx0 || std::min(xa, xb) > bx1 || std::max(ya, yb) < by0 || std::min(ya, yb) > by1)
+    return false;
+  const double dx = xb - xa, dy = yb - ya;
+  // Solve a + u d = p + v e for u, v in [0, 1] (segment p -> p + e of the centre line).
+  auto crosses = [&](double px, double py, double ex, double ey) {
+    const double den = dx * ey - dy * ex;
+    if (den == 0) return false;
+    const double qx = px - xa, qy = py - ya;
+    const double u = (qx * ey - qy * ex) / den, v = (qx * dy - qy * dx) / den;
+    return u >= 0 && u <= 1 && v >= 0 && v <= 1;
+  };
+  if (!curved) return crosses(f.x0, f.y0, f.length * f.ex, f.length * f.ey);
+  for (std::size_t k = 0; k + 1 < f.px.size(); ++k)
+    if (crosses(f.px[k], f.py[k], f.px[k + 1] - f.px[k], f.py[k + 1] - f.py[k])) return true;
+  return false;
 }
 
 }  // namespace dmhs

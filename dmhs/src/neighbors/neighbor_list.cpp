@@ -1,5 +1,6 @@
 #include "neighbors/neighbor_list.hpp"
 
+#include <algorithm>
 #include <numeric>
 #include <utility>
 
@@ -8,7 +9,14 @@ namespace dmhs {
 NeighborList::NeighborList(double length, double y_min, double y_max, double radius, double skin,
                            std::vector<LeafletFrame> leaflets)
     : grid_(length, y_min, y_max, radius + skin), search_radius_(radius + skin), skin_(skin),
-      leaflets_(std::move(leaflets)) {}
+      leaflets_() {
+  set_leaflets(std::move(leaflets));
+}
+
+void NeighborList::set_leaflets(std::vector<LeafletFrame> leaflets) {
+  leaflets_ = std::move(leaflets);
+  cut_through_ = std::any_of(leaflets_.begin(), leaflets_.end(), [](const LeafletFrame& f) { return f.cut_through; });
+}
 
 std::vector<std::uint32_t> NeighborList::cell_order(const ParticleSet& ps) const {
   const std::size_t n = ps.size();
@@ -42,6 +50,13 @@ void NeighborList::build(const ParticleSet& ps) {
   const double L = grid_.length, halfL = 0.5 * L;
   const int ncx = grid_.ncx, ncy = grid_.ncy;
   const double* face = ps.face.data();
+  // True if the segment from particle i at (xi, yi) to the neighbour at r_i - (dx, dy)
+  // crosses a cutting leaflet's centre line.
+  auto cut_by_leaflet = [&](double xi, double yi, double dx, double dy) {
+    for (const LeafletFrame& f : leaflets_)
+      if (f.cut_through && crosses_centre_line(f, xi, yi, xi - dx, yi - dy, L)) return true;
+    return false;
+  };
 
   // Visit the 3x3 block of cells around particle i, x periodic; call f(j) for each
   // candidate within the search radius.
@@ -68,6 +83,8 @@ void NeighborList::build(const ParticleSet& ps) {
           // A leaflet copy sees only the fluid nearest to its face.
           if (wall_i && face[i] != 0.0 && !sees_leaflet_copy(leaflets_, face[i], ps.x[j], ps.y[j], L)) continue;
           if (!wall_i && face[j] != 0.0 && !sees_leaflet_copy(leaflets_, face[j], ps.x[i], ps.y[i], L)) continue;
+          // Fluid on the two sides of a thin flexible leaflet do not see each other.
+          if (cut_through_ && !wall_i && ps.phase[j] == Phase::fluid && cut_by_leaflet(ps.x[i], ps.y[i], dx, dy)) continue;
           f(j);
         }
       }

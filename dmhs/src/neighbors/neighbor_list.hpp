@@ -6,7 +6,8 @@
 // that each particle accumulates only its own sums: no races, and results that
 // do not depend on the number of threads. A leaflet copy and a fluid particle are
 // neighbours only if the copy's face is the one nearest to the fluid particle
-// (neighbors/leaflet_faces.hpp).
+// (neighbors/leaflet_faces.hpp); two fluid particles on opposite sides of a flexible
+// leaflet's centre line are not neighbours (frames with cut_through).
 #include <cstdint>
 #include <vector>
 
@@ -20,6 +21,10 @@ class NeighborList {
  public:
   NeighborList(double length, double y_min, double y_max, double radius, double skin,
                std::vector<LeafletFrame> leaflets = {});
+
+  /// Replace the leaflet frames (flexible leaflets move); used from the next build.
+  void set_leaflets(std::vector<LeafletFrame> leaflets);
+  const std::vector<LeafletFrame>& leaflets() const { return leaflets_; }
 
   /// Permutation that sorts particles by cell (stable, so deterministic).
   std::vector<std::uint32_t> cell_order(const ParticleSet& ps) const;
@@ -41,6 +46,7 @@ class NeighborList {
   std::vector<std::uint32_t> offsets_, nbr_, cell_start_, cell_items_, counts_;
   std::vector<double> x0_, y0_;
   std::vector<LeafletFrame> leaflets_;
+  bool cut_through_ = false;  // some frame cuts fluid-fluid pairs
   long long builds_ = 0;
 };
 

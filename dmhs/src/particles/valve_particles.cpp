@@ -359,7 +359,10 @@ std::vector<LeafletFrame> leaflet_frames(const ValveGeometry& g) {
   for (int k = 0; k < 2; ++k) {
     const Vec2 r0 = g.leaflet_root(k), r1 = g.leaflet_tip(k);
     const double L = std::hypot(r1.x - r0.x, r1.y - r0.y);
-    f.push_back({r0.x, r0.y, (r1.x - r0.x) / L, (r1.y - r0.y) / L, L});
+    // Fluid on the two faces never interacts through the leaflet (cut_through; the
+    // resolver keeps a leaflet at least a support minus a spacing thick, so with that
+    // this only matters for a flexible leaflet bent against itself).
+    f.push_back(straight_leaflet_frame(r0.x, r0.y, (r1.x - r0.x) / L, (r1.y - r0.y) / L, L));
   }
   return f;
 }

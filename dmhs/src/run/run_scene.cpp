@@ -21,6 +21,7 @@
 #include "io/vtk_snapshot.hpp"
 #include "run/initial_state.hpp"
 #include "run/progress.hpp"
+#include "run/leaflet_series.hpp"
 #include "run/valve_outputs.hpp"
 
 namespace dmhs {
@@ -72,6 +73,21 @@ std::vector<std::pair<double, double>> row_profile(const ParticleSet& ps, double
   return p;
 }
 
+/// A fluid particle on the wrong side of a leaflet stops the run (integrator/leaflet_crossings.hpp).
+std::optional<Diagnosis> leaflet_crossing_diagnosis(const Simulation& sim) {
+  const auto& c = sim.crossings();
+  if (c.total() == 0 || !c.first()) return std::nullopt;
+  const LeafletCrossing& e = *c.first();
+  return Diagnosis{fmt::format("{} fluid particle(s) crossed a leaflet (first through leaflet {}, {})", c.total(),
+                               e.leaflet, e.leaflet == 0 ? "upper" : "lower"),
+                   fmt::format("fluid particle id {} found at (x, y) = ({:.6g}, {:.6g}) m on the far face", e.id, e.x,
+                               e.y),
+                   fmt::format("t = {:.6g} s (step {})", e.time, sim.steps()),
+                   "the leaflet's wall pressure could not hold the fluid off it: the leaflet moved or bent faster "
+                   "than a spacing per acoustic time, or it is thinner than the kernel support needs -- refine the "
+                   "resolution, lower numerics.dt_factor, or stiffen the membrane"};
+}
+
 std::string fingerprint(const ResolvedScene& rs) {
   return fmt::format("{:x}", std::hash<std::string>{}(resolved_scene_toml(rs)));
 }
@@ -107,6 +123,9 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   }
   json records = json::array();  // per reference time
   std::string profiles_csv = "time_s,y_m,u_particles_m_per_s,u_exact_m_per_s\n";
+  std::optional<LeafletSeries> leaflet_series;
+  if (sim.leaflets()) leaflet_series.emplace(rs);
+  std::string leaflets_csv = leaflet_series ? leaflet_series->header() : std::string();
   PvdSeries pvd(out / "particles.pvd");
 
   long long next_snapshot = 0, next_reference = 0;
@@ -127,7 +146,7 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
     CheckpointData c = read_checkpoint(out / "checkpoint.bin");
     if (c.scene_fingerprint != fingerprint(rs))
       throw std::runtime_error("checkpoint.bin belongs to a different resolved scene; cannot resume");
-    sim.restore(std::move(c.particles), c.time, c.step);
+    sim.restore(std::move(c.particles), c.time, c.step, c.leaflet_state);
     sim.forcing().set_state(c.forcing_state);
     next_snapshot = c.next_snapshot;
     next_reference = c.next_reference;
@@ -138,6 +157,7 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
     json saved = json::parse(c.records_json);
     records = saved["records"];
     profiles_csv = saved["profiles_csv"].get<std::string>();
+    if (saved.contains("leaflets_csv")) leaflets_csv = saved["leaflets_csv"].get<std::string>();
     if (valve && saved.contains("valve")) valve->restore(saved["valve"]);
   }
 
@@ -157,6 +177,8 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
     if (valve) {
       const auto v = valve->probe_values(sim);
       row.insert(row.end(), v.begin(), v.end());
+      if (leaflet_series)
+        leaflets_csv += leaflet_series->row(sim, probes.columns, row);
     }
     probes.add(std::move(row));
   };
@@ -172,6 +194,7 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
       // The probe series so far, so that a long run can be followed (and is not lost
       // if it is killed); rewritten atomically, complete again at the end.
       probes.write_csv(out / "probes.csv");
+      if (leaflet_series) write_text_atomic(out / "leaflets.csv", leaflets_csv);
     }
   };
   auto take_reference_sample = [&]() {
@@ -199,10 +222,11 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
     c.probe_columns = probes.columns;
     c.probe_rows = probes.rows;
     c.pvd_entries = pvd.entries();
-    json saved{{"records", records}, {"profiles_csv", profiles_csv}};
+    json saved{{"records", records}, {"profiles_csv", profiles_csv}, {"leaflets_csv", leaflets_csv}};
     if (valve) saved["valve"] = valve->state();
     c.records_json = saved.dump();
     c.particles = sim.particles();
+    if (sim.leaflets()) c.leaflet_state = sim.leaflets()->state();
     write_checkpoint(out / "checkpoint.bin", c);
   };
   // Events due at the current time.
@@ -240,6 +264,11 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
     const bool at_event = sim.time() >= t_event - eps;
     if (sim.steps() % s.numerics.guard_interval == 0 || at_event) {
       if (auto diag = guard.check(sim.particles(), sim.time(), sim.steps())) {
+        result.ok = false;
+        result.failure = diag;
+        break;
+      }
+      if (auto diag = leaflet_crossing_diagnosis(sim)) {
         result.ok = false;
         result.failure = diag;
         break;
@@ -319,7 +348,9 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   if (valve) {
     m["valve"] = valve->metrics(probes);
     m["valve"]["stopped_when_averaging_complete"] = averaging_complete;
+    m["valve"]["leaflet_crossings"] = sim.crossings().total();
   }
+  if (leaflet_series) m["leaflets"] = leaflet_series->metrics(sim, leaflets_csv);
   if (reference) {
     json r;
     r["solution"] = reference->name;
@@ -370,6 +401,7 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   if (write) {
     probes.write_csv(out / "probes.csv");
     if (reference) write_text_atomic(out / "profiles.csv", profiles_csv);
+    if (leaflet_series) write_text_atomic(out / "leaflets.csv", leaflets_csv);
     if (valve) valve->write(out);
     if (result.failure) {
       write_particles_vtp(out / "last_valid.vtp", last_valid, last_valid_time);

@@ -133,11 +133,11 @@ void resolve_valve(const Scene& s, DerivedParameters& d) {
 // scene's input through EA = 2 k_b l, EI = 2 k_a l (membrane/chain_stiffness.hpp),
 // and the chain's own stability limit (its stiffest bead: membrane::stable_time_step,
 // with a factor 1/2) with the chain steps one fluid step of dt needs.
-MembraneDerived resolve_membrane(const Scene& s, double dx, double dt) {
+MembraneDerived resolve_membrane(const Scene& s, double dx, double dt, double u_max) {
   using namespace membrane;
   const MembraneSpec& m = s.membrane;
   MembraneDerived r;
-  const double L = s.valve.leaflet_length, t = s.valve.leaflet_thickness;
+  const double L = s.valve.leaflet_length, t = m.thickness.value_or(s.valve.leaflet_thickness);
   r.free_beads = std::max(2, static_cast<int>(std::lround(L / dx - 0.5)));
   r.spacing = L / (r.free_beads + 0.5);
   BeamSection sec;
@@ -163,11 +163,27 @@ MembraneDerived resolve_membrane(const Scene& s, double dx, double dt) {
   r.thickness_equivalent = pe.thickness;
   r.modulus_equivalent = pe.youngs_modulus;
   r.solid_density = m.density.value_or(s.fluid.density);
-  r.mass_per_length = r.solid_density * t;
+  r.mass_per_length = r.solid_density * pe.thickness;  // the plate the chain stands for (d = t unless k_b, k_a are given)
   r.frequency_vacuum = exact::cantilever_first_frequency(r.EI, r.mass_per_length, L);
   const ClampedChainSpec spec{0, 0, 0, r.free_beads, r.spacing, r.mass_per_length, k, 0};
   r.dt_limit = 0.5 * stable_time_step(clamped_chain(spec));
+  const double U = s.forcing.peak_velocity.value_or(u_max), f = s.forcing.frequency, d5 = std::pow(pe.thickness, 5);
+  r.reynolds_peak = s.fluid.density * U * s.channel.half_width / s.fluid.viscosity;
+  r.n_f = s.fluid.density * f * f * d5 / (r.EI / L);
+  r.n_r = r.reynolds_peak * r.n_f;
+  r.contact_distance = s.valve.leaflet_thickness + dx;
+  r.wall_clearance = 0.5 * s.valve.leaflet_thickness + dx;
+  const double bead_mass = r.mass_per_length * r.spacing, v = 2.0 * u_max;
+  // The stiffer of: stopping a bead of mass M that arrives at v within r_c / 2,
+  // k_c = 2 M v^2 / r_c^2; and holding it at half overlap against the dynamic
+  // pressure rho v^2 on its spacing l, 2 k_c (r_c / 2) = rho v^2 l.
+  r.contact_stiffness = std::max(2.0 * bead_mass * v * v / (r.contact_distance * r.contact_distance),
+                                 s.fluid.density * v * v * r.spacing / r.contact_distance);
+  // The contact spring's own step limit 2 / omega, omega^2 = 2 k_c / M (with the same
+  // factor 1/2), where it is tighter than the chain's.
+  r.dt_limit = std::min(r.dt_limit, 0.5 * 2.0 / std::sqrt(2.0 * r.contact_stiffness / bead_mass));
   r.substeps = std::max(1, static_cast<int>(std::ceil(dt / r.dt_limit - 1e-9)));
+  r.step_limited_by = r.substeps > 1 ? "chain" : "fluid";
   return r;
 }
 
@@ -344,7 +360,7 @@ ResolvedScene resolve(const Scene& scene) {
   d.transport_pressure = d.transport_factor * s.fluid.density * d.sound_speed * d.sound_speed *
                          std::max(1.0, d.dt_acoustic / d.dt);
   if (s.geometry == GeometryKind::valve && s.membrane.model == MembraneModel::mass_spring)
-    d.membrane = resolve_membrane(s, d.dx, d.dt);
+    d.membrane = resolve_membrane(s, d.dx, d.dt, d.u_max);
   d.steps = static_cast<long long>(std::ceil(s.run.end_time / d.dt - 1e-9));
   d.cost_particle_steps = static_cast<double>(d.steps) * static_cast<double>(d.n_fluid + d.n_wall);
   d.probe_interval = s.output.probe_interval > 0 ? s.output.probe_interval : s.run.end_time / 1000.0;

@@ -18,10 +18,23 @@ struct MembraneDerived {
   double thickness_equivalent = 0; // sqrt(12 k_a / k_b) [m]: the plate the chain represents
   double modulus_equivalent = 0;   // E' = EA / d [Pa] (plane strain: E / (1 - nu^2))
   double solid_density = 0;      // [kg/m^3]
-  double mass_per_length = 0;    // rho_s t [kg/m^2]
+  double mass_per_length = 0;    // rho_s d [kg/m^2], d = sqrt(12 k_a / k_b)
   double frequency_vacuum = 0;   // first natural frequency of the clamped leaflet in vacuum [Hz]
   double dt_limit = 0;           // the chain's own velocity-Verlet step: half of 2 / omega_max [s]
   int substeps = 1;              // chain steps per fluid step: ceil(dt / dt_limit)
+  std::string step_limited_by;   // "fluid" (one chain step per fluid step) or "chain" (sub-cycled)
+  // Contact (membrane/leaflet_coupling.hpp): beads of the two leaflets closer than
+  // r_c = t + dx (room for one fluid row between the faces) repel with
+  // E = k_c (r_c - r)^2, k_c = max(2 M v^2 / r_c^2, rho v^2 l / r_c) with v = 2 u_max:
+  // a bead of mass M arriving at v stops within r_c / 2, and at half overlap the
+  // contact holds the dynamic pressure rho v^2 over the bead's spacing l.
+  // The paper's groups (eqs 3-6) with U the peak velocity (forcing.peak_velocity, else
+  // u_max), f the forcing frequency and d = sqrt(12 k_a / k_b):
+  //   Re = rho U Z / mu,  N_f = rho f^2 d^5 / (F / L),  N_R = Re N_f.
+  double reynolds_peak = 0, n_f = 0, n_r = 0;
+  double contact_distance = 0;   // r_c [m]
+  double wall_clearance = 0;     // bead-wall contact range t/2 + dx: one fluid row between leaflet and wall [m]
+  double contact_stiffness = 0;  // k_c [N/m^2]
   std::string stiffness_source;  // which input gave the stiffness
 };
 

@@ -153,6 +153,12 @@ struct MembraneSpec {
   std::optional<double> flexural_rigidity;  // F = EI per depth [N m]
   double poisson_ratio = 0;                 // nu (with youngs_modulus)
   std::optional<double> density;            // solid density [kg/m^3]; default: the fluid's
+  // Mechanical thickness d of the membrane [m] (with youngs_modulus or flexural_rigidity:
+  // EA = E d, mass rho_s d per area); default: valve.leaflet_thickness. The valve's
+  // thickness is then the leaflet's hydrodynamic thickness only, the plate the fluid is
+  // kept out of (at least a kernel support minus a spacing: like the paper's point
+  // particles, whose thickness comes from their repulsion).
+  std::optional<double> thickness;
 };
 
 struct Scene {

@@ -103,9 +103,10 @@ void read_membrane(const toml::table& root, Scene& s) {
   m.flexural_rigidity = sec.optional_number("flexural_rigidity", Range::open_closed(0, 1e9), "N m");
   m.poisson_ratio = sec.number("poisson_ratio", Range::closed(0, 0.4999), "", 0.0);
   m.density = sec.optional_number("density", Range::open_closed(0, 1e5), "kg/m^3");
+  m.thickness = sec.optional_number("thickness", Range::open_closed(0, 0.1), "m");
   sec.finish();
   if (m.model == MembraneModel::rigid) {
-    if (m.k_bond || m.k_hinge || m.youngs_modulus || m.flexural_rigidity)
+    if (m.k_bond || m.k_hinge || m.youngs_modulus || m.flexural_rigidity || m.thickness)
       throw SceneError("[membrane]: stiffness given for model = \"rigid\"; set model = \"mass_spring\"");
     return;
   }
@@ -116,6 +117,8 @@ void read_membrane(const toml::table& root, Scene& s) {
   if ((m.k_bond.has_value()) != (m.k_hinge.has_value()))
     throw SceneError("[membrane]: k_bond and k_hinge go together (allowed: both > 0)");
   if (m.k_spacing && !m.k_bond) throw SceneError("[membrane].k_spacing: only with k_bond and k_hinge");
+  if (m.thickness && m.k_bond)
+    throw SceneError("[membrane].thickness: not with k_bond and k_hinge (the chain's thickness is sqrt(12 k_a/k_b))");
 }
 
 void read_forcing(const toml::table& root, Scene& s) {

@@ -228,6 +228,13 @@ std::string describe(const ResolvedScene& rs) {
                      m.substeps > 1 ? fmt::format("{} chain sub-steps per fluid step (the chain's limit is active)",
                                                   m.substeps)
                                     : std::string("one chain step per fluid step (the fluid's limit is active)")));
+    line(fmt::format("                  groups (U = {:.4g} m/s, f = {:g} Hz, d = {:.4g} m): Re = {:.5g}, N_f = {:.5g}, "
+                     "N_R = Re N_f = {:.5g}",
+                     s.forcing.peak_velocity.value_or(d.u_max), s.forcing.frequency, m.thickness_equivalent,
+                     m.reynolds_peak, m.n_f, m.n_r));
+    line(fmt::format("                  contact: r_c = t + dx = {:.4g} m, k_c = {:.4g} N/m^2, "
+                     "wall clearance t/2 + dx = {:.4g} m",
+                     m.contact_distance, m.contact_stiffness, m.wall_clearance));
   }
   if (s.averaging.enabled)
     line(fmt::format("  averaging       window {:g} s from {}, samples every {:.4g} s", s.averaging.window,

@@ -22,6 +22,11 @@
 // It is exact for the parabolic near-wall profiles of Poiseuille and Womersley flow.
 // Wall particles without a single wall normal (leaflets, with fluid on both sides;
 // marked by a negative depth) keep the Shepard extrapolation.
+//
+// Moving walls (flexible leaflets' copies, membrane/leaflet_coupling.hpp) carry their
+// velocity v_w in vx, vy and their acceleration a_w in bx, by (both zero for fixed
+// walls). The extension is then made in the wall's frame: u(n) = v_w + A n + B n^2,
+// with the fit on u_f - v_w and B = -(g - a_w)_t / (2 nu), and u_w = v_w + u(-d_w).
 #include "neighbors/pair_visitor.hpp"
 #include "sph/tait_eos.hpp"
 #include "sph/terms.hpp"
@@ -47,8 +52,10 @@ class GeneralizedWall final : public PhysicsTerm {
       double sw = 0, sp = 0, svx = 0, svy = 0, srx = 0, sry = 0;
       // Quadratic extension: wall normal, depth, B = -g_t / (2 nu), and the A sums.
       const double nx = ps.wall_nx[w], ny = ps.wall_ny[w], depth = ps.wall_depth[w];
-      const double gn = ctx.gx * nx + ctx.gy * ny;
-      const double Bx = -(ctx.gx - gn * nx) / (2.0 * nu_), By = -(ctx.gy - gn * ny) / (2.0 * nu_);
+      const double vwx = ps.vx[w], vwy = ps.vy[w];                    // wall velocity
+      const double gx = ctx.gx - ps.bx[w], gy = ctx.gy - ps.by[w];    // g - a_w
+      const double gn = gx * nx + gy * ny;
+      const double Bx = -(gx - gn * nx) / (2.0 * nu_), By = -(gy - gn * ny) / (2.0 * nu_);
       double swa = 0, sax = 0, say = 0;
       for_each_in_support(ps, ctx.neighbors, w, rc2, [&](std::uint32_t f, double dx, double dy, double r2) {
         const double W = k_.W(std::sqrt(r2));
@@ -61,26 +68,27 @@ class GeneralizedWall final : public PhysicsTerm {
         const double nf = -(dx * nx + dy * ny) - depth;  // distance of f from the wall surface
         if (quadratic_ && depth >= 0 && nf > 0) {
           swa += W * nf * nf;
-          sax += W * nf * (ps.ux[f] - Bx * nf * nf);
-          say += W * nf * (ps.uy[f] - By * nf * nf);
+          sax += W * nf * (ps.ux[f] - vwx - Bx * nf * nf);
+          say += W * nf * (ps.uy[f] - vwy - By * nf * nf);
         }
       });
-      // Fixed walls: v_w = a_w = 0.
       if (sw > 0) {
-        ps.p[w] = (sp + ctx.gx * srx + ctx.gy * sry) / sw;
+        ps.p[w] = (sp + gx * srx + gy * sry) / sw;
         if (quadratic_ && depth >= 0 && swa > n_min2_ * sw) {
-          ps.ux[w] = -sax / swa * depth + Bx * depth * depth;
-          ps.uy[w] = -say / swa * depth + By * depth * depth;
+          ps.ux[w] = vwx + (-sax / swa * depth + Bx * depth * depth);
+          ps.uy[w] = vwy + (-say / swa * depth + By * depth * depth);
         } else {
-          ps.ux[w] = -svx / sw;
-          ps.uy[w] = -svy / sw;
+          ps.ux[w] = 2.0 * vwx - svx / sw;
+          ps.uy[w] = 2.0 * vwy - svy / sw;
         }
       } else {
         ps.p[w] = eos_.p_background;
-        ps.ux[w] = ps.uy[w] = 0.0;
+        ps.ux[w] = vwx;
+        ps.uy[w] = vwy;
       }
       ps.rho[w] = eos_.density(ps.p[w]);
-      ps.wx[w] = ps.wy[w] = 0.0;
+      ps.wx[w] = vwx;
+      ps.wy[w] = vwy;
     }
   }
 

@@ -5,6 +5,12 @@
 // the gradient exact for quadratic / linear fields on a full lattice (the plain
 // operators are off by C0 - 1, -2.6 % for Wendland C2 at 2.6 dx) and, being
 // symmetric in i and j, keeps momentum exactly conserved.
+//
+// With flexible leaflets the term also gives every leaflet copy the fluid's force on
+// it, evaluated from the copy's side with the same pair term and the same operands
+// (so each pair's two forces are exact opposites), stored as an acceleration
+//   a_w = -(1/m_w) sum_f m_f a_{f<-w}
+// in the copy's ax, ay (membrane/leaflet_coupling.hpp sums m_w a_w onto the beads).
 #include "neighbors/pair_visitor.hpp"
 #include "sph/pair_momentum.hpp"
 #include "sph/terms.hpp"
@@ -17,7 +23,8 @@ namespace {
 template <class Kernel>
 class SphFluid final : public PhysicsTerm {
  public:
-  SphFluid(Kernel k, double mu, bool normalize) : k_(k), mu_(mu), normalize_(normalize) {}
+  SphFluid(Kernel k, double mu, bool normalize, bool moving_leaflets)
+      : k_(k), mu_(mu), normalize_(normalize), moving_leaflets_(moving_leaflets) {}
   std::string name() const override { return "sph_fluid"; }
 
   void apply(ParticleSet& ps, const StepContext& ctx) override {
@@ -47,20 +54,42 @@ class SphFluid final : public PhysicsTerm {
       ps.ax[i] += ax;
       ps.ay[i] += ay;
     }
+    if (!moving_leaflets_) return;
+#pragma omp parallel for schedule(static)
+    for (std::size_t w = 0; w < n; ++w) {
+      if (ps.phase[w] != Phase::wall || ps.face[w] == 0.0) continue;
+      const double rhow = rho[w], p_rho2_w = p[w] / (rhow * rhow);
+      double fx = 0, fy = 0;
+      for_each_in_support(ps, ctx.neighbors, w, rc2, [&](std::uint32_t f, double dx, double dy, double r2) {
+        // The fluid particle's pair term with the copy, as the fluid loop computes it
+        // (r_f - r_w = -(dx, dy)).
+        const double F0 = k_.F(std::sqrt(r2));
+        const double F = normalize_ ? 2.0 * F0 / (C[f] + C[w]) : F0;
+        const double rhof = rho[f];
+        const auto a = pair_momentum(F, -dx, -dy, p[f] / (rhof * rhof), p_rho2_w, m[w], rhof, rhow, ux[f] - ux[w],
+                                     uy[f] - uy[w], mu_);
+        fx -= m[f] * a.ax;
+        fy -= m[f] * a.ay;
+      });
+      ps.ax[w] = fx / m[w];
+      ps.ay[w] = fy / m[w];
+    }
   }
 
  private:
   Kernel k_;
   double mu_;
   bool normalize_;
+  bool moving_leaflets_;
 };
 
 }  // namespace
 
 std::unique_ptr<PhysicsTerm> make_sph_fluid(const ResolvedScene& rs) {
   return with_kernel(rs.scene.numerics.kernel, rs.derived.support, [&](auto k) -> std::unique_ptr<PhysicsTerm> {
-    return std::make_unique<SphFluid<decltype(k)>>(k, rs.scene.fluid.viscosity,
-                                                   rs.scene.numerics.gradient_normalization);
+    return std::make_unique<SphFluid<decltype(k)>>(
+        k, rs.scene.fluid.viscosity, rs.scene.numerics.gradient_normalization,
+        rs.scene.membrane.model == MembraneModel::mass_spring);
   });
 }
 

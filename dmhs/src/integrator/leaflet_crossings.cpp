@@ -1,0 +1,66 @@
+#include "integrator/leaflet_crossings.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace dmhs {
+
+namespace {
+
+/// Squared distance of (x, y) from the centre line of f (curved or straight); points
+/// farther than `reach` from a curved line's bounding box are rejected first (infinity).
+double centre_line_distance2(const LeafletFrame& f, double x, double y, double period, double reach) {
+  if (!f.px.empty()) {
+    const double ux = f.px[0] + periodic_dx(x, f.px[0], period);
+    if (ux < f.xmin - reach || ux > f.xmax + reach || y < f.ymin - reach || y > f.ymax + reach)
+      return std::numeric_limits<double>::infinity();
+    return nearest_on_centre_line(f, ux, y).distance2;
+  }
+  const double dx = periodic_dx(x, f.x0, period), dy = y - f.y0;
+  const double a = std::clamp(dx * f.ex + dy * f.ey, 0.0, f.length);
+  const double rx = dx - a * f.ex, ry = dy - a * f.ey;
+  return rx * rx + ry * ry;
+}
+
+}  // namespace
+
+long long LeafletCrossings::update(const ParticleSet& ps, const std::vector<LeafletFrame>& frames, double t) {
+  std::int32_t max_id = 0;
+  for (auto id : ps.id) max_id = std::max(max_id, id);
+  side_.resize(frames.size());
+  for (auto& s : side_)
+    if (s.size() < static_cast<std::size_t>(max_id) + 1) s.resize(static_cast<std::size_t>(max_id) + 1, -1);
+  long long found = 0;
+  const std::size_t n = ps.size();
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const LeafletFrame& f = frames[k];
+    auto& side = side_[k];
+    const double reach = std::sqrt(reach2_);
+    long long found_k = 0;
+    std::size_t first_at = n;
+#pragma omp parallel for schedule(static) reduction(+ : found_k) reduction(min : first_at)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (ps.phase[i] != Phase::fluid) continue;
+      auto& s = side[static_cast<std::size_t>(ps.id[i])];
+      if (centre_line_distance2(f, ps.x[i], ps.y[i], period_, reach) > reach2_) {
+        s = -1;
+        continue;
+      }
+      const auto face = static_cast<std::int8_t>(nearest_leaflet_face(f, ps.x[i], ps.y[i], period_));
+      const bool through = (s == static_cast<std::int8_t>(LeafletFace::upper) && face == static_cast<std::int8_t>(LeafletFace::lower)) ||
+                           (s == static_cast<std::int8_t>(LeafletFace::lower) && face == static_cast<std::int8_t>(LeafletFace::upper));
+      if (through) {
+        ++found_k;
+        first_at = std::min(first_at, i);
+      }
+      s = face;
+    }
+    if (found_k && !first_) first_ = LeafletCrossing{ps.id[first_at], static_cast<int>(k), ps.x[first_at], ps.y[first_at], t};
+    found += found_k;
+  }
+  total_ += found;
+  return found;
+}
+
+}  // namespace dmhs

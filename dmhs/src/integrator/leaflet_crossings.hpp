@@ -1,0 +1,42 @@
+#pragma once
+// Watch for fluid particles crossing a leaflet. Every step, each fluid particle
+// within one kernel support of a leaflet's centre line is classified by the face
+// nearest to it (neighbors/leaflet_faces.hpp: upper, lower, tip, root); a particle
+// that goes from the upper to the lower face or back without passing round the tip
+// or the root has gone through the leaflet: a crossing. The classification is kept
+// per particle identity, so re-sorting does not disturb it; a particle farther than
+// a support from the line forgets its side (it can only come back round an end).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "neighbors/leaflet_faces.hpp"
+#include "particles/particle_set.hpp"
+
+namespace dmhs {
+
+struct LeafletCrossing {
+  std::int32_t id = 0;   // fluid particle
+  int leaflet = 0;
+  double x = 0, y = 0;   // where it was found on the other side [m]
+  double time = 0;       // [s]
+};
+
+class LeafletCrossings {
+ public:
+  LeafletCrossings(double period, double reach) : period_(period), reach2_(reach * reach) {}
+  /// Classify every fluid particle against `frames` at time t; returns the number of
+  /// new crossings (the first is kept for the diagnosis).
+  long long update(const ParticleSet& ps, const std::vector<LeafletFrame>& frames, double t);
+  long long total() const { return total_; }
+  const std::optional<LeafletCrossing>& first() const { return first_; }
+
+ private:
+  double period_, reach2_;
+  std::vector<std::vector<std::int8_t>> side_;  // per leaflet, per id: -1 far, else LeafletFace
+  long long total_ = 0;
+  std::optional<LeafletCrossing> first_;
+};
+
+}  // namespace dmhs

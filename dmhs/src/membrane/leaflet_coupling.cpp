@@ -1,0 +1,295 @@
+#include "membrane/leaflet_coupling.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace dmhs::membrane {
+
+namespace {
+
+/// Bead normals N_i (unit, left of the chain direction) and their rates dN_i/dt:
+/// with D = X_{i+1} - X_{i-1} (one-sided at the ends) and T = D / |D|,
+///   dT/dt = (D' - T (T . D')) / |D|,   N = (-T_y, T_x),   dN/dt = (-dT_y/dt, dT_x/dt).
+struct BeadNormals {
+  std::vector<double> nx, ny, dnx, dny;
+};
+
+BeadNormals bead_normals(const MassSpringChain& c) {
+  const std::size_t n = c.size();
+  BeadNormals b;
+  b.nx.resize(n);
+  b.ny.resize(n);
+  b.dnx.resize(n);
+  b.dny.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t lo = i == 0 ? 0 : i - 1, hi = i + 1 == n ? n - 1 : i + 1;
+    const double Dx = c.x[hi] - c.x[lo], Dy = c.y[hi] - c.y[lo];
+    const double Vx = c.vx[hi] - c.vx[lo], Vy = c.vy[hi] - c.vy[lo];
+    const double len = std::hypot(Dx, Dy), tx = Dx / len, ty = Dy / len;
+    const double tv = tx * Vx + ty * Vy;
+    const double dtx = (Vx - tx * tv) / len, dty = (Vy - ty * tv) / len;
+    b.nx[i] = -ty;
+    b.ny[i] = tx;
+    b.dnx[i] = -dty;
+    b.dny[i] = dtx;
+  }
+  return b;
+}
+
+}  // namespace
+
+LeafletCoupling::LeafletCoupling(std::vector<MassSpringChain> chains, const std::vector<LeafletFrame>& rest_frames,
+                                 const ParticleSet& ps, LeafletCouplingParams p)
+    : chains_(std::move(chains)), rest_(rest_frames), p_(p) {
+  if (chains_.size() != rest_.size()) throw std::invalid_argument("one rest frame per leaflet chain");
+  if (p_.substeps < 1) throw std::invalid_argument("leaflet coupling needs at least one chain step per fluid step");
+  // Rest arc positions a_i of the beads along their frames.
+  std::vector<std::vector<double>>& bead_a = bead_a_;
+  bead_a.resize(chains_.size());
+  for (std::size_t k = 0; k < chains_.size(); ++k) {
+    const auto& c = chains_[k];
+    const auto& f = rest_[k];
+    for (std::size_t i = 0; i < c.size(); ++i) bead_a[k].push_back((c.x[i] - f.x0) * f.ex + (c.y[i] - f.y0) * f.ey);
+    for (std::size_t i = 1; i < c.size(); ++i)
+      if (!(bead_a[k][i] > bead_a[k][i - 1])) throw std::invalid_argument("leaflet chain not ordered along its frame");
+    ffx_.emplace_back(c.size(), 0.0);
+    ffy_.emplace_back(c.size(), 0.0);
+    std::vector<double> clr(c.size(), p_.wall_clearance);
+    if (p_.walls)
+      for (std::size_t i = 0; i < c.size(); ++i)
+        clr[i] = std::min(clr[i], 0.9 * std::max(0.0, p_.walls->wall_distance(c.x[i], c.y[i])));
+    clearance_.push_back(std::move(clr));
+  }
+  // Anchor every copy: its rest (a, s) and the bead pair that brackets a.
+  int max_id = -1;
+  for (auto id : ps.id) max_id = std::max(max_id, static_cast<int>(id));
+  anchor_.assign(static_cast<std::size_t>(max_id + 1), Anchor{});
+  for (std::size_t q = 0; q < ps.size(); ++q) {
+    if (ps.phase[q] != Phase::wall || ps.face[q] == 0.0) continue;
+    const int k = (static_cast<int>(ps.face[q]) - 1) / 4;
+    if (k < 0 || k >= static_cast<int>(chains_.size())) continue;
+    const auto& f = rest_[static_cast<std::size_t>(k)];
+    const auto& a_b = bead_a[static_cast<std::size_t>(k)];
+    const double dx = periodic_dx(ps.x[q], f.x0, p_.period), dy = ps.y[q] - f.y0;
+    const double a = dx * f.ex + dy * f.ey, s = -dx * f.ey + dy * f.ex;
+    const auto it = std::upper_bound(a_b.begin(), a_b.end(), a);
+    const std::size_t i = static_cast<std::size_t>(
+        std::clamp<std::ptrdiff_t>(it - a_b.begin() - 1, 0, static_cast<std::ptrdiff_t>(a_b.size()) - 2));
+    anchor_[static_cast<std::size_t>(ps.id[q])] = {k, static_cast<int>(i), (a - a_b[i]) / (a_b[i + 1] - a_b[i]), s};
+  }
+  chain_forces();
+}
+
+void LeafletCoupling::chain_forces() {
+  for (auto& c : chains_) internal_forces(c);
+  contacts_ = 0;
+  const double rc = p_.contact_distance, kc = p_.contact_stiffness;
+  if (!(rc > 0 && kc > 0)) return;
+  // Leaflet-leaflet: f_a = 2 k_c (r_c - r) (X_a - X_b) / r, f_b = -f_a.
+  for (std::size_t k = 0; k < chains_.size(); ++k)
+    for (std::size_t m = k + 1; m < chains_.size(); ++m) {
+      auto& A = chains_[k];
+      auto& B = chains_[m];
+      for (std::size_t i = 0; i < A.size(); ++i)
+        for (std::size_t j = 0; j < B.size(); ++j) {
+          if (A.fixed[i] && B.fixed[j]) continue;
+          const double dx = A.x[i] - B.x[j], dy = A.y[i] - B.y[j], r = std::hypot(dx, dy);
+          if (r >= rc || r == 0) continue;
+          const double f = 2.0 * kc * (rc - r) / r;
+          A.fx[i] += f * dx;
+          A.fy[i] += f * dy;
+          B.fx[j] -= f * dx;
+          B.fy[j] -= f * dy;
+          ++contacts_;
+        }
+    }
+  // Leaflet-wall: the same law against the wall distance d, along its gradient.
+  if (!p_.walls) return;
+  const double e = 1e-3 * rc;
+  for (std::size_t k = 0; k < chains_.size(); ++k) {
+    auto& c = chains_[k];
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (c.fixed[i]) continue;
+      const double d = p_.walls->wall_distance(c.x[i], c.y[i]), clr = clearance_[k][i];
+      if (d >= clr) continue;
+      const double gx = (p_.walls->wall_distance(c.x[i] + e, c.y[i]) - p_.walls->wall_distance(c.x[i] - e, c.y[i])) / (2 * e);
+      const double gy = (p_.walls->wall_distance(c.x[i], c.y[i] + e) - p_.walls->wall_distance(c.x[i], c.y[i] - e)) / (2 * e);
+      const double g = std::hypot(gx, gy);
+      if (g == 0) continue;
+      const double f = 2.0 * kc * (clr - d) / g;
+      c.fx[i] += f * gx;
+      c.fy[i] += f * gy;
+      ++contacts_;
+    }
+  }
+}
+
+void LeafletCoupling::kick(double h) {
+  for (std::size_t k = 0; k < chains_.size(); ++k) {
+    auto& c = chains_[k];
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (c.fixed[i]) continue;
+      c.vx[i] += h * ffx_[k][i] / c.mass[i];
+      c.vy[i] += h * ffy_[k][i] / c.mass[i];
+    }
+  }
+}
+
+void LeafletCoupling::advance(double dt) {
+  const double h = dt / p_.substeps;
+  for (int s = 0; s < p_.substeps; ++s) {
+    for (auto& c : chains_)
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        if (c.fixed[i]) continue;
+        const double q = 0.5 * h / c.mass[i];
+        c.vx[i] += q * c.fx[i];
+        c.vy[i] += q * c.fy[i];
+        c.x[i] += h * c.vx[i];
+        c.y[i] += h * c.vy[i];
+      }
+    chain_forces();
+    for (auto& c : chains_)
+      for (std::size_t i = 0; i < c.size(); ++i) {
+        if (c.fixed[i]) continue;
+        const double q = 0.5 * h / c.mass[i];
+        c.vx[i] += q * c.fx[i];
+        c.vy[i] += q * c.fy[i];
+      }
+  }
+}
+
+void LeafletCoupling::place_copies(ParticleSet& ps, double dt) const {
+  std::vector<BeadNormals> normals;
+  for (const auto& c : chains_) normals.push_back(bead_normals(c));
+  const std::size_t n = ps.size();
+  const double L = p_.period;
+#pragma omp parallel for schedule(static)
+  for (std::size_t q = 0; q < n; ++q) {
+    if (ps.phase[q] != Phase::wall || ps.face[q] == 0.0) continue;
+    const Anchor& an = anchor_[static_cast<std::size_t>(ps.id[q])];
+    if (an.leaflet < 0) continue;
+    const std::size_t k = static_cast<std::size_t>(an.leaflet);
+    const auto& c = chains_[k];
+    const auto& N = normals[k];
+    const std::size_t i = static_cast<std::size_t>(an.bead), j = i + 1;
+    const double w0 = 1.0 - an.w, w1 = an.w, s = an.s;
+    double x = w0 * (c.x[i] + s * N.nx[i]) + w1 * (c.x[j] + s * N.nx[j]);
+    x = std::fmod(x, L);
+    if (x < 0) x += L;
+    ps.x[q] = x;
+    ps.y[q] = w0 * (c.y[i] + s * N.ny[i]) + w1 * (c.y[j] + s * N.ny[j]);
+    // Bead velocity predicted to the end of the step (the fluid's half kick to come)
+    // and bead acceleration from all forces; fixed beads neither move nor accelerate.
+    auto vel = [&](std::size_t b, bool ycomp) {
+      if (c.fixed[b]) return 0.0;
+      const double v = ycomp ? c.vy[b] : c.vx[b], f = ycomp ? ffy_[k][b] : ffx_[k][b];
+      return v + 0.5 * dt * f / c.mass[b];
+    };
+    auto acc = [&](std::size_t b, bool ycomp) {
+      if (c.fixed[b]) return 0.0;
+      return ((ycomp ? c.fy[b] : c.fx[b]) + (ycomp ? ffy_[k][b] : ffx_[k][b])) / c.mass[b];
+    };
+    ps.vx[q] = w0 * (vel(i, false) + s * N.dnx[i]) + w1 * (vel(j, false) + s * N.dnx[j]);
+    ps.vy[q] = w0 * (vel(i, true) + s * N.dny[i]) + w1 * (vel(j, true) + s * N.dny[j]);
+    ps.bx[q] = accelerate_ ? w0 * acc(i, false) + w1 * acc(j, false) : 0.0;
+    ps.by[q] = accelerate_ ? w0 * acc(i, true) + w1 * acc(j, true) : 0.0;
+  }
+}
+
+void LeafletCoupling::gather_fluid_forces(const ParticleSet& ps) {
+  for (std::size_t k = 0; k < chains_.size(); ++k) {
+    std::fill(ffx_[k].begin(), ffx_[k].end(), 0.0);
+    std::fill(ffy_[k].begin(), ffy_[k].end(), 0.0);
+  }
+  for (std::size_t q = 0; q < ps.size(); ++q) {
+    if (ps.phase[q] != Phase::wall || ps.face[q] == 0.0) continue;
+    const Anchor& an = anchor_[static_cast<std::size_t>(ps.id[q])];
+    if (an.leaflet < 0) continue;
+    const std::size_t k = static_cast<std::size_t>(an.leaflet), i = static_cast<std::size_t>(an.bead);
+    const double Fx = ps.m[q] * ps.ax[q], Fy = ps.m[q] * ps.ay[q];
+    ffx_[k][i] += (1.0 - an.w) * Fx;
+    ffy_[k][i] += (1.0 - an.w) * Fy;
+    ffx_[k][i + 1] += an.w * Fx;
+    ffy_[k][i + 1] += an.w * Fy;
+  }
+}
+
+std::vector<LeafletFrame> LeafletCoupling::frames() const {
+  std::vector<LeafletFrame> out = rest_;
+  for (std::size_t k = 0; k < chains_.size(); ++k) {
+    const auto& c = chains_[k];
+    const auto& a = bead_a_[k];
+    // The root of the centre line (a = 0) on the bead pair that brackets it, then the
+    // beads beyond it up to the tip.
+    const auto it = std::upper_bound(a.begin(), a.end(), 0.0);
+    const std::size_t i = static_cast<std::size_t>(
+        std::clamp<std::ptrdiff_t>(it - a.begin() - 1, 0, static_cast<std::ptrdiff_t>(a.size()) - 2));
+    const double w = (0.0 - a[i]) / (a[i + 1] - a[i]);
+    std::vector<double> px{(1 - w) * c.x[i] + w * c.x[i + 1]}, py{(1 - w) * c.y[i] + w * c.y[i + 1]};
+    for (std::size_t b = 0; b < c.size(); ++b)
+      if (a[b] > 0) {
+        px.push_back(c.x[b]);
+        py.push_back(c.y[b]);
+      }
+    out[k].set_centre_line(std::move(px), std::move(py));
+    out[k].cut_through = true;
+  }
+  return out;
+}
+
+std::array<double, 2> LeafletCoupling::fluid_force(std::size_t k) const {
+  std::array<double, 2> f{0, 0};
+  for (std::size_t i = 0; i < chains_[k].size(); ++i)
+    if (!chains_[k].fixed[i]) {
+      f[0] += ffx_[k][i];
+      f[1] += ffy_[k][i];
+    }
+  return f;
+}
+
+std::array<double, 2> LeafletCoupling::momentum() const {
+  std::array<double, 2> p{0, 0};
+  for (const auto& c : chains_)
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if (!c.fixed[i]) {
+        p[0] += c.mass[i] * c.vx[i];
+        p[1] += c.mass[i] * c.vy[i];
+      }
+  return p;
+}
+
+double LeafletCoupling::minimum_gap() const {
+  double g = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < chains_.size(); ++k)
+    for (std::size_t m = k + 1; m < chains_.size(); ++m)
+      for (std::size_t i = 0; i < chains_[k].size(); ++i)
+        for (std::size_t j = 0; j < chains_[m].size(); ++j)
+          g = std::min(g, std::hypot(chains_[k].x[i] - chains_[m].x[j], chains_[k].y[i] - chains_[m].y[j]));
+  return g;
+}
+
+std::vector<double> LeafletCoupling::state() const {
+  std::vector<double> s;
+  for (std::size_t k = 0; k < chains_.size(); ++k)
+    for (const auto* v : {&chains_[k].x, &chains_[k].y, &chains_[k].vx, &chains_[k].vy, &ffx_[k], &ffy_[k]})
+      s.insert(s.end(), v->begin(), v->end());
+  return s;
+}
+
+void LeafletCoupling::set_state(const std::vector<double>& s) {
+  std::size_t need = 0;
+  for (const auto& c : chains_) need += 6 * c.size();
+  if (s.size() != need) throw std::runtime_error("checkpoint: leaflet state does not match the scene's chains");
+  std::size_t o = 0;
+  for (std::size_t k = 0; k < chains_.size(); ++k)
+    for (auto* v : {&chains_[k].x, &chains_[k].y, &chains_[k].vx, &chains_[k].vy, &ffx_[k], &ffy_[k]}) {
+      std::copy(s.begin() + static_cast<std::ptrdiff_t>(o), s.begin() + static_cast<std::ptrdiff_t>(o + v->size()),
+                v->begin());
+      o += v->size();
+    }
+  chain_forces();
+}
+
+}  // namespace dmhs::membrane

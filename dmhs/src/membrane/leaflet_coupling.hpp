@@ -1,0 +1,107 @@
+#pragma once
+// Two-way coupling of flexible leaflets (bead chains, membrane/mass_spring_chain.hpp)
+// with the SPH fluid.
+//
+// What the fluid sees. A leaflet's copies (wall particles with a face code,
+// particles/valve_particles.hpp) ride on its chain. A copy at (a, s) in the rest
+// frame (a along the centre line from the root, s across, left of root-to-tip
+// positive) sits at
+//     r = (1 - w) (X_i + s N_i) + w (X_{i+1} + s N_{i+1}),
+// where beads i and i+1 bracket the arc position a at rest (w the fraction between
+// them; before the first and beyond the last bead the end pair is extrapolated), X
+// the bead positions and N the bead normals: the unit normal of X_{i+1} - X_{i-1}
+// (one-sided at the ends). Its velocity is the same combination of V_i + s dN_i/dt,
+// its acceleration that of the beads' accelerations: the copy is a moving wall
+// particle whose ghost pressure and ghost velocity follow (sph/generalized_wall.cpp).
+//
+// What the leaflet feels. The fluid's pressure and viscous force on a copy is the
+// exact opposite of the copy's force on each of its fluid neighbours (sph_fluid.cpp
+// evaluates the same pair term from the copy's side). It goes to beads i and i+1
+// with the weights 1 - w and w, which sum to one: the total momentum of fluid and
+// beads is conserved to round-off (fixed beads, the clamp, pass theirs to the wall).
+//
+// Time stepping (integrator/simulation.cpp): the fluid force kicks the beads by dt/2
+// before and after the fluid's step, as the fluid's own kicks; between the kicks the
+// chain's internal and contact forces advance it by `substeps` velocity-Verlet steps
+// of dt / substeps (sub-cycling where the chain's own stability limit is below dt).
+//
+// Contact. Beads of different leaflets closer than the contact distance r_c repel,
+//     E = k_c (r_c - r)^2   for r < r_c,
+// with no attraction (leaflets that touch do not stick) and no friction (they can
+// slide over each other); a bead closer to the channel-and-chamber wall than its
+// clearance (the smaller of wall_clearance and 0.9 times its rest distance) is
+// pushed off the wall by the same law.
+#include <array>
+#include <vector>
+
+#include "geometry/valve_geometry.hpp"
+#include "membrane/mass_spring_chain.hpp"
+#include "neighbors/leaflet_faces.hpp"
+#include "particles/particle_set.hpp"
+
+namespace dmhs::membrane {
+
+struct LeafletCouplingParams {
+  double contact_distance = 0;   // r_c [m]
+  double contact_stiffness = 0;  // k_c [N/m^2 per depth: J/m per m^2]
+  double wall_clearance = 0;     // bead-wall contact range [m] (capped at 0.9 x the rest distance)
+  int substeps = 1;              // chain steps per fluid step
+  double period = 0;             // periodic length along x [m]
+  const ValveGeometry* walls = nullptr;  // wall contact against these walls (null: none)
+};
+
+class LeafletCoupling {
+ public:
+  /// `chains[k]` must lie straight along `rest_frames[k]` (its rest shape); the copies
+  /// of leaflet k in `ps` (face codes) are anchored to it from their rest positions.
+  LeafletCoupling(std::vector<MassSpringChain> chains, const std::vector<LeafletFrame>& rest_frames,
+                  const ParticleSet& ps, LeafletCouplingParams p);
+
+  /// V += h F_fluid / M on the free beads (a half kick: h = dt / 2).
+  void kick(double h);
+  /// Internal and contact forces over dt in `substeps` velocity-Verlet steps.
+  void advance(double dt);
+  /// Positions, velocities (vx, vy: the end-of-step prediction V + dt/2 F_fluid / M)
+  /// and accelerations (bx, by) of every copy from its beads; wall particles' wx, wy
+  /// are set by the wall term from vx, vy.
+  void place_copies(ParticleSet& ps, double dt) const;
+  /// Sum the fluid's force on the copies (ax, ay times the copy's mass) onto the beads.
+  void gather_fluid_forces(const ParticleSet& ps);
+
+  /// Curved frames following the chains (cut_through set), for the neighbour search.
+  std::vector<LeafletFrame> frames() const;
+  const std::vector<MassSpringChain>& chains() const { return chains_; }
+  /// Fluid force on the free beads of leaflet k, summed [N/m].
+  std::array<double, 2> fluid_force(std::size_t k) const;
+  /// Momentum of the free beads [kg m/s per depth].
+  std::array<double, 2> momentum() const;
+  /// Smallest distance between beads of different leaflets [m] (the opening).
+  double minimum_gap() const;
+  int substeps() const { return p_.substeps; }
+  /// Contact forces acted in the last step.
+  long long contact_events() const { return contacts_; }
+
+  /// Bead state for checkpoints (positions, velocities, fluid forces), and back.
+  std::vector<double> state() const;
+  void set_state(const std::vector<double>& s);
+
+ private:
+  struct Anchor {
+    int leaflet = -1;  // -1: not a copy
+    int bead = 0;      // first bead of the bracketing pair
+    double w = 0, s = 0;
+  };
+  void chain_forces();  // internal + contact into fx, fy
+
+  std::vector<MassSpringChain> chains_;
+  std::vector<LeafletFrame> rest_;
+  std::vector<Anchor> anchor_;  // by particle id
+  std::vector<std::vector<double>> bead_a_;     // rest arc position of each bead [m]
+  std::vector<std::vector<double>> ffx_, ffy_;  // fluid force on each bead [N/m]
+  std::vector<std::vector<double>> clearance_;  // wall-contact range of each bead [m]
+  LeafletCouplingParams p_;
+  long long contacts_ = 0;
+  bool accelerate_ = false;
+};
+
+}  // namespace dmhs::membrane

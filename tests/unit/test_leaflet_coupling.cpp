@@ -1,0 +1,289 @@
+// Checks of the fluid-leaflet coupling (membrane/leaflet_coupling.hpp) and of the
+// pieces that keep fluid and leaflets apart:
+//  * momentum: a free leaflet (no clamp) in a closed box of fluid (periodic in x,
+//    free surfaces, no walls, no body force) exchanges momentum with the fluid only
+//    through the pair forces and their exact opposites, so the total momentum of
+//    fluid and beads must stay what it was to round-off;
+//  * the copies follow the chain: on a bent chain each copy keeps its offset s from
+//    the centre line along the local normal;
+//  * contact: two leaflets driven at each other stop short of touching and part
+//    again without sticking (elastic rebound);
+//  * sub-cycling: a chain whose own stability limit is below the fluid step stays
+//    bounded only with the sub-steps the resolver derives;
+//  * crossings: a particle going through a leaflet is counted, one going round its
+//    tip is not; fluid pairs across the centre line are cut from the neighbour list.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "integrator/leaflet_crossings.hpp"
+#include "integrator/simulation.hpp"
+#include "membrane/leaflet_coupling.hpp"
+#include "neighbors/leaflet_faces.hpp"
+#include "scene/scene_reader.hpp"
+
+using namespace dmhs;
+using namespace dmhs::membrane;
+
+namespace {
+
+/// A free (unclamped) straight chain along +x from x0 at height y0: beads at x0 + i l.
+MassSpringChain free_chain(double x0, double y0, int beads, double l, double mass_per_length, ChainStiffness k) {
+  MassSpringChain c;
+  c.k = k;
+  for (int i = 0; i < beads; ++i) {
+    c.x.push_back(x0 + i * l);
+    c.y.push_back(y0);
+  }
+  const std::size_t n = c.x.size();
+  c.vx.assign(n, 0.0);
+  c.vy.assign(n, 0.0);
+  c.fx.assign(n, 0.0);
+  c.fy.assign(n, 0.0);
+  c.mass.assign(n, mass_per_length * l);
+  c.mass.front() = c.mass.back() = 0.5 * mass_per_length * l;
+  c.fixed.assign(n, 0);
+  c.bond_rest.assign(n - 1, l);
+  c.hinge_rest.assign(n - 2, 0.0);
+  return c;
+}
+
+/// Fluid on the lattice of spacing dx in [0, Lx) x [-H, H] around a plate of thickness
+/// 2 dx from x = a0 to a0 + Lp on y = 0, with one copy per face of every plate site
+/// (upper, lower; tip and root within `reach` of the ends) as the valve builder does.
+ParticleSet box_with_plate(double dx, double Lx, double H, double a0, double Lp, double rho0, int layers) {
+  ParticleSet ps;
+  const double h = dx, reach = layers * dx;
+  auto add = [&](double x, double y, Phase ph, double face, double nx, double ny, double depth) {
+    const std::size_t k = ps.size();
+    ps.resize(k + 1);
+    ps.x[k] = x;
+    ps.y[k] = y;
+    ps.m[k] = rho0 * dx * dx;
+    ps.rho[k] = rho0;
+    ps.moment[k] = 1.0;
+    ps.phase[k] = ph;
+    ps.face[k] = face;
+    ps.wall_nx[k] = nx;
+    ps.wall_ny[k] = ny;
+    ps.wall_depth[k] = depth;
+    ps.id[k] = static_cast<std::int32_t>(k);
+  };
+  const int nx = static_cast<int>(std::lround(Lx / dx)), ny = static_cast<int>(std::lround(2 * H / dx));
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const double x = (i + 0.5) * dx, y = -H + (j + 0.5) * dx;
+      if (std::abs(y) < h && x > a0 - 0.5 * dx && x < a0 + Lp + 0.5 * dx) continue;  // the plate
+      add(x, y, Phase::fluid, 0, 0, 0, 0);
+    }
+  const int ns = static_cast<int>(std::lround(Lp / dx));
+  for (int i = 0; i < ns; ++i)
+    for (double s : {-0.5 * dx, 0.5 * dx}) {
+      const double a = (i + 0.5) * dx, x = a0 + a;
+      add(x, s, Phase::wall, leaflet_face_code(0, LeafletFace::upper), 0, 1, h - s);
+      add(x, s, Phase::wall, leaflet_face_code(0, LeafletFace::lower), 0, -1, h + s);
+      if (a > Lp - reach) add(x, s, Phase::wall, leaflet_face_code(0, LeafletFace::tip), 0, 0, -1);
+      if (a < reach) add(x, s, Phase::wall, leaflet_face_code(0, LeafletFace::root), 0, 0, -1);
+    }
+  return ps;
+}
+
+ResolvedScene box_scene() {
+  // The plane channel's numbers at 0.2 m/s (Womersley-free), no forcing.
+  ResolvedScene rs = resolve(read_scene_file(std::string(DMHS_SCENES) + "/poiseuille.toml",
+                                             {"forcing.acceleration=0", "resolution.particles_across=20",
+                                              "numerics.max_velocity=0.3"}));
+  rs.scene.membrane.model = MembraneModel::mass_spring;  // the fluid term gives the copies their reaction
+  return rs;
+}
+
+}  // namespace
+
+TEST(LeafletCoupling, TotalMomentumOfFluidAndFreeLeafletIsConservedToRoundOff) {
+  ResolvedScene rs = box_scene();
+  const double dx = rs.derived.dx, Lx = rs.derived.length, H = rs.scene.channel.half_width;
+  const double a0 = 0.3 * Lx, Lp = 0.4 * Lx, rho0 = rs.scene.fluid.density;
+  ParticleSet ps = box_with_plate(dx, Lx, H, a0, Lp, rho0, rs.derived.wall_layers);
+  // A seeded random velocity field in the fluid and a transverse kick to the leaflet.
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double U = 0.1;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.phase[i] == Phase::fluid) {
+      ps.vx[i] = ps.ux[i] = ps.wx[i] = U * (std::sin(2 * M_PI * ps.y[i] / H) + 0.3 * n01(rng));
+      ps.vy[i] = ps.uy[i] = ps.wy[i] = 0.3 * U * n01(rng);
+    }
+  const int beads = static_cast<int>(std::lround(Lp / dx)) + 1;
+  // A soft leaflet of the plate's size, denser than the fluid displaced (1/4 of it).
+  MassSpringChain c = free_chain(a0, 0.0, beads, Lp / (beads - 1), 0.25 * rho0 * 2 * dx, {200.0, 1e-5});
+  for (std::size_t i = 0; i < c.size(); ++i) c.vy[i] = 0.5 * U * std::sin(M_PI * static_cast<double>(i) / (beads - 1));
+  LeafletCouplingParams p;
+  p.period = Lx;
+  p.substeps = 2;
+  const auto frame = straight_leaflet_frame(a0, 0.0, 1.0, 0.0, Lp);
+  LeafletCoupling coupling({c}, {frame}, ps, p);
+  Simulation sim(rs, std::move(ps), std::move(coupling));
+  const auto p0 = sim.momentum();
+  // Scale of the momentum that is moving about: sum of |m v|.
+  double scale = 0;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    if (sim.particles().phase[i] == Phase::fluid)
+      scale += sim.particles().m[i] * std::hypot(sim.particles().vx[i], sim.particles().vy[i]);
+  double exchanged = 0;  // momentum the fluid gave the leaflet, to show the test has teeth
+  const auto q0 = sim.leaflets()->momentum();
+  for (int s = 0; s < 300; ++s) {
+    sim.step(rs.derived.dt);
+    const auto q = sim.leaflets()->momentum();
+    exchanged = std::max(exchanged, std::hypot(q[0] - q0[0], q[1] - q0[1]));
+  }
+  const auto p1 = sim.momentum();
+  EXPECT_GT(exchanged, 1e-4 * scale) << "the fluid and the leaflet must actually exchange momentum";
+  EXPECT_LT(std::abs(p1[0] - p0[0]), 1e-12 * scale);
+  EXPECT_LT(std::abs(p1[1] - p0[1]), 1e-12 * scale);
+  // The copies moved with the leaflet.
+  EXPECT_EQ(sim.crossings().total(), 0);
+}
+
+TEST(LeafletCoupling, CopiesKeepTheirOffsetAlongTheNormalOfABentChain) {
+  // Copies at s = +-0.5 mm of a chain bent into a quarter circle of radius R: each
+  // must sit at distance R -+ s from the circle's centre (the bead-normal
+  // interpolation is exact at beads, second order between them).
+  const double l = 1e-3, R = 0.02, s = 5e-4;
+  const int beads = 17;
+  MassSpringChain c = free_chain(0.0, 0.0, beads, l, 1.0, {1.0, 1.0});
+  ParticleSet ps;
+  for (int i = 0; i < 2 * (beads - 1); ++i) {
+    ps.resize(ps.size() + 1);
+    const std::size_t k = ps.size() - 1;
+    ps.x[k] = (i / 2 + 0.5) * l;
+    ps.y[k] = (i % 2 ? -s : s);
+    ps.phase[k] = Phase::wall;
+    ps.face[k] = leaflet_face_code(0, i % 2 ? LeafletFace::lower : LeafletFace::upper);
+    ps.id[k] = static_cast<std::int32_t>(k);
+  }
+  LeafletCouplingParams p;
+  p.period = 1.0;
+  LeafletCoupling coupling({c}, {straight_leaflet_frame(0, 0, 1, 0, (beads - 1) * l)}, ps, p);
+  // Bend: bead i to the arc of length i l on the circle centred at (0, R).
+  std::vector<double> st = coupling.state();
+  const std::size_t n = c.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double phi = static_cast<double>(i) * l / R;
+    st[i] = R * std::sin(phi);
+    st[n + i] = R - R * std::cos(phi);
+  }
+  coupling.set_state(st);
+  coupling.place_copies(ps, 0.0);
+  // Copy k sits halfway between beads k/2 and k/2 + 1: on the chord of the circle of
+  // radius R -+ s, at (R -+ s) cos(phi/2), phi = l/R, when both bead normals are exact
+  // (interior beads: the central difference of a circular arc is its tangent); the
+  // end beads' one-sided normals are off by phi/2, an error s phi/2 at most.
+  const double phi = l / R;
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    const double r = std::hypot(ps.x[k], ps.y[k] - R);
+    const double off = ps.face[k] == leaflet_face_code(0, LeafletFace::upper) ? -s : s;
+    const std::size_t pair = k / 2;
+    const bool interior = pair >= 1 && pair + 2 < static_cast<std::size_t>(beads);
+    EXPECT_NEAR(r, (R + off) * std::cos(0.5 * phi), interior ? 1e-12 * R : 0.5 * s * phi) << "copy " << k;
+  }
+}
+
+TEST(LeafletCoupling, ContactStopsTwoLeafletsShortOfTouchingAndTheyPartWithoutSticking) {
+  // Two free chains 2 r_c apart approach at v each; with k_c = 2 M (2 v)^2 / r_c^2
+  // (the resolver's rule for u_max = v) a bead must stop within r_c / 2 of the contact
+  // distance, and the rebound must be elastic (no attraction, no damping).
+  const double l = 5e-4, rc = 1.5e-3, v = 1.0, mu = 0.2;
+  const int beads = 12;
+  MassSpringChain a = free_chain(0.0, 0.5 * rc + rc, beads, l, mu, {10.0, 1e-6});
+  MassSpringChain b = free_chain(0.0, -0.5 * rc - rc, beads, l, mu, {10.0, 1e-6});
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    a.vy[i] = -v;
+    b.vy[i] = v;
+  }
+  const double M = mu * l;
+  LeafletCouplingParams p;
+  p.period = 1.0;
+  p.contact_distance = rc;
+  p.contact_stiffness = 2.0 * M * (2 * v) * (2 * v) / (rc * rc);
+  p.substeps = 1;
+  ParticleSet none;
+  LeafletCoupling cp({a, b}, {straight_leaflet_frame(0, a.y[0], 1, 0, (beads - 1) * l),
+                              straight_leaflet_frame(0, b.y[0], 1, 0, (beads - 1) * l)},
+                     none, p);
+  const double dt = 1e-6;
+  double gap_min = 1e300;
+  for (int s = 0; s < 6000; ++s) {
+    cp.advance(dt);
+    gap_min = std::min(gap_min, cp.minimum_gap());
+  }
+  EXPECT_GT(gap_min, 0.5 * rc);
+  EXPECT_LT(gap_min, rc);  // they did touch
+  const auto& A = cp.chains()[0];
+  double vy = 0;
+  for (double x : A.vy) vy += x;
+  vy /= static_cast<double>(A.size());
+  // Elastic: no attraction, no damping; a few per cent of the energy stays in the
+  // chains' own vibrations (the end beads carry half masses and are hit first).
+  EXPECT_NEAR(vy, v, 0.05 * v) << "upper leaflet must leave at about its arrival speed, upwards";
+  EXPECT_GT(cp.minimum_gap(), rc) << "the leaflets must have parted";
+}
+
+TEST(LeafletCoupling, SubCyclingKeepsAStiffChainStableWhereOneStepPerFluidStepIsNot) {
+  // A chain whose own Verlet limit is a quarter of the step: with the resolver's
+  // sub-steps ceil(dt / (limit / 2)) its energy stays within velocity Verlet's
+  // bounded oscillation, (omega h)^2 / 8 <= 1/8 for the fastest mode at h = limit / 2;
+  // with one step per fluid step it explodes.
+  const double l = 5e-4;
+  MassSpringChain c = free_chain(0.0, 0.0, 20, l, 0.1, {1e4, 1e-3});
+  for (std::size_t i = 0; i < c.size(); ++i) c.y[i] = 1e-5 * std::sin(3.0 * static_cast<double>(i));
+  const double limit = stable_time_step(c), dt = 4.0 * limit;
+  auto energy_growth = [&](int substeps) {
+    LeafletCouplingParams p;
+    p.period = 1.0;
+    p.substeps = substeps;
+    ParticleSet none;
+    LeafletCoupling cp({c}, {straight_leaflet_frame(0, 0, 1, 0, 19 * l)}, none, p);
+    auto energy = [&]() {
+      MassSpringChain k = cp.chains()[0];
+      return internal_forces(k) + kinetic_energy(k);
+    };
+    const double e0 = energy();
+    for (int s = 0; s < 400; ++s) cp.advance(dt);
+    return energy() / e0;
+  };
+  const int resolver_substeps = static_cast<int>(std::ceil(dt / (0.5 * limit) - 1e-9));
+  EXPECT_NEAR(energy_growth(resolver_substeps), 1.0, 0.125);
+  const double unstable = energy_growth(1);
+  EXPECT_FALSE(unstable < 1e3) << "one chain step per fluid step must blow up, energy x" << unstable;
+}
+
+TEST(LeafletCrossings, ThroughTheLeafletCountsRoundTheTipDoesNot) {
+  LeafletFrame f;
+  f.set_centre_line({0.0, 0.005, 0.01}, {0.0, 0.001, 0.0});  // a bent leaflet, root at the origin
+  f.cut_through = true;
+  LeafletCrossings watch(1.0, 0.003);
+  ParticleSet ps;
+  ps.resize(2);
+  ps.phase[0] = ps.phase[1] = Phase::fluid;
+  ps.id[0] = 0;
+  ps.id[1] = 1;
+  // Particle 0 goes straight down through the leaflet; particle 1 round the tip.
+  const double path0[][2] = {{0.004, 0.0025}, {0.004, 0.0012}, {0.004, 0.0003}, {0.004, -0.0008}};
+  const double path1[][2] = {{0.009, 0.0012}, {0.0105, 0.0004}, {0.0105, -0.0004}, {0.009, -0.0012}};
+  long long found = 0;
+  for (int s = 0; s < 4; ++s) {
+    ps.x[0] = path0[s][0];
+    ps.y[0] = path0[s][1];
+    ps.x[1] = path1[s][0];
+    ps.y[1] = path1[s][1];
+    found += watch.update(ps, {f}, s);
+  }
+  EXPECT_EQ(found, 1);
+  ASSERT_TRUE(watch.first().has_value());
+  EXPECT_EQ(watch.first()->id, 0);
+  // The neighbour search's cut: a pair across the line crosses it, a pair beside it does not.
+  EXPECT_TRUE(crosses_centre_line(f, 0.004, 0.002, 0.004, -0.001, 1.0));
+  EXPECT_FALSE(crosses_centre_line(f, 0.004, 0.002, 0.006, 0.0025, 1.0));
+  EXPECT_FALSE(crosses_centre_line(f, 0.0105, 0.0005, 0.0105, -0.0005, 1.0));  // beyond the tip
+}
