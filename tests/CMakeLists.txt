@@ -24,7 +24,8 @@ dmhs_gtest(dmhs_unit_tests
   unit/test_flow_statistics.cpp
   unit/test_foam_case_files.cpp
   unit/test_mass_spring_chain.cpp
-  unit/test_leaflet_coupling.cpp)
+  unit/test_leaflet_coupling.cpp
+  unit/test_membrane_scenes.cpp)
 target_link_libraries(dmhs_unit_tests PRIVATE dmhs_foam)
 gtest_discover_tests(dmhs_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -34,7 +35,8 @@ dmhs_gtest(dmhs_physics_tests
   physics/test_womersley.cpp
   physics/test_stability_guard.cpp
   physics/test_checkpoint.cpp
-  physics/test_valve.cpp)
+  physics/test_valve.cpp
+  physics/test_flexible_valve.cpp)
 gtest_discover_tests(dmhs_physics_tests PROPERTIES LABELS physics TIMEOUT 900 DISCOVERY_TIMEOUT 60)
 
 

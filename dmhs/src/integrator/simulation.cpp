@@ -213,6 +213,10 @@ void Simulation::restore(ParticleSet ps, double t, long long step, const std::ve
   t_ = t;
   step_ = step;
   if (leaflets_) leaflets_->set_state(leaflet_state);
+  refresh_forces();
+}
+
+void Simulation::refresh_forces() {
   update_neighbors(true);
   density_stage(rs_.derived.dt, false);
   force_stage(rs_.derived.dt);

@@ -72,6 +72,12 @@ class Simulation {
   /// forces; only before the first step.
   void set_fluid_velocity(const std::vector<double>& u, const std::vector<double>& v);
 
+  /// Rebuild the neighbour list and re-evaluate the forces of the current state (what
+  /// a restore does): a run does it when it writes a checkpoint, so that the resumed
+  /// run (whose list is new) follows the same path to round-off. With moving leaflets
+  /// the list's face assignment depends on when it was built.
+  void refresh_forces();
+
   /// Restore a state (from a checkpoint): particles, time, step count, leaflet beads.
   void restore(ParticleSet ps, double t, long long step, const std::vector<double>& leaflet_state = {});
 

@@ -210,6 +210,7 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
       profiles_csv += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g}\n", t, y, u, reference->velocity(y, t));
   };
   auto save_checkpoint = [&]() {
+    sim.refresh_forces();  // the state a resumed run starts from, list and forces included
     CheckpointData c;
     c.scene_fingerprint = fingerprint(rs);
     c.time = sim.time();

@@ -1,0 +1,99 @@
+// The valve with flexible leaflets run end to end for a short time (the coupled
+// integrator, the crossing monitor, leaflets.csv, the chain's sub-steps), and a
+// stopped-and-resumed coupled run ending where the uninterrupted one ends (the bead
+// state is in the checkpoint). The hard membrane is the one whose chain limit is
+// below the fluid step, so these runs sub-cycle it.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "io/checkpoint.hpp"
+#include "run/run_scene.hpp"
+#include "scene_paths.hpp"
+
+using namespace dmhs;
+namespace fs = std::filesystem;
+
+namespace {
+const std::vector<std::string> kShort = {"resolution.particles_across=50", "initial.velocity=developed",
+                                         "forcing.phase=0", "run.end_time=0.01", "output.probe_interval=0.0005",
+                                         "output.snapshots=2", "run.checkpoint_interval=0.0025"};
+
+std::vector<std::string> csv_lines(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+}  // namespace
+
+TEST(FlexibleValve, ShortCoupledRunSubCyclesTheChainAndWritesTheLeafletSeries) {
+  const fs::path dir = fs::temp_directory_path() / "dmhs_flexible_valve_run";
+  fs::remove_all(dir);
+  const ResolvedScene rs = load_scene("valve_hard.toml", kShort);
+  ASSERT_GT(rs.derived.membrane.substeps, 1) << "the hard membrane's chain limit is below the fluid step";
+  RunOptions o;
+  o.out_dir = dir;
+  const RunResult r = run_scene(rs, o);
+  ASSERT_TRUE(r.ok) << (r.failure ? r.failure->message() : "");
+  const auto& L = r.metrics["leaflets"];
+  EXPECT_EQ(L["crossings"].get<long long>(), 0);
+  EXPECT_EQ(L["step_limited_by"], "chain");
+  EXPECT_EQ(r.metrics["valve"]["leaflet_crossings"].get<long long>(), 0);
+  // One row per probe time (t = 0 included), header first.
+  const auto lines = csv_lines(dir / "leaflets.csv");
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines[0].rfind("time_s,upper_tip_x_m,upper_tip_y_m", 0), 0u);
+  EXPECT_EQ(static_cast<long long>(lines.size()) - 1, L["samples"].get<long long>());
+  EXPECT_GE(L["samples"].get<long long>(), 20);
+  // The tips move, by less than the distance the fastest fluid covers in 0.01 s, and
+  // mirror-symmetrically (the scene and its start are symmetric about the axis).
+  const double dy = L["upper"]["tip_y_max_m"].get<double>() - L["upper"]["tip_y_min_m"].get<double>();
+  EXPECT_GT(dy, 1e-7);
+  EXPECT_LT(dy, 0.01 * 2.0 * rs.derived.u_max);
+  EXPECT_LT(L["tip_asymmetry_max_m"].get<double>(), 1e-3 * rs.derived.dx);
+  fs::remove_all(dir);
+}
+
+TEST(FlexibleValve, StoppedAndResumedCoupledRunEndsWhereTheUninterruptedRunEnds) {
+  const fs::path a = fs::temp_directory_path() / "dmhs_flexible_valve_straight";
+  const fs::path b = fs::temp_directory_path() / "dmhs_flexible_valve_resumed";
+  fs::remove_all(a);
+  fs::remove_all(b);
+  const ResolvedScene rs = load_scene("valve_hard.toml", kShort);
+  RunOptions o;
+  o.out_dir = a;
+  const RunResult straight = run_scene(rs, o);
+  ASSERT_TRUE(straight.ok);
+  o.out_dir = b;
+  o.stop_at = 0.005;
+  const RunResult first = run_scene(rs, o);
+  EXPECT_EQ(first.metrics["status"], "stopped");
+  EXPECT_FALSE(read_checkpoint(b / "checkpoint.bin").leaflet_state.empty());
+  o.stop_at = 1e300;
+  o.resume = true;
+  const RunResult resumed = run_scene(rs, o);
+  ASSERT_TRUE(resumed.ok);
+  EXPECT_EQ(resumed.metrics["steps"], straight.metrics["steps"]);
+  // The last rows of leaflets.csv: tip positions agree to round-off (the resumed run
+  // re-sorts its particles, so sums run in another order).
+  const auto la = csv_lines(a / "leaflets.csv"), lb = csv_lines(b / "leaflets.csv");
+  ASSERT_EQ(la.size(), lb.size());
+  auto cells = [](const std::string& line) {
+    std::vector<double> v;
+    std::size_t p = 0;
+    while (p < line.size()) {
+      const std::size_t q = line.find(',', p);
+      v.push_back(std::stod(line.substr(p, q == std::string::npos ? std::string::npos : q - p)));
+      if (q == std::string::npos) break;
+      p = q + 1;
+    }
+    return v;
+  };
+  const auto va = cells(la.back()), vb = cells(lb.back());
+  for (std::size_t k = 1; k <= 4; ++k) EXPECT_NEAR(va[k], vb[k], 1e-9) << "tip coordinate column " << k;
+  fs::remove_all(a);
+  fs::remove_all(b);
+}

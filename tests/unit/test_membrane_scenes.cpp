@@ -1,0 +1,73 @@
+// The three flexible-membrane scenes carry the similarity number N_R = Re N_f of the
+// experiment each is compared with (Table 1 of the paper, "Experiments" column,
+// recomputed here from its primary entries, since the printed derived entries are
+// not consistent), and the membrane inputs are read and checked.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "scene/resolved_scene.hpp"
+#include "scene/scene_error.hpp"
+#include "scene/scene_reader.hpp"
+
+using namespace dmhs;
+
+namespace {
+/// N_R = (rho U Z / mu) (rho f^2 d^5 / (F / L)) of the experiments (water, Z 0.015 m,
+/// L 0.026 m, d 0.0004 m).
+double experiment_nr(double U, double f, double F) {
+  const double rho = 1000, mu = 0.001, Z = 0.015, L = 0.026, d = 4e-4;
+  return (rho * U * Z / mu) * (rho * f * f * std::pow(d, 5) / (F / L));
+}
+ResolvedScene load(const std::string& name, std::vector<std::string> sets = {}) {
+  sets.push_back("resolution.particles_across=50");
+  return resolve(read_scene_file(std::string(DMHS_SCENES) + "/" + name, sets));
+}
+}  // namespace
+
+TEST(MembraneScenes, EachCarriesTheSimilarityNumberOfItsExperiment) {
+  struct Case {
+    const char* file;
+    double U, f, F;
+  } cases[] = {{"valve_soft.toml", 0.42, 0.5, 2.30e-7},
+               {"valve_intermediate.toml", 0.51, 0.167, 2.30e-7},
+               {"valve_hard.toml", 0.2, 0.333, 4.61e-6}};
+  double previous = 1e300;
+  for (const auto& c : cases) {
+    const ResolvedScene rs = load(c.file);
+    const MembraneDerived& m = rs.derived.membrane;
+    const double target = experiment_nr(c.U, c.f, c.F);
+    // The scene's F is written to four digits: 5e-4 relative.
+    EXPECT_NEAR(m.n_r / target, 1.0, 5e-4) << c.file;
+    // Re on the peak velocity 0.9 m/s of blood in Z = 12.5 mm.
+    EXPECT_NEAR(m.reynolds_peak, 1056.0 * 0.9 * 0.0125 / 0.0035, 1e-9 * m.reynolds_peak) << c.file;
+    // The chain's own plate thickness is the membrane's, not the hydrodynamic one.
+    EXPECT_NEAR(m.thickness_equivalent, *rs.scene.membrane.thickness, 1e-9 * m.thickness_equivalent) << c.file;
+    EXPECT_NEAR(m.mass_per_length, m.solid_density * *rs.scene.membrane.thickness, 1e-12) << c.file;
+    EXPECT_LT(m.n_r, previous) << "soft > intermediate > hard in N_R";
+    previous = m.n_r;
+  }
+}
+
+TEST(MembraneScenes, HardMembraneSubCyclesItsChainAndReportsIt) {
+  const ResolvedScene hard = load("valve_hard.toml");
+  EXPECT_GT(hard.derived.membrane.substeps, 1);
+  EXPECT_EQ(hard.derived.membrane.step_limited_by, "chain");
+  EXPECT_LE(hard.derived.dt / hard.derived.membrane.substeps, hard.derived.membrane.dt_limit * (1 + 1e-12));
+  const ResolvedScene soft = load("valve_soft.toml");
+  EXPECT_EQ(soft.derived.membrane.substeps, 1);
+  EXPECT_EQ(soft.derived.membrane.step_limited_by, "fluid");
+}
+
+TEST(MembraneScenes, MembraneThicknessIsCheckedAgainstTheOtherInputs) {
+  EXPECT_THROW(load("valve_hard.toml", {"membrane.thickness=-1e-4"}), SceneError);
+  EXPECT_THROW(load("valve_hard.toml", {"membrane.model=\"rigid\""}), SceneError);  // stiffness for a rigid leaflet
+  try {
+    load("valve_fixed_0.2.toml",
+         {"membrane.model=\"mass_spring\"", "membrane.k_bond=100", "membrane.k_hinge=1e-6", "membrane.thickness=1e-4"});
+    FAIL() << "thickness with k_bond and k_hinge must be refused";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("membrane"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("thickness"), std::string::npos);
+  }
+}
