@@ -103,6 +103,7 @@ ResolvedScene box_scene() {
 TEST(LeafletCoupling, TotalMomentumOfFluidAndFreeLeafletIsConservedToRoundOff) {
   ResolvedScene rs = box_scene();
   const double dx = rs.derived.dx, Lx = rs.derived.length, H = rs.scene.channel.half_width;
+  rs.scene.valve.leaflet_thickness = 2 * dx;  // the plate below (the crossing monitor's thickness)
   const double a0 = 0.3 * Lx, Lp = 0.4 * Lx, rho0 = rs.scene.fluid.density;
   ParticleSet ps = box_with_plate(dx, Lx, H, a0, Lp, rho0, rs.derived.wall_layers);
   // A seeded random velocity field in the fluid and a transverse kick to the leaflet.
@@ -262,7 +263,7 @@ TEST(LeafletCrossings, ThroughTheLeafletCountsRoundTheTipDoesNot) {
   LeafletFrame f;
   f.set_centre_line({0.0, 0.005, 0.01}, {0.0, 0.001, 0.0});  // a bent leaflet, root at the origin
   f.cut_through = true;
-  LeafletCrossings watch(1.0, 0.003);
+  LeafletCrossings watch(1.0, 0.003, 0.0002, 0.0001);
   ParticleSet ps;
   ps.resize(2);
   ps.phase[0] = ps.phase[1] = Phase::fluid;
@@ -282,6 +283,25 @@ TEST(LeafletCrossings, ThroughTheLeafletCountsRoundTheTipDoesNot) {
   EXPECT_EQ(found, 1);
   ASSERT_TRUE(watch.first().has_value());
   EXPECT_EQ(watch.first()->id, 0);
+  // A particle grazing the root face at mid-height (a quarter of the tolerance behind
+  // it, s changing sign) has not crossed; one pushed a tolerance and more into the
+  // plate has.
+  LeafletCrossings graze(1.0, 0.003, 0.0002, 0.0001);
+  ParticleSet q;
+  q.resize(1);
+  q.phase[0] = Phase::fluid;
+  q.id[0] = 0;
+  const double path2[][2] = {{-0.0002, 0.00002}, {0.000025, 0.00001}, {0.000025, -0.00001}, {-0.0002, -0.00002}};
+  long long grazed = 0;
+  for (int s = 0; s < 4; ++s) {
+    q.x[0] = path2[s][0];
+    q.y[0] = path2[s][1];
+    grazed += graze.update(q, {f}, s);
+  }
+  EXPECT_EQ(grazed, 0);
+  q.x[0] = 0.002;
+  q.y[0] = 0.0004 + 0.00002;  // 0.02 mm off the centre line, 0.18 mm behind the face
+  EXPECT_EQ(graze.update(q, {f}, 5), 1);
   // The neighbour search's cut: a pair across the line crosses it, a pair beside it does not.
   EXPECT_TRUE(crosses_centre_line(f, 0.004, 0.002, 0.004, -0.001, 1.0));
   EXPECT_FALSE(crosses_centre_line(f, 0.004, 0.002, 0.006, 0.0025, 1.0));

@@ -23,6 +23,17 @@ double centre_line_distance2(const LeafletFrame& f, double x, double y, double p
   return rx * rx + ry * ry;
 }
 
+/// Arc position a (from the root along the centre line) of the point nearest to (x, y).
+double arc_position(const LeafletFrame& f, double x, double y, double period) {
+  if (f.px.empty()) return periodic_dx(x, f.x0, period) * f.ex + (y - f.y0) * f.ey;
+  const double ux = f.px[0] + periodic_dx(x, f.px[0], period);
+  const CentreLinePoint c = nearest_on_centre_line(f, ux, y);
+  double a = 0;
+  for (std::size_t k = 0; k < c.segment; ++k) a += std::hypot(f.px[k + 1] - f.px[k], f.py[k + 1] - f.py[k]);
+  const double len = std::hypot(f.px[c.segment + 1] - f.px[c.segment], f.py[c.segment + 1] - f.py[c.segment]);
+  return a + std::clamp(c.t, 0.0, 1.0) * len;
+}
+
 }  // namespace
 
 long long LeafletCrossings::update(const ParticleSet& ps, const std::vector<LeafletFrame>& frames, double t) {
@@ -43,18 +54,24 @@ long long LeafletCrossings::update(const ParticleSet& ps, const std::vector<Leaf
     for (std::size_t i = 0; i < n; ++i) {
       if (ps.phase[i] != Phase::fluid) continue;
       auto& s = side[static_cast<std::size_t>(ps.id[i])];
-      if (centre_line_distance2(f, ps.x[i], ps.y[i], period_, reach) > reach2_) {
+      const double d2 = centre_line_distance2(f, ps.x[i], ps.y[i], period_, reach);
+      if (d2 > reach2_) {
         s = -1;
         continue;
       }
       const auto face = static_cast<std::int8_t>(nearest_leaflet_face(f, ps.x[i], ps.y[i], period_));
-      const bool through = (s == static_cast<std::int8_t>(LeafletFace::upper) && face == static_cast<std::int8_t>(LeafletFace::lower)) ||
-                           (s == static_cast<std::int8_t>(LeafletFace::lower) && face == static_cast<std::int8_t>(LeafletFace::upper));
+      constexpr auto upper = static_cast<std::int8_t>(LeafletFace::upper), lower = static_cast<std::int8_t>(LeafletFace::lower);
+      const bool plate = face == upper || face == lower;
+      const double d = std::sqrt(d2);
+      const bool inside = plate && d < h_;
+      // Depth behind the nearest surface: a face (h - d) or the root face (a).
+      const bool deep = inside && std::min(h_ - d, arc_position(f, ps.x[i], ps.y[i], period_)) > tolerance_;
+      const bool through = deep || (!inside && ((s == upper && face == lower) || (s == lower && face == upper)));
       if (through) {
         ++found_k;
         first_at = std::min(first_at, i);
       }
-      s = face;
+      if (!inside) s = face;
     }
     if (found_k && !first_) first_ = LeafletCrossing{ps.id[first_at], static_cast<int>(k), ps.x[first_at], ps.y[first_at], t};
     found += found_k;

@@ -6,6 +6,12 @@
 // or the root has gone through the leaflet: a crossing. The classification is kept
 // per particle identity, so re-sorting does not disturb it; a particle farther than
 // a support from the line forgets its side (it can only come back round an end).
+// A particle inside the plate (closer to the centre line than the half-thickness h,
+// between root and tip) keeps the side it came from: one grazing the root face at
+// mid-height flips the sign of s without going anywhere. One more than `tolerance`
+// behind its nearest surface (a face, or the root face) has gone into the leaflet,
+// which counts as a crossing as well (the stability guard's rule for walls: a
+// quarter spacing behind the surface).
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -25,7 +31,8 @@ struct LeafletCrossing {
 
 class LeafletCrossings {
  public:
-  LeafletCrossings(double period, double reach) : period_(period), reach2_(reach * reach) {}
+  LeafletCrossings(double period, double reach, double half_thickness, double tolerance)
+      : period_(period), reach2_(reach * reach), h_(half_thickness), tolerance_(tolerance) {}
   /// Classify every fluid particle against `frames` at time t; returns the number of
   /// new crossings (the first is kept for the diagnosis).
   long long update(const ParticleSet& ps, const std::vector<LeafletFrame>& frames, double t);
@@ -33,7 +40,7 @@ class LeafletCrossings {
   const std::optional<LeafletCrossing>& first() const { return first_; }
 
  private:
-  double period_, reach2_;
+  double period_, reach2_, h_, tolerance_;
   std::vector<std::vector<std::int8_t>> side_;  // per leaflet, per id: -1 far, else LeafletFace
   long long total_ = 0;
   std::optional<LeafletCrossing> first_;

@@ -57,7 +57,7 @@ Simulation::Simulation(const ResolvedScene& rs, const std::function<double(doubl
       nl_(neighbor_list_for(rs, shape_, ps_)),
       forcing_(rs),
       leaflets_(leaflets_for(rs, shape_, ps_)),
-      crossings_(rs.derived.length, rs.derived.support),
+      crossings_(rs.derived.length, rs.derived.support, 0.5 * rs.scene.valve.leaflet_thickness, 0.25 * rs.derived.dx),
       continuity_(rs.scene.numerics.density == DensityMethod::continuity) {
   const TermRegistry registry = builtin_terms();
   for (const auto& name : terms_for(rs_)) terms_.push_back(registry.create(name, rs_));
@@ -74,7 +74,7 @@ Simulation::Simulation(const ResolvedScene& rs, ParticleSet ps, std::optional<me
       nl_(neighbor_list_for(rs, shape_, ps_)),
       forcing_(rs),
       leaflets_(std::move(leaflets)),
-      crossings_(rs.derived.length, rs.derived.support),
+      crossings_(rs.derived.length, rs.derived.support, 0.5 * rs.scene.valve.leaflet_thickness, 0.25 * rs.derived.dx),
       continuity_(rs.scene.numerics.density == DensityMethod::continuity) {
   const TermRegistry registry = builtin_terms();
   for (const auto& name : terms_for(rs_)) terms_.push_back(registry.create(name, rs_));
