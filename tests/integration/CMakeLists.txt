@@ -98,9 +98,10 @@ add_test(NAME cli_export_lammps_refuses_rigid_leaflets COMMAND ${EXPECT} 1 "memb
 set_tests_properties(cli_export_lammps_refuses_rigid_leaflets PROPERTIES LABELS cli)
 
 # The flexible membrane scenes: dmhs check prints the similarity groups, which
-# limit sets the chain's step (the hard membrane is sub-cycled at 50 across) and
+# limit sets the chain's step (the hard membrane is sub-cycled at 50 across at the
+# derived sound speed) and
 # the contact law.
 add_test(NAME cli_check_prints_membrane_groups_and_substeps COMMAND ${DMHS_BIN} check ${DMHS_SCENES}/valve_hard.toml
-  --set resolution.particles_across=50)
+  --set resolution.particles_across=50 --set numerics.max_velocity=1.0)
 set_tests_properties(cli_check_prints_membrane_groups_and_substeps PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "chain sub-steps per fluid step \\(the chain's limit is active\\).*N_R = Re N_f = 1\\.92[0-9]*e-08.*contact: r_c = t \\+ dx")

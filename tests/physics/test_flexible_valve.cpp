@@ -17,9 +17,10 @@ using namespace dmhs;
 namespace fs = std::filesystem;
 
 namespace {
-const std::vector<std::string> kShort = {"resolution.particles_across=50", "initial.velocity=developed",
-                                         "forcing.phase=0", "run.end_time=0.01", "output.probe_interval=0.0005",
-                                         "output.snapshots=2", "run.checkpoint_interval=0.0025"};
+// The scene's own start (fluid at rest, cos forcing) and numerics, 0.01 s.
+const std::vector<std::string> kShort = {"resolution.particles_across=50", "run.end_time=0.01",
+                                         "output.probe_interval=0.0005", "output.snapshots=2",
+                                         "run.checkpoint_interval=0.0025"};
 
 std::vector<std::string> csv_lines(const fs::path& p) {
   std::ifstream in(p);
@@ -32,7 +33,11 @@ std::vector<std::string> csv_lines(const fs::path& p) {
 TEST(FlexibleValve, ShortCoupledRunSubCyclesTheChainAndWritesTheLeafletSeries) {
   const fs::path dir = fs::temp_directory_path() / "dmhs_flexible_valve_run";
   fs::remove_all(dir);
-  const ResolvedScene rs = load_scene("valve_hard.toml", kShort);
+  // At the derived sound speed (u_max 1 m/s, c0 10 m/s) the fluid step is above the
+  // hard chain's limit, so the chain is sub-cycled (the scene's c0 = 20 m/s is not).
+  std::vector<std::string> sets = kShort;
+  sets.push_back("numerics.max_velocity=1.0");
+  const ResolvedScene rs = load_scene("valve_hard.toml", sets);
   ASSERT_GT(rs.derived.membrane.substeps, 1) << "the hard membrane's chain limit is below the fluid step";
   RunOptions o;
   o.out_dir = dir;
