@@ -59,12 +59,7 @@ Simulation::Simulation(const ResolvedScene& rs, const std::function<double(doubl
       leaflets_(leaflets_for(rs, shape_, ps_)),
       crossings_(rs.derived.length, rs.derived.support, 0.5 * rs.scene.valve.leaflet_thickness, 0.25 * rs.derived.dx),
       continuity_(rs.scene.numerics.density == DensityMethod::continuity) {
-  const TermRegistry registry = builtin_terms();
-  for (const auto& name : terms_for(rs_)) terms_.push_back(registry.create(name, rs_));
-  update_neighbors(true);
-  density_stage(rs_.derived.dt, false);
-  force_stage(rs_.derived.dt);
-  watch_crossings();
+  start();
 }
 
 Simulation::Simulation(const ResolvedScene& rs, ParticleSet ps, std::optional<membrane::LeafletCoupling> leaflets)
@@ -76,6 +71,10 @@ Simulation::Simulation(const ResolvedScene& rs, ParticleSet ps, std::optional<me
       leaflets_(std::move(leaflets)),
       crossings_(rs.derived.length, rs.derived.support, 0.5 * rs.scene.valve.leaflet_thickness, 0.25 * rs.derived.dx),
       continuity_(rs.scene.numerics.density == DensityMethod::continuity) {
+  start();
+}
+
+void Simulation::start() {
   const TermRegistry registry = builtin_terms();
   for (const auto& name : terms_for(rs_)) terms_.push_back(registry.create(name, rs_));
   update_neighbors(true);

@@ -93,6 +93,7 @@ class Simulation {
   void density_stage(double dt, bool integrate);
   void force_stage(double dt);
   void watch_crossings();
+  void start();  // the terms, the first neighbour list and the forces at t = 0
 
   ResolvedScene rs_;
   DomainShape shape_;

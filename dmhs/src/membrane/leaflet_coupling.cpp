@@ -139,24 +139,14 @@ void LeafletCoupling::kick(double h) {
 
 void LeafletCoupling::advance(double dt) {
   const double h = dt / p_.substeps;
+  // Velocity Verlet over all chains at once (contact couples them).
   for (int s = 0; s < p_.substeps; ++s) {
-    for (auto& c : chains_)
-      for (std::size_t i = 0; i < c.size(); ++i) {
-        if (c.fixed[i]) continue;
-        const double q = 0.5 * h / c.mass[i];
-        c.vx[i] += q * c.fx[i];
-        c.vy[i] += q * c.fy[i];
-        c.x[i] += h * c.vx[i];
-        c.y[i] += h * c.vy[i];
-      }
+    for (auto& c : chains_) {
+      membrane::kick(c, 0.5 * h);
+      drift(c, h);
+    }
     chain_forces();
-    for (auto& c : chains_)
-      for (std::size_t i = 0; i < c.size(); ++i) {
-        if (c.fixed[i]) continue;
-        const double q = 0.5 * h / c.mass[i];
-        c.vx[i] += q * c.fx[i];
-        c.vy[i] += q * c.fy[i];
-      }
+    for (auto& c : chains_) membrane::kick(c, 0.5 * h);
   }
 }
 

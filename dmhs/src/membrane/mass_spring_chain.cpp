@@ -93,23 +93,28 @@ double compute_forces(MassSpringChain& c, const ExternalForces& external) {
   return e;
 }
 
-double verlet_step(MassSpringChain& c, double dt, const ExternalForces& external) {
-  const std::size_t n = c.size();
-  for (std::size_t i = 0; i < n; ++i) {
+void kick(MassSpringChain& c, double h) {
+  for (std::size_t i = 0; i < c.size(); ++i) {
     if (c.fixed[i]) continue;
-    const double h = 0.5 * dt / c.mass[i];
-    c.vx[i] += h * c.fx[i];
-    c.vy[i] += h * c.fy[i];
+    const double q = h / c.mass[i];
+    c.vx[i] += q * c.fx[i];
+    c.vy[i] += q * c.fy[i];
+  }
+}
+
+void drift(MassSpringChain& c, double dt) {
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    if (c.fixed[i]) continue;
     c.x[i] += dt * c.vx[i];
     c.y[i] += dt * c.vy[i];
   }
+}
+
+double verlet_step(MassSpringChain& c, double dt, const ExternalForces& external) {
+  kick(c, 0.5 * dt);
+  drift(c, dt);
   const double e = compute_forces(c, external);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (c.fixed[i]) continue;
-    const double h = 0.5 * dt / c.mass[i];
-    c.vx[i] += h * c.fx[i];
-    c.vy[i] += h * c.fy[i];
-  }
+  kick(c, 0.5 * dt);
   return e;
 }
 

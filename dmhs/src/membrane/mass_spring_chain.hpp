@@ -65,6 +65,11 @@ using ExternalForces = std::function<void(MassSpringChain&)>;
 /// Forces at the current positions: internal, then `external` if given.
 double compute_forces(MassSpringChain& c, const ExternalForces& external = {});
 
+/// v += h f / m on the free beads (a velocity-Verlet half kick with h = dt / 2).
+void kick(MassSpringChain& c, double h);
+/// x += dt v on the free beads.
+void drift(MassSpringChain& c, double dt);
+
 /// One velocity-Verlet step (LAMMPS fix nve: v += dt/2 f/m, x += dt v, forces,
 /// v += dt/2 f/m); the forces must be those of the current positions on entry and
 /// are those of the new positions on exit. Fixed beads do not move.
