@@ -170,21 +170,18 @@ void LeafletCoupling::place_copies(ParticleSet& ps, double dt) const {
     if (x < 0) x += L;
     ps.x[q] = x;
     ps.y[q] = w0 * (c.y[i] + s * N.ny[i]) + w1 * (c.y[j] + s * N.ny[j]);
-    // Bead velocity predicted to the end of the step (the fluid's half kick to come)
-    // and bead acceleration from all forces; fixed beads neither move nor accelerate.
+    // Bead velocity predicted to the end of the step (the fluid's half kick to come);
+    // fixed beads do not move. The wall acceleration (bx, by) stays zero: the bead's
+    // acceleration in the ghost pressure made a leaflet lighter than the fluid it
+    // displaces unstable (the explicit added-mass instability, see the header).
     auto vel = [&](std::size_t b, bool ycomp) {
       if (c.fixed[b]) return 0.0;
       const double v = ycomp ? c.vy[b] : c.vx[b], f = ycomp ? ffy_[k][b] : ffx_[k][b];
       return v + 0.5 * dt * f / c.mass[b];
     };
-    auto acc = [&](std::size_t b, bool ycomp) {
-      if (c.fixed[b]) return 0.0;
-      return ((ycomp ? c.fy[b] : c.fx[b]) + (ycomp ? ffy_[k][b] : ffx_[k][b])) / c.mass[b];
-    };
     ps.vx[q] = w0 * (vel(i, false) + s * N.dnx[i]) + w1 * (vel(j, false) + s * N.dnx[j]);
     ps.vy[q] = w0 * (vel(i, true) + s * N.dny[i]) + w1 * (vel(j, true) + s * N.dny[j]);
-    ps.bx[q] = accelerate_ ? w0 * acc(i, false) + w1 * acc(j, false) : 0.0;
-    ps.by[q] = accelerate_ ? w0 * acc(i, true) + w1 * acc(j, true) : 0.0;
+    ps.bx[q] = ps.by[q] = 0.0;
   }
 }
 

@@ -10,9 +10,13 @@
 // where beads i and i+1 bracket the arc position a at rest (w the fraction between
 // them; before the first and beyond the last bead the end pair is extrapolated), X
 // the bead positions and N the bead normals: the unit normal of X_{i+1} - X_{i-1}
-// (one-sided at the ends). Its velocity is the same combination of V_i + s dN_i/dt,
-// its acceleration that of the beads' accelerations: the copy is a moving wall
-// particle whose ghost pressure and ghost velocity follow (sph/generalized_wall.cpp).
+// (one-sided at the ends). Its velocity is the same combination of V_i + s dN_i/dt:
+// the copy is a moving wall particle whose ghost pressure and ghost velocity follow
+// (sph/generalized_wall.cpp). Its acceleration is left out of the ghost pressure
+// (Adami's (g - a_w) term): a leaflet much lighter than the fluid it displaces (a
+// bead of 1.3e-4 of a fluid particle's mass at d = 0.16 mm) then grew its fluid
+// force x10 to x200 per step from the first step (the explicit added-mass
+// instability); without it the coupling acts through the fluid's compressibility.
 //
 // What the leaflet feels. The fluid's pressure and viscous force on a copy is the
 // exact opposite of the copy's force on each of its fluid neighbours (sph_fluid.cpp
@@ -61,9 +65,9 @@ class LeafletCoupling {
   void kick(double h);
   /// Internal and contact forces over dt in `substeps` velocity-Verlet steps.
   void advance(double dt);
-  /// Positions, velocities (vx, vy: the end-of-step prediction V + dt/2 F_fluid / M)
-  /// and accelerations (bx, by) of every copy from its beads; wall particles' wx, wy
-  /// are set by the wall term from vx, vy.
+  /// Positions and velocities (vx, vy: the end-of-step prediction V + dt/2 F_fluid / M)
+  /// of every copy from its beads (bx, by, the wall acceleration, zero); wall
+  /// particles' wx, wy are set by the wall term from vx, vy.
   void place_copies(ParticleSet& ps, double dt) const;
   /// Sum the fluid's force on the copies (ax, ay times the copy's mass) onto the beads.
   void gather_fluid_forces(const ParticleSet& ps);
@@ -101,7 +105,6 @@ class LeafletCoupling {
   std::vector<std::vector<double>> clearance_;  // wall-contact range of each bead [m]
   LeafletCouplingParams p_;
   long long contacts_ = 0;
-  bool accelerate_ = false;
 };
 
 }  // namespace dmhs::membrane
