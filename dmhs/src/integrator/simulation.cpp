@@ -25,15 +25,17 @@ std::optional<membrane::LeafletCoupling> leaflets_for(const ResolvedScene& rs, c
   // leaflet's outer face up to its tangent point; the leaflet is held straight up to
   // half a spacing beyond it (more beads fixed), so the fillet never parts from it.
   const ValveGeometry& g = *shape.valve();
+  const std::vector<LeafletFrame> frames = leaflet_frames(g);
   std::vector<membrane::MassSpringChain> chains;
   for (int k = 0; k < 2; ++k) {
     auto c = membrane::clamped_chain(membrane::leaflet_chain_spec(rs, k));
     if (g.spec().root_fillet_radius > 0) {
-      const Vec2 r0 = g.leaflet_root(k), r1 = g.leaflet_tip(k), fc = g.fillet_centre(k);
-      const double L = std::hypot(r1.x - r0.x, r1.y - r0.y), ex = (r1.x - r0.x) / L, ey = (r1.y - r0.y) / L;
-      const double a_fix = (fc.x - r0.x) * ex + (fc.y - r0.y) * ey + 0.5 * rs.derived.dx;
+      const LeafletFrame& f = frames[static_cast<std::size_t>(k)];
+      auto arc = [&](double x, double y) { return (x - f.x0) * f.ex + (y - f.y0) * f.ey; };
+      const Vec2 fc = g.fillet_centre(k);
+      const double a_fix = arc(fc.x, fc.y) + 0.5 * rs.derived.dx;
       for (std::size_t i = 0; i + 1 < c.size(); ++i)
-        if ((c.x[i] - r0.x) * ex + (c.y[i] - r0.y) * ey <= a_fix) c.fixed[i] = 1;
+        if (arc(c.x[i], c.y[i]) <= a_fix) c.fixed[i] = 1;
     }
     chains.push_back(std::move(c));
   }
@@ -45,7 +47,13 @@ std::optional<membrane::LeafletCoupling> leaflets_for(const ResolvedScene& rs, c
   p.substeps = m.substeps;
   p.period = rs.derived.length;
   p.walls = shape.valve();
-  return membrane::LeafletCoupling(std::move(chains), leaflet_frames(*shape.valve()), ps, p);
+  return membrane::LeafletCoupling(std::move(chains), frames, ps, p);
+}
+
+/// The crossing monitor of a scene: reach one support, the leaflet plate's half
+/// thickness, the guard's tolerance of a quarter spacing.
+LeafletCrossings crossings_for(const ResolvedScene& rs) {
+  return {rs.derived.length, rs.derived.support, 0.5 * rs.scene.valve.leaflet_thickness, 0.25 * rs.derived.dx};
 }
 
 }  // namespace
@@ -57,7 +65,7 @@ Simulation::Simulation(const ResolvedScene& rs, const std::function<double(doubl
       nl_(neighbor_list_for(rs, shape_, ps_)),
       forcing_(rs),
       leaflets_(leaflets_for(rs, shape_, ps_)),
-      crossings_(rs.derived.length, rs.derived.support, 0.5 * rs.scene.valve.leaflet_thickness, 0.25 * rs.derived.dx),
+      crossings_(crossings_for(rs)),
       continuity_(rs.scene.numerics.density == DensityMethod::continuity) {
   start();
 }
@@ -69,7 +77,7 @@ Simulation::Simulation(const ResolvedScene& rs, ParticleSet ps, std::optional<me
       nl_(neighbor_list_for(rs, shape_, ps_)),
       forcing_(rs),
       leaflets_(std::move(leaflets)),
-      crossings_(rs.derived.length, rs.derived.support, 0.5 * rs.scene.valve.leaflet_thickness, 0.25 * rs.derived.dx),
+      crossings_(crossings_for(rs)),
       continuity_(rs.scene.numerics.density == DensityMethod::continuity) {
   start();
 }
