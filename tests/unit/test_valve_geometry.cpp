@@ -146,9 +146,60 @@ TEST(ValveGeometry, PeriodicInX) {
 TEST(ValveGeometry, OpeningAngleTiltsTheLeafletsTowardsTheAxis) {
   ValveSpec s;
   s.opening_angle = 20.0 * std::numbers::pi / 180.0;
+  s.root_fillet_radius = 0;
   const ValveGeometry v(s);
-  EXPECT_NEAR(v.leaflet_tip(0).y, Z - t / 2 - 0.016 * std::sin(s.opening_angle), tol);
-  EXPECT_NEAR(v.leaflet_tip(1).y, -(Z - t / 2 - 0.016 * std::sin(s.opening_angle)), tol);
+  const double th = s.opening_angle, xj = xc - a;
+  // The root face's outer corner stays on the junction J = (x_c - a, +-Z): the
+  // centre of the root face is half a thickness inside it, across the leaflet.
+  EXPECT_NEAR(v.leaflet_root(0).x, xj - t / 2 * std::sin(th), tol);
+  EXPECT_NEAR(v.leaflet_root(0).y, Z - t / 2 * std::cos(th), tol);
+  EXPECT_NEAR(v.leaflet_tip(0).y, Z - t / 2 * std::cos(th) - 0.016 * std::sin(th), tol);
+  EXPECT_NEAR(v.leaflet_tip(1).y, -(Z - t / 2 * std::cos(th) - 0.016 * std::sin(th)), tol);
+  EXPECT_NEAR(v.leaflet_tip(1).x, xj - t / 2 * std::sin(th) + 0.016 * std::cos(th), tol);
+  // J itself is on the leaflet's outer face (distance zero from both sides).
+  EXPECT_NEAR(v.leaflet_distance(0, xj, Z), 0.0, 1e-12);
+  EXPECT_NEAR(v.leaflet_distance(1, xj, -Z), 0.0, 1e-12);
+}
+
+TEST(ValveGeometry, AnInclinedLeafletFillsTheWedgeBehindItsRoot) {
+  ValveSpec s;
+  s.opening_angle = 36.0 * std::numbers::pi / 180.0;
+  s.root_fillet_radius = 0;
+  const ValveGeometry v(s);
+  const double th = s.opening_angle, xj = xc - a;
+  const double b = t / std::tan(th);  // the inner face meets the wall line b behind the root
+  EXPECT_NEAR(v.root_extension(), b, tol);
+  // Lower leaflet: inner (channel-side) face line through root + h n_in, n_in = (-sin, cos).
+  const Vec2 r = v.leaflet_root(1);
+  const double xi = r.x - t / 2 * std::sin(th) - b * std::cos(th);  // where it meets y = -Z
+  EXPECT_NEAR(r.y + t / 2 * std::cos(th) - b * std::sin(th), -Z, 1e-12);
+  EXPECT_NEAR(v.leaflet_distance(1, xi, -Z), 0.0, 1e-12);
+  // Inside the wedge between the wall line and the root face: solid (negative
+  // distance); in front of the continued inner face and upstream of it: fluid.
+  const double xm = 0.5 * (xi + xj);
+  EXPECT_LT(v.leaflet_distance(1, xm, -Z + 1e-4), 0.0);
+  EXPECT_EQ(v.query(xm, -Z + 1e-4).region, Region::leaflet);
+  EXPECT_EQ(v.query(xi - 1e-3, -Z + 1e-4).region, Region::fluid);
+  EXPECT_EQ(v.query(xm, -Z + 0.002).region, Region::fluid);
+  // Nowhere does the fluid region touch the wall in an acute corner: along the wall
+  // line just above it, every point is fluid up to xi and solid from there to J.
+  for (double x = xi - 0.002; x < xj; x += 1e-5) {
+    const bool solid = v.query(x, -Z + 1e-7).region != Region::fluid;
+    EXPECT_EQ(solid, x > xi + 1e-6) << x;
+  }
+}
+
+TEST(ValveGeometry, TheRootFilletFitsOnlyLeafletsAlongTheWall) {
+  ValveSpec s;
+  s.opening_angle = 20.0 * std::numbers::pi / 180.0;
+  s.root_fillet_radius = 0.001;
+  try {
+    ValveGeometry v(s);
+    FAIL() << "an inclined leaflet with a fillet was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("root_fillet_radius"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("opening_angle"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ValveGeometry, ImpossibleShapesAreRefusedWithTheParameterName) {

@@ -19,9 +19,15 @@ ValveGeometry::ValveGeometry(const ValveSpec& s) : s_(s) {
   xc_ = 0.5 * s.length;
   a_ = std::sqrt(R * R - Z * Z);
   const double h = 0.5 * s.leaflet_thickness;
+  if (s.opening_angle > 0)
+    root_extension_ = std::min(4.0 * s.leaflet_thickness, s.leaflet_thickness / std::tan(s.opening_angle));
   for (int k = 0; k < 2; ++k) {
     const double side = k == 0 ? 1.0 : -1.0;  // upper, lower
-    root_[k] = {xc_ - a_, side * (Z - h)};
+    // Root: the centre of the leaflet's root face, placed so that its outer
+    // (sinus-side) face starts at the junction J = (x_c - a, side Z) for any
+    // opening angle theta: root = J - h n_out, n_out = (sin theta, side cos theta).
+    // (At theta = 0 this is (x_c - a, side (Z - h)), the face flush with the wall.)
+    root_[k] = {xc_ - a_ - h * std::sin(s.opening_angle), side * (Z - h * std::cos(s.opening_angle))};
     tip_[k] = {root_[k].x + s.leaflet_length * std::cos(s.opening_angle),
                root_[k].y - side * s.leaflet_length * std::sin(s.opening_angle)};
     // Root fillet on this side: a circle of radius r_f tangent to the channel line
@@ -39,6 +45,12 @@ ValveGeometry::ValveGeometry(const ValveSpec& s) : s_(s) {
       f.u2 = {(f.t2.x - cx) / rf, (f.t2.y - cy) / rf};
     }
   }
+}
+
+Vec2 ValveGeometry::leaflet_solid_start(int k) const {
+  const Vec2 seg = sub(tip_[k], root_[k]);
+  const double L = norm(seg);
+  return {root_[k].x - root_extension_ * seg.x / L, root_[k].y - root_extension_ * seg.y / L};
 }
 
 std::array<Vec2, 3> ValveGeometry::probe_points(double dx) const {
@@ -144,16 +156,17 @@ double ValveGeometry::wall_distance(double x, double y) const {
 ValveGeometry::LeafletPoint ValveGeometry::leaflet_point(int k, double x, double y) const {
   // Leaflet frame: a along the centre segment from the root, s across (normal n).
   x = wrap_x(x);
+  // The solid runs from the buried start a = -b (b = root_extension()) to the tip.
   const Vec2 r0 = root_[k], seg = sub(tip_[k], r0);
-  const double L = norm(seg), h = 0.5 * s_.leaflet_thickness;
+  const double L = norm(seg), h = 0.5 * s_.leaflet_thickness, b = root_extension_;
   const Vec2 e{seg.x / L, seg.y / L}, n{-e.y, e.x};
-  const double a = (x - r0.x) * e.x + (y - r0.y) * e.y, s = (x - r0.x) * n.x + (y - r0.y) * n.y;
+  const double a = (x - r0.x) * e.x + (y - r0.y) * e.y + b, s = (x - r0.x) * n.x + (y - r0.y) * n.y;
   LeafletPoint lp;
-  if (a > L) {  // round tip: disc of radius h about the tip
+  if (a > L + b) {  // round tip: disc of radius h about the tip
     const double dx = x - tip_[k].x, dy = y - tip_[k].y, r = std::hypot(dx, dy);
     lp.distance = r - h;
     lp.normal = r > 0 ? Vec2{dx / r, dy / r} : e;
-  } else if (a < 0) {  // flat root face a = 0, |s| <= h, and its two corners
+  } else if (a < 0) {  // flat root face at the solid's start (a = 0 here), |s| <= h, and its two corners
     const double over = std::abs(s) - h;
     if (over <= 0) {
       lp.distance = -a;
@@ -274,7 +287,7 @@ std::vector<BoundaryCurve> ValveGeometry::boundary_curves(double spacing) const 
   const double h = 0.5 * s_.leaflet_thickness;
   for (int k = 0; k < 2; ++k) {
     BoundaryCurve c{k == 0 ? "upper_leaflet" : "lower_leaflet", {}, true};
-    const Vec2 r0 = root_[k], r1 = tip_[k], seg = sub(r1, r0);
+    const Vec2 r0 = leaflet_solid_start(k), r1 = tip_[k], seg = sub(r1, r0);
     const double L = norm(seg), ang = std::atan2(seg.y, seg.x);
     const Vec2 nrm{-seg.y / L, seg.x / L};
     const int ns = std::max(1, static_cast<int>(std::ceil(L / spacing)));

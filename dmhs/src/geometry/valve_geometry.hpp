@@ -63,8 +63,20 @@ class ValveGeometry {
   double chamber_x() const { return xc_; }
   double junction_half_span() const { return a_; }  // a = sqrt(R^2 - Z^2)
   /// Root and tip of the centre segment of leaflet k (0: upper, 1: lower).
+  /// The root is the centre of the face where the free leaflet leaves its support
+  /// (the clamp of a flexible leaflet).
   Vec2 leaflet_root(int k) const { return root_[k]; }
   Vec2 leaflet_tip(int k) const { return tip_[k]; }
+  /// Length b [m] of the leaflet's solid continued behind the root into the wall.
+  /// An inclined leaflet (theta > 0) leaves the wall at its outer root corner J; its
+  /// inner face meets the wall line b = t cos(theta)/sin(theta) behind the root, and
+  /// the solid fills the wedge in between, so that no face meets the wall in an acute
+  /// corner (a bare root face would make one of 90 - theta degrees upstream). b is
+  /// capped at 4 t (theta >= 14 degrees buries the root face completely); 0 for
+  /// theta <= 0.
+  double root_extension() const { return root_extension_; }
+  /// Start of the leaflet's solid centre segment: root - b e.
+  Vec2 leaflet_solid_start(int k) const;
 
   /// Centre of the root fillet of leaflet k (0: upper, 1: lower); meaningful when
   /// spec().root_fillet_radius > 0.
@@ -111,7 +123,7 @@ class ValveGeometry {
   bool inside_domain(double x, double y) const;
 
   ValveSpec s_;
-  double xc_ = 0, a_ = 0;
+  double xc_ = 0, a_ = 0, root_extension_ = 0;
   std::array<Vec2, 2> root_{}, tip_{};
   std::array<Fillet, 2> fillet_{};  // upper, lower
 };

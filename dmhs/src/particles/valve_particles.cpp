@@ -316,14 +316,17 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
   };
   for (int k = 0; k < 2; ++k) {
     const Vec2 r0 = g.leaflet_root(k), r1 = g.leaflet_tip(k);
-    const double L = std::hypot(r1.x - r0.x, r1.y - r0.y);
+    const double L = std::hypot(r1.x - r0.x, r1.y - r0.y), buried = g.root_extension();
     const Vec2 e{(r1.x - r0.x) / L, (r1.y - r0.y) / L}, n{-e.y, e.x};
     const int ns = std::max(1, static_cast<int>(std::lround(L / dx)));
     const int nt = std::max(1, static_cast<int>(std::lround(s.leaflet_thickness / dx)));
     const double ds = L / ns, dt = s.leaflet_thickness / nt;
     std::vector<Site> sites;
-    for (int i = 0; i < ns; ++i)
-      for (int j = 0; j < nt; ++j) sites.push_back({(i + 0.5) * ds, -h + (j + 0.5) * dt, ds * dt});
+    // Columns from the root to the tip, then behind the root over the buried wedge
+    // (-b < a < 0; the part inside the wall is skipped below).
+    for (int i = -static_cast<int>(std::ceil(buried / ds)); i < ns; ++i)
+      if ((i + 0.5) * ds > -buried)
+        for (int j = 0; j < nt; ++j) sites.push_back({(i + 0.5) * ds, -h + (j + 0.5) * dt, ds * dt});
     for (int l = 0;; ++l) {
       const double r = h - (l + 0.5) * dt;
       if (r < 0.25 * dt) break;  // odd row count: the centre row ends at the plate's last column
@@ -346,7 +349,7 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
       add_copy(LeafletFace::upper, n, h - t);
       add_copy(LeafletFace::lower, {-n.x, -n.y}, h + t);
       if (a > L - reach) add_copy(LeafletFace::tip, {}, -1.0);
-      if (a < reach) add_copy(LeafletFace::root, {}, -1.0);
+      if (a < reach - buried) add_copy(LeafletFace::root, {}, -1.0);
     }
   }
   c.fluid += fill_chamber_gaps(b, g, dx, support, fluid_site);
@@ -357,7 +360,8 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
 std::vector<LeafletFrame> leaflet_frames(const ValveGeometry& g) {
   std::vector<LeafletFrame> f;
   for (int k = 0; k < 2; ++k) {
-    const Vec2 r0 = g.leaflet_root(k), r1 = g.leaflet_tip(k);
+    // The frame covers the whole solid: from its buried start (root - b e) to the tip.
+    const Vec2 r0 = g.leaflet_solid_start(k), r1 = g.leaflet_tip(k);
     const double L = std::hypot(r1.x - r0.x, r1.y - r0.y);
     // Fluid on the two faces never interacts through the leaflet (cut_through; the
     // resolver keeps a leaflet at least a support minus a spacing thick, so with that

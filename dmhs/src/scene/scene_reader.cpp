@@ -58,8 +58,9 @@ void read_geometry(const toml::table& root, Scene& s) {
   auto valve = section(root, "valve", false);
   if (s.geometry == GeometryKind::valve) {
     // Defaults: the paper's valve (Z = 12.5 mm, R = 21.5 mm, L = 16 mm). The root
-    // fillet (default radius = leaflet thickness) joins each leaflet to the chamber
-    // wall, which otherwise meet at a single point. The leaflet
+    // fillet (default radius = leaflet thickness for leaflets along the wall, none
+    // for inclined ones) joins each leaflet to the chamber wall, which otherwise
+    // meet at a single point in an acute corner. The leaflet
     // thickness (1 mm, the scale of a native leaflet) must exceed the kernel support
     // minus one spacing so that the two faces of a leaflet do not see each other's
     // fluid; the periodic length (default 4 R) keeps the chamber's periodic images at
@@ -71,7 +72,8 @@ void read_geometry(const toml::table& root, Scene& s) {
     v.leaflet_thickness = valve.number("leaflet_thickness", Range::open_closed(0, 1), "m", 0.001);
     v.opening_angle =
         valve.number("opening_angle", Range::closed(-90, 90), "degrees", 0.0) * std::numbers::pi / 180.0;
-    v.root_fillet_radius = valve.number("root_fillet_radius", Range::non_negative(), "m", v.leaflet_thickness);
+    v.root_fillet_radius = valve.number("root_fillet_radius", Range::non_negative(), "m",
+                                        v.opening_angle == 0 ? v.leaflet_thickness : 0.0);
     s.channel.length = sec.number("length", Range::open_closed(0, 1000), "m", 4.0 * v.chamber_radius);
     v.length = s.channel.length;
     try {

@@ -27,10 +27,12 @@ void check_valve_spec(const ValveSpec& s) {
   if (!(std::abs(s.opening_angle) <= 0.5 * std::numbers::pi))
     bad(fmt::format("valve.opening_angle = {:g} degrees: allowed [-90, 90] degrees",
                     s.opening_angle * 180 / std::numbers::pi));
-  // Leaflet centre segments: root at the upstream junction (x_c - a, +-(Z - t/2)).
+  // Leaflet centre segments: the outer face starts at the upstream junction
+  // (x_c - a, +-Z), root centre (x_c - a - h sin theta, +-(Z - h cos theta)).
   const double h = 0.5 * s.leaflet_thickness, a = std::sqrt(R * R - Z * Z);
-  const double tip_dx = -a + s.leaflet_length * std::cos(s.opening_angle);  // relative to the chamber centre
-  const double tip_y = (Z - h) - s.leaflet_length * std::sin(s.opening_angle);  // upper leaflet
+  const double tip_dx = -a - h * std::sin(s.opening_angle) +
+                        s.leaflet_length * std::cos(s.opening_angle);  // relative to the chamber centre
+  const double tip_y = (Z - h * std::cos(s.opening_angle)) - s.leaflet_length * std::sin(s.opening_angle);  // upper
   if (std::hypot(tip_dx, tip_y) > R - h)
     bad(fmt::format("the leaflet tips must lie inside the chamber: valve.leaflet_length = {:g} m is too long for "
                     "valve.opening_angle = {:g} degrees",
@@ -40,6 +42,14 @@ void check_valve_spec(const ValveSpec& s) {
     bad(fmt::format("valve.root_fillet_radius = {:g} m: allowed [0, {:g}] m (a quarter of chamber_radius - "
                     "half_width)",
                     s.root_fillet_radius, 0.25 * (R - Z)));
+  // The fillet fills the acute corner (54 degrees in the paper's valve) between a
+  // leaflet lying along the wall and the chamber arc; it is built tangent to the
+  // wall line, so it fits only that leaflet. An inclined leaflet (theta > 0) opens
+  // that corner by theta (90 degrees at theta = 35.5 for the paper's valve).
+  if (s.root_fillet_radius > 0 && s.opening_angle != 0)
+    bad(fmt::format("valve.root_fillet_radius = {:g} m with valve.opening_angle = {:g} degrees: the fillet fits only "
+                    "leaflets along the wall (opening_angle = 0); allowed root_fillet_radius = 0 here",
+                    s.root_fillet_radius, s.opening_angle * 180 / std::numbers::pi));
   if (s.root_fillet_radius > 0) {
     const double xf = std::sqrt((R - s.root_fillet_radius) * (R - s.root_fillet_radius) -
                                 (Z + s.root_fillet_radius) * (Z + s.root_fillet_radius));
