@@ -105,3 +105,12 @@ add_test(NAME cli_check_prints_membrane_groups_and_substeps COMMAND ${DMHS_BIN} 
   --set resolution.particles_across=50 --set numerics.max_velocity=1.0)
 set_tests_properties(cli_check_prints_membrane_groups_and_substeps PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "chain sub-steps per fluid step \\(the chain's limit is active\\).*N_R = Re N_f = 1\\.92[0-9]*e-08.*contact: r_c = t \\+ dx")
+
+# The paper's three flexible membranes over two cycles at the coarse level (a few
+# minutes each on one thread): intermediate opens and closes, soft is reversed by
+# the backflow, hard does not open fully and its tips slide past each other.
+foreach(case soft intermediate hard)
+  add_test(NAME valve_${case}_outcome COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_valve_outcome.sh ${DMHS_BIN} ${case}
+    ${CMAKE_SOURCE_DIR}/reference_cases/valve_${case}.toml ${OUT}/valve_${case}_outcome)
+  set_tests_properties(valve_${case}_outcome PROPERTIES LABELS valve_outcome TIMEOUT 1500)
+endforeach()

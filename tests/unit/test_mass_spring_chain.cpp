@@ -186,3 +186,98 @@ TEST(MassSpringChain, LargeTipLoadReproducesTheElastica) {
               (c.y.back() - y0) / e.deflection - 1.0, (x0 - c.x.back()) / e.shortening - 1.0);
   EXPECT_NEAR((x0 - c.x.back()) / e.shortening, 1.0, 0.02);
 }
+
+// Bond dashpots (ChainStiffness::bond_damping, used by the coupled leaflet): forces
+// along the bonds only, so they sum to zero (momentum) and their power is exactly
+// -c_b sum_b ((v_{b+1} - v_b) . r_hat)^2 <= 0; with c_b = zeta sqrt(2 k_b M) and
+// zeta = 1/2 the fastest (zig-zag stretching) mode, omega_max^2 = 8 k_b / M, loses
+// its energy as exp(-2 zeta omega_max t) (within a factor 2 in the rate: the clamped
+// chain's highest mode is close to, not exactly, the infinite chain's), while the
+// first bending mode keeps its frequency (within the 2 % of the undamped test) and
+// loses < 1 % of its amplitude over 5 periods (bending stretches the bonds only at
+// second order in the amplitude).
+TEST(MassSpringChain, BondDashpotsDampStretchingAndLeaveBending) {
+  ClampedChainSpec s = leaflet(40);
+  const double M = s.mass_per_length * s.spacing, zeta = 0.5;
+  s.k.bond_damping = zeta * std::sqrt(2.0 * s.k.k_bond * M);
+  // Momentum and power with arbitrary velocities, elastic forces off.
+  {
+    ClampedChainSpec s0 = s;
+    s0.k.k_bond = 0;
+    s0.k.k_hinge = 0;
+    MassSpringChain c = clamped_chain(s0);
+    double expected_power = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      c.vx[i] = std::sin(1.3 * static_cast<double>(i));
+      c.vy[i] = std::cos(0.7 * static_cast<double>(i));
+      c.y[i] += 1e-4 * std::sin(0.9 * static_cast<double>(i));
+    }
+    internal_forces(c);
+    double sx = 0, sy = 0, power = 0, scale = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      sx += c.fx[i];
+      sy += c.fy[i];
+      power += c.fx[i] * c.vx[i] + c.fy[i] * c.vy[i];
+      scale += std::abs(c.fx[i]) + std::abs(c.fy[i]);
+    }
+    for (std::size_t b = 0; b + 1 < c.size(); ++b) {
+      const double dx = c.x[b + 1] - c.x[b], dy = c.y[b + 1] - c.y[b], r = std::hypot(dx, dy);
+      const double w = ((c.vx[b + 1] - c.vx[b]) * dx + (c.vy[b + 1] - c.vy[b]) * dy) / r;
+      expected_power -= s0.k.bond_damping * w * w;
+    }
+    EXPECT_LT(std::abs(sx) + std::abs(sy), 1e-12 * scale);
+    EXPECT_NEAR(power, expected_power, 1e-12 * std::abs(expected_power));
+    EXPECT_LT(power, 0.0);
+  }
+  // The zig-zag stretching mode.
+  {
+    MassSpringChain c = clamped_chain(s);
+    for (std::size_t j = 2; j < c.size(); ++j) c.vx[j] = (j % 2 ? 1.0 : -1.0) * 1e-3;
+    const double dt = 0.5 * stable_time_step(c), omega_max = std::sqrt(8.0 * s.k.k_bond / M);
+    const double e0 = kinetic_energy(c);
+    compute_forces(c);
+    double t = 0, e = e0;
+    while (t < 3.0 / omega_max) {
+      e = verlet_step(c, dt) + kinetic_energy(c);
+      t += dt;
+    }
+    const double rate = -std::log(e / e0) / t, theory = 2 * zeta * omega_max;
+    EXPECT_GT(rate, 0.5 * theory);
+    EXPECT_LT(rate, 2.0 * theory);
+    std::printf("zig-zag mode: energy decay rate %.4g 1/s, 2 zeta omega_max = %.4g 1/s\n", rate, theory);
+  }
+  // The first bending mode.
+  {
+    const double L = clamped_length(s), EI = flexural_rigidity();
+    MassSpringChain c = clamped_chain(s);
+    const double bL = exact::cantilever_beta1_L, b = bL / L;
+    const double sigma = (std::cosh(bL) + std::cos(bL)) / (std::sinh(bL) + std::sin(bL));
+    auto mode = [&](double x) {
+      return std::cosh(b * x) - std::cos(b * x) - sigma * (std::sinh(b * x) - std::sin(b * x));
+    };
+    const double amplitude = 1e-4 * L;
+    for (std::size_t j = 2; j < c.size(); ++j) c.y[j] = amplitude * mode(c.x[j]) / mode(L);
+    const double dt = 0.25 * stable_time_step(c), f1 = exact::cantilever_first_frequency(EI, s.mass_per_length, L);
+    compute_forces(c);
+    std::vector<double> crossings, peaks;
+    double prev = c.y.back(), t = 0, peak = 0;
+    while (crossings.size() < 6 && t < 10.0 / f1) {
+      verlet_step(c, dt);
+      t += dt;
+      const double now = c.y.back();
+      peak = std::max(peak, now);
+      if (prev > 0 && now <= 0) {
+        crossings.push_back(t - dt * now / (now - prev));
+        peaks.push_back(peak);
+        peak = 0;
+      }
+      prev = now;
+    }
+    ASSERT_EQ(crossings.size(), 6u);
+    const double period = (crossings.back() - crossings.front()) / 5.0;
+    EXPECT_NEAR(1.0 / period / f1, 1.0, 0.02);
+    EXPECT_GT(peaks.back() / amplitude, 0.99);
+    std::printf("first bending mode with dashpots: %.5g Hz (beam %.5g), amplitude after 5 periods %.6f of the start\n",
+                1.0 / period, f1, peaks.back() / amplitude);
+  }
+}

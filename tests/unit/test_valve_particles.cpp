@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 #include <limits>
@@ -233,3 +234,44 @@ TEST(ValveParticles, RelaxedFluidNextToEveryBoundaryHasLatticeDensity) {
   }
 }
 
+
+// The rest shape of the flexible-valve scenes: leaflets inclined 36 degrees, no
+// fillet, the solid continued behind each root into the wedge under its inner face
+// (geometry/valve_geometry.hpp). A bare root face had left an acute corner at the
+// junction through which the fluid went into the wall within 0.01-0.05 s at 25
+// across (measured 2026-12-16). After the default set-up relaxation no fluid
+// particle is inside a solid or closer than 0.4 dx to one, and the fluid within a
+// support of every boundary -- the wedge's face, the outer root corner on the
+// junction, the round tips 4.4 mm apart -- has the complete lattice's summation
+// density within the 1 % (measured: see the message).
+TEST(ValveParticles, InclinedLeafletsWithBuriedRootsGiveLatticeDensity) {
+  ValveSpec s;
+  s.opening_angle = 36.0 * std::numbers::pi / 180.0;
+  s.root_fillet_radius = 0;
+  const ValveGeometry gi(s);
+  const double d = 0.025 / 50, rc = 2.6 * d;
+  ParticleSet ps = make_valve_particles(gi, d, layers, rc, 1056.0);
+  relax_fluid_lattice(ps, gi, d, rc, 500);
+  equalise_fluid_density(ps, gi, d, rc, 200);
+  const auto rho = summation_density(ps, gi, rc);
+  const double lattice = lattice_summation_density(1056.0, d, rc);
+  double worst = 0;
+  std::string where;
+  int near_root = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.phase[i] != Phase::fluid) continue;
+    const auto q = gi.query(ps.x[i], ps.y[i]);
+    EXPECT_EQ(q.region, Region::fluid);
+    EXPECT_GE(q.distance, 0.4 * d * (1 - 1e-9));
+    if (q.distance >= rc) continue;
+    for (int k = 0; k < 2; ++k)
+      if (std::hypot(ps.x[i] - gi.leaflet_root(k).x, ps.y[i] - gi.leaflet_root(k).y) < gi.root_extension() + rc)
+        ++near_root;
+    const double dev = rho[i] / lattice - 1.0;
+    if (std::abs(dev) > worst) worst = std::abs(dev), where = std::to_string(ps.x[i]) + ", " + std::to_string(ps.y[i]);
+  }
+  EXPECT_GT(near_root, 20);  // both wedges and both junction corners are in the count
+  EXPECT_LE(worst, 0.01) << "worst at (" << where << "): " << worst;
+  std::printf("inclined valve at 50 across: worst summation-density deviation next to a boundary %.4f at (%s)\n", worst,
+              where.c_str());
+}

@@ -17,6 +17,10 @@ namespace dmhs::membrane {
 struct ChainStiffness {
   double k_bond = 0;   // k_b [N/m^2]
   double k_hinge = 0;  // k_a [N]
+  // c_b [N s/m^2]: dashpot along each bond, f = -c_b ((v_j - v_i) . r_hat) r_hat on
+  // bead j (0: none, the LAMMPS-convention chain). Damps stretching only; see
+  // membrane/mass_spring_chain.hpp.
+  double bond_damping = 0;
 };
 
 struct BeamSection {

@@ -54,7 +54,10 @@ double internal_forces(MassSpringChain& c) {
     const double dx = c.x[b + 1] - c.x[b], dy = c.y[b + 1] - c.y[b];
     const double r = std::sqrt(dx * dx + dy * dy), dr = r - c.bond_rest[b];
     energy += c.k.k_bond * dr * dr;
-    const double f = -2.0 * c.k.k_bond * dr / r;
+    double f = -2.0 * c.k.k_bond * dr / r;
+    // Dashpot: -c_b (dv . r_hat) r_hat = -c_b (dv . d) d / r^2 (no energy term).
+    if (c.k.bond_damping > 0)
+      f -= c.k.bond_damping * ((c.vx[b + 1] - c.vx[b]) * dx + (c.vy[b + 1] - c.vy[b]) * dy) / (r * r);
     c.fx[b + 1] += f * dx;
     c.fy[b + 1] += f * dy;
     c.fx[b] -= f * dx;

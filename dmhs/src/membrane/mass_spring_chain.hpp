@@ -56,7 +56,9 @@ MassSpringChain clamped_chain(const ClampedChainSpec& s);
 /// Length from the clamp to the tip, (N + 1/2) l [m].
 double clamped_length(const ClampedChainSpec& s);
 
-/// Sets fx, fy to the bond and hinge forces; returns the elastic energy [J/m].
+/// Sets fx, fy to the bond and hinge forces (and the bond dashpots when
+/// k.bond_damping > 0, evaluated with the current velocities); returns the elastic
+/// energy [J/m].
 double internal_forces(MassSpringChain& c);
 
 /// Extra forces added after internal_forces (fluid tractions, test loads).

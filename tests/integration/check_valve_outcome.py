@@ -1,0 +1,89 @@
+#!/usr/bin/python3
+"""The paper's outcome of a flexible-valve run, read from its leaflets.csv.
+
+usage: check_valve_outcome.py CASE RUN_DIR   (CASE: soft, intermediate, hard)
+
+The series (run/leaflet_series.cpp) holds the tip positions, the opening (the
+smallest gap between the two leaflets' surfaces) and the flow rate Q through the
+valve section. The geometry is read from RUN_DIR/scene.resolved.toml. Every
+criterion is a fraction of the channel width 2Z or of the leaflet length L, and
+is evaluated over the cycles after the first (the start-up from rest):
+
+  opens      the largest opening during forward flow (Q > 0) is at least 40 % of
+             2Z (a leaflet pushed back towards its wall; the rest gap is 18 %)
+  closes     during every backflow phase (Q < 0) the opening falls below 5 % of
+             2Z (the leaflets meet: the contact keeps them about a spacing apart)
+  reversed   during backflow a tip passes upstream of its own root (x_tip < x_root):
+             the leaflet is turned inside out
+  slides     the tips pass each other across the axis (upper tip below the lower
+             one) at some time: the symmetric state is lost
+
+Paper (Ariane et al. 2017, Figs 5-6): intermediate opens, closes, is not reversed;
+soft is reversed by the backflow; hard does not open fully and its tips slide past
+each other. The test asserts the outcome named by CASE and prints every measure.
+"""
+import csv
+import math
+import sys
+import tomllib
+
+
+def main(case, run_dir):
+    with open(f"{run_dir}/scene.resolved.toml", "rb") as f:
+        scene = tomllib.load(f)
+    valve = scene["valve"]
+    Z = scene["geometry"]["half_width"]
+    L = valve["leaflet_length"]
+    period = 1.0 / scene["forcing"]["frequency"]
+    R = valve["chamber_radius"]
+    length = scene["geometry"]["length"]
+    # The root of the free leaflet: its outer face leaves the wall at the junction.
+    x_root = 0.5 * length - math.sqrt(R * R - Z * Z)
+    with open(f"{run_dir}/leaflets.csv") as f:
+        rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+    t_end = rows[-1]["time_s"]
+    cycles = t_end / period
+    if cycles < 1.99:
+        sys.exit(f"FAIL: the run covers {cycles:.2f} cycles; the outcome needs at least 2")
+    late = [r for r in rows if r["time_s"] >= period]
+    fwd = [r for r in late if r["flow_rate_m2_per_s"] > 0]
+    back = [r for r in late if r["flow_rate_m2_per_s"] < 0]
+    if not fwd or not back:
+        sys.exit("FAIL: no forward or no backward flow after the first cycle")
+    w = 2 * Z
+    max_open = max(r["opening_m"] for r in fwd) / w
+    # Smallest opening in each backflow phase (phases split at gaps in time).
+    phases, cur = [], [back[0]]
+    for a, b in zip(back, back[1:]):
+        if b["time_s"] - a["time_s"] > 0.1 * period:
+            phases.append(cur)
+            cur = []
+        cur.append(b)
+    phases.append(cur)
+    min_open_back = [min(r["opening_m"] for r in p) / w for p in phases]
+    upstream = max(max(x_root - r["upper_tip_x_m"], x_root - r["lower_tip_x_m"]) for r in back) / L
+    overlap = max(r["lower_tip_y_m"] - r["upper_tip_y_m"] for r in rows) / w
+    asym = max(abs(r["upper_tip_y_m"] + r["lower_tip_y_m"]) for r in late) / w
+    opens = max_open >= 0.40
+    closes = all(m <= 0.05 for m in min_open_back)
+    reversed_ = upstream > 0
+    slides = overlap > 0
+    print(f"{case}: {cycles:.2f} cycles; after the first: max opening in forward flow {max_open:.3f} x 2Z; "
+          f"min opening per backflow phase {', '.join(f'{m:.3f}' for m in min_open_back)} x 2Z; "
+          f"tip upstream of its root by at most {upstream:.3f} L; tips across each other by {overlap:.3f} x 2Z; "
+          f"largest left/right asymmetry |y_up + y_low| {asym:.3f} x 2Z")
+    print(f"  opens {opens}, closes {closes}, reversed {reversed_}, slides {slides}")
+    want = {
+        "intermediate": opens and closes and not reversed_,
+        "soft": opens and reversed_,
+        "hard": (not opens) and slides,
+    }[case]
+    if not want:
+        sys.exit(f"FAIL: the {case} membrane does not show the paper's outcome")
+    print("PASS")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3 or sys.argv[1] not in ("soft", "intermediate", "hard"):
+        sys.exit(__doc__)
+    main(sys.argv[1], sys.argv[2])
