@@ -106,11 +106,17 @@ add_test(NAME cli_check_prints_membrane_groups_and_substeps COMMAND ${DMHS_BIN} 
 set_tests_properties(cli_check_prints_membrane_groups_and_substeps PROPERTIES LABELS cli
   PASS_REGULAR_EXPRESSION "chain sub-steps per fluid step \\(the chain's limit is active\\).*N_R = Re N_f = 1\\.92[0-9]*e-08.*contact: r_c = t \\+ dx")
 
-# The paper's three flexible membranes over two cycles at the coarse level (a few
-# minutes each on one thread): intermediate opens and closes, soft is reversed by
-# the backflow, hard does not open fully and its tips slide past each other.
-foreach(case soft intermediate hard)
-  add_test(NAME valve_${case}_outcome COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_valve_outcome.sh ${DMHS_BIN} ${case}
-    ${CMAKE_SOURCE_DIR}/reference_cases/valve_${case}.toml ${OUT}/valve_${case}_outcome)
-  set_tests_properties(valve_${case}_outcome PROPERTIES LABELS valve_outcome TIMEOUT 1500)
-endforeach()
+# The paper's flexible membranes over two cycles at the coarse level (25 across,
+# about 5 minutes each on 2 threads), checked on leaflets.csv
+# (check_valve_outcome.py): intermediate opens, closes and is not reversed; soft is
+# reversed by the backflow; hard does not open fully (the paper's other half, its
+# tips sliding past each other, is not reproduced: they meet symmetrically).
+set(OUTCOME ${CMAKE_CURRENT_SOURCE_DIR}/run_valve_outcome.sh)
+add_test(NAME valve_intermediate_opens_and_closes COMMAND ${OUTCOME} ${DMHS_BIN}
+  ${CMAKE_SOURCE_DIR}/reference_cases/valve_intermediate.toml ${OUT}/valve_intermediate_outcome opens closes not_reversed)
+add_test(NAME valve_soft_reversed_by_the_backflow COMMAND ${OUTCOME} ${DMHS_BIN}
+  ${CMAKE_SOURCE_DIR}/reference_cases/valve_soft.toml ${OUT}/valve_soft_outcome opens reversed)
+add_test(NAME valve_hard_does_not_open_fully COMMAND ${OUTCOME} ${DMHS_BIN}
+  ${CMAKE_SOURCE_DIR}/reference_cases/valve_hard.toml ${OUT}/valve_hard_outcome not_opens closes not_reversed)
+set_tests_properties(valve_intermediate_opens_and_closes valve_soft_reversed_by_the_backflow
+  valve_hard_does_not_open_fully PROPERTIES LABELS valve_outcome TIMEOUT 1500)

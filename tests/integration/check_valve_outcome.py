@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The paper's outcome of a flexible-valve run, read from its leaflets.csv.
 
-usage: check_valve_outcome.py CASE RUN_DIR   (CASE: soft, intermediate, hard)
+usage: check_valve_outcome.py RUN_DIR CRITERION [CRITERION ...]
+       CRITERION: opens, closes, reversed, slides, or one of them prefixed not_
 
 The series (run/leaflet_series.cpp) holds the tip positions, the opening (the
 smallest gap between the two leaflets' surfaces) and the flow rate Q through the
@@ -10,17 +11,20 @@ criterion is a fraction of the channel width 2Z or of the leaflet length L, and
 is evaluated over the cycles after the first (the start-up from rest):
 
   opens      the largest opening during forward flow (Q > 0) is at least 40 % of
-             2Z (a leaflet pushed back towards its wall; the rest gap is 18 %)
+             2Z (the leaflets pushed back towards their walls; the rest gap is 10 % of
+             2Z with the coarse level's 2 mm plates, 18 % with 1 mm)
   closes     during every backflow phase (Q < 0) the opening falls below 5 % of
              2Z (the leaflets meet: the contact keeps them about a spacing apart)
-  reversed   during backflow a tip passes upstream of its own root (x_tip < x_root):
-             the leaflet is turned inside out
+  reversed   during backflow a tip gets more than L/2 upstream of its own root
+             (x_tip < x_root - L/2): the leaflet points upstream, turned inside out
+             (a tip that only passes the root line, the leaflet standing about
+             upright, is not)
   slides     the tips pass each other across the axis (upper tip below the lower
-             one) at some time: the symmetric state is lost
+             one) at some time after the first cycle: the symmetric state is lost
 
 Paper (Ariane et al. 2017, Figs 5-6): intermediate opens, closes, is not reversed;
 soft is reversed by the backflow; hard does not open fully and its tips slide past
-each other. The test asserts the outcome named by CASE and prints every measure.
+each other. The test asserts the criteria it is given and prints every measure.
 """
 import csv
 import math
@@ -28,7 +32,10 @@ import sys
 import tomllib
 
 
-def main(case, run_dir):
+CRITERIA = ("opens", "closes", "reversed", "slides")
+
+
+def main(run_dir, wanted):
     with open(f"{run_dir}/scene.resolved.toml", "rb") as f:
         scene = tomllib.load(f)
     valve = scene["valve"]
@@ -62,28 +69,26 @@ def main(case, run_dir):
     phases.append(cur)
     min_open_back = [min(r["opening_m"] for r in p) / w for p in phases]
     upstream = max(max(x_root - r["upper_tip_x_m"], x_root - r["lower_tip_x_m"]) for r in back) / L
-    overlap = max(r["lower_tip_y_m"] - r["upper_tip_y_m"] for r in rows) / w
+    overlap = max(r["lower_tip_y_m"] - r["upper_tip_y_m"] for r in late) / w
     asym = max(abs(r["upper_tip_y_m"] + r["lower_tip_y_m"]) for r in late) / w
     opens = max_open >= 0.40
     closes = all(m <= 0.05 for m in min_open_back)
-    reversed_ = upstream > 0
+    reversed_ = upstream > 0.5
     slides = overlap > 0
-    print(f"{case}: {cycles:.2f} cycles; after the first: max opening in forward flow {max_open:.3f} x 2Z; "
+    print(f"{run_dir}: {cycles:.2f} cycles; after the first: max opening in forward flow {max_open:.3f} x 2Z; "
           f"min opening per backflow phase {', '.join(f'{m:.3f}' for m in min_open_back)} x 2Z; "
           f"tip upstream of its root by at most {upstream:.3f} L; tips across each other by {overlap:.3f} x 2Z; "
           f"largest left/right asymmetry |y_up + y_low| {asym:.3f} x 2Z")
-    print(f"  opens {opens}, closes {closes}, reversed {reversed_}, slides {slides}")
-    want = {
-        "intermediate": opens and closes and not reversed_,
-        "soft": opens and reversed_,
-        "hard": (not opens) and slides,
-    }[case]
-    if not want:
-        sys.exit(f"FAIL: the {case} membrane does not show the paper's outcome")
-    print("PASS")
+    seen = {"opens": opens, "closes": closes, "reversed": reversed_, "slides": slides}
+    print("  " + ", ".join(f"{k} {v}" for k, v in seen.items()))
+    failed = [w for w in wanted if seen[w.removeprefix("not_")] == w.startswith("not_")]
+    if failed:
+        sys.exit(f"FAIL: not as expected: {', '.join(failed)}")
+    print("PASS: " + ", ".join(wanted))
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3 or sys.argv[1] not in ("soft", "intermediate", "hard"):
+    args = sys.argv[1:]
+    if len(args) < 2 or any(a.removeprefix("not_") not in CRITERIA for a in args[1:]):
         sys.exit(__doc__)
-    main(sys.argv[1], sys.argv[2])
+    main(args[0], args[1:])

@@ -33,11 +33,9 @@ std::vector<std::string> csv_lines(const fs::path& p) {
 TEST(FlexibleValve, ShortCoupledRunSubCyclesTheChainAndWritesTheLeafletSeries) {
   const fs::path dir = fs::temp_directory_path() / "dmhs_flexible_valve_run";
   fs::remove_all(dir);
-  // At the derived sound speed (u_max 1 m/s, c0 10 m/s) the fluid step is above the
-  // hard chain's limit, so the chain is sub-cycled (the scene's c0 = 20 m/s is not).
-  std::vector<std::string> sets = kShort;
-  sets.push_back("numerics.max_velocity=1.0");
-  const ResolvedScene rs = load_scene("valve_hard.toml", sets);
+  // The hard chain's limit (F = 3e-3 N m, d = 1 mm) is below the fluid step of the
+  // scene's own numerics, so the chain is sub-cycled.
+  const ResolvedScene rs = load_scene("valve_hard.toml", kShort);
   ASSERT_GT(rs.derived.membrane.substeps, 1) << "the hard membrane's chain limit is below the fluid step";
   RunOptions o;
   o.out_dir = dir;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "exact/beam_theory.hpp"
 #include "membrane/chain_stiffness.hpp"
@@ -187,33 +188,35 @@ TEST(MassSpringChain, LargeTipLoadReproducesTheElastica) {
   EXPECT_NEAR((x0 - c.x.back()) / e.shortening, 1.0, 0.02);
 }
 
-// Bond dashpots (ChainStiffness::bond_damping, used by the coupled leaflet): forces
-// along the bonds only, so they sum to zero (momentum) and their power is exactly
-// -c_b sum_b ((v_{b+1} - v_b) . r_hat)^2 <= 0; with c_b = zeta sqrt(2 k_b M) and
-// zeta = 1/2 the fastest (zig-zag stretching) mode, omega_max^2 = 8 k_b / M, loses
-// its energy as exp(-2 zeta omega_max t) (within a factor 2 in the rate: the clamped
-// chain's highest mode is close to, not exactly, the infinite chain's), while the
-// first bending mode keeps its frequency (within the 2 % of the undamped test) and
-// loses < 1 % of its amplitude over 5 periods (bending stretches the bonds only at
-// second order in the amplitude).
-TEST(MassSpringChain, BondDashpotsDampStretchingAndLeaveBending) {
+// Dashpots (ChainStiffness::bond_damping, hinge_damping; used by the coupled
+// leaflet): forces along the bonds and along the hinge-angle gradients only, so they
+// sum to zero (momentum) and their power is exactly -c_b sum ((v_{b+1} - v_b) . r_hat)^2
+// - c_a sum (dphi/dt)^2 <= 0. As stiffness-proportional damping, c_b = 2 k_b beta,
+// c_a = 2 k_a beta, a mode of frequency omega loses energy at the rate beta omega^2:
+// checked on the chain's two zig-zag modes (stretching, omega^2 = 8 k_b / M; bending,
+// omega^2 = 32 k_a / (M l^2), the infinite chain's values, so within a factor 2 for
+// the clamped chain's nearest modes), while the first bending mode keeps its
+// frequency (within the 2 % of the undamped test) and loses < 1 % of its amplitude
+// over 5 periods, as its damping ratio beta omega_1 / 2 = 2e-4 says.
+TEST(MassSpringChain, DashpotsDampTheFastModesAndLeaveTheFirstBendingMode) {
   ClampedChainSpec s = leaflet(40);
-  const double M = s.mass_per_length * s.spacing, zeta = 0.5;
-  s.k.bond_damping = zeta * std::sqrt(2.0 * s.k.k_bond * M);
+  const double M = s.mass_per_length * s.spacing, l = s.spacing;
+  const double omega_max = 2.0 / stable_time_step(clamped_chain(s)), beta = 2.0 * 0.5 / omega_max;
+  s.k.bond_damping = 2.0 * s.k.k_bond * beta;
+  s.k.hinge_damping = 2.0 * s.k.k_hinge * beta;
   // Momentum and power with arbitrary velocities, elastic forces off.
   {
     ClampedChainSpec s0 = s;
     s0.k.k_bond = 0;
     s0.k.k_hinge = 0;
     MassSpringChain c = clamped_chain(s0);
-    double expected_power = 0;
     for (std::size_t i = 0; i < c.size(); ++i) {
       c.vx[i] = std::sin(1.3 * static_cast<double>(i));
       c.vy[i] = std::cos(0.7 * static_cast<double>(i));
       c.y[i] += 1e-4 * std::sin(0.9 * static_cast<double>(i));
     }
     internal_forces(c);
-    double sx = 0, sy = 0, power = 0, scale = 0;
+    double sx = 0, sy = 0, power = 0, scale = 0, expected_power = 0;
     for (std::size_t i = 0; i < c.size(); ++i) {
       sx += c.fx[i];
       sy += c.fy[i];
@@ -225,26 +228,35 @@ TEST(MassSpringChain, BondDashpotsDampStretchingAndLeaveBending) {
       const double w = ((c.vx[b + 1] - c.vx[b]) * dx + (c.vy[b + 1] - c.vy[b]) * dy) / r;
       expected_power -= s0.k.bond_damping * w * w;
     }
+    for (std::size_t h = 0; h + 2 < c.size(); ++h) {  // dphi/dt from the two bond directions' rates
+      auto rate = [&](std::size_t a, std::size_t b) {
+        const double dx = c.x[b] - c.x[a], dy = c.y[b] - c.y[a];
+        return (dx * (c.vy[b] - c.vy[a]) - dy * (c.vx[b] - c.vx[a])) / (dx * dx + dy * dy);
+      };
+      const double w = rate(h + 1, h + 2) - rate(h, h + 1);
+      expected_power -= s0.k.hinge_damping * w * w;
+    }
     EXPECT_LT(std::abs(sx) + std::abs(sy), 1e-12 * scale);
     EXPECT_NEAR(power, expected_power, 1e-12 * std::abs(expected_power));
     EXPECT_LT(power, 0.0);
   }
-  // The zig-zag stretching mode.
-  {
+  // The two zig-zag modes: energy decay rate against beta omega^2.
+  for (const bool bending : {false, true}) {
     MassSpringChain c = clamped_chain(s);
-    for (std::size_t j = 2; j < c.size(); ++j) c.vx[j] = (j % 2 ? 1.0 : -1.0) * 1e-3;
-    const double dt = 0.5 * stable_time_step(c), omega_max = std::sqrt(8.0 * s.k.k_bond / M);
-    const double e0 = kinetic_energy(c);
+    for (std::size_t j = 2; j < c.size(); ++j) (bending ? c.vy : c.vx)[j] = (j % 2 ? 1.0 : -1.0) * 1e-3;
+    const double omega2 = bending ? 32.0 * s.k.k_hinge / (M * l * l) : 8.0 * s.k.k_bond / M;
+    const double dt = 0.5 * stable_time_step(c), e0 = kinetic_energy(c);
     compute_forces(c);
     double t = 0, e = e0;
-    while (t < 3.0 / omega_max) {
+    while (t < 3.0 / std::sqrt(omega2)) {
       e = verlet_step(c, dt) + kinetic_energy(c);
       t += dt;
     }
-    const double rate = -std::log(e / e0) / t, theory = 2 * zeta * omega_max;
-    EXPECT_GT(rate, 0.5 * theory);
-    EXPECT_LT(rate, 2.0 * theory);
-    std::printf("zig-zag mode: energy decay rate %.4g 1/s, 2 zeta omega_max = %.4g 1/s\n", rate, theory);
+    const double rate = -std::log(e / e0) / t, theory = beta * omega2;
+    EXPECT_GT(rate, 0.5 * theory) << (bending ? "bending" : "stretching");
+    EXPECT_LT(rate, 2.0 * theory) << (bending ? "bending" : "stretching");
+    std::printf("zig-zag %s mode: energy decay rate %.4g 1/s, beta omega^2 = %.4g 1/s\n",
+                bending ? "bending" : "stretching", rate, theory);
   }
   // The first bending mode.
   {
@@ -276,8 +288,13 @@ TEST(MassSpringChain, BondDashpotsDampStretchingAndLeaveBending) {
     ASSERT_EQ(crossings.size(), 6u);
     const double period = (crossings.back() - crossings.front()) / 5.0;
     EXPECT_NEAR(1.0 / period / f1, 1.0, 0.02);
+    // Amplitude after 5 periods: exp(-zeta_1 omega_1 5 T) = exp(-5 pi beta omega_1),
+    // within the peak's sampling (1e-4 without dashpots).
+    const double omega1 = 2.0 * std::numbers::pi / period, expected = std::exp(-5.0 * std::numbers::pi * beta * omega1);
+    EXPECT_NEAR(peaks.back() / amplitude, expected, 1e-3);
     EXPECT_GT(peaks.back() / amplitude, 0.99);
-    std::printf("first bending mode with dashpots: %.5g Hz (beam %.5g), amplitude after 5 periods %.6f of the start\n",
-                1.0 / period, f1, peaks.back() / amplitude);
+    std::printf("first bending mode with dashpots: %.5g Hz (beam %.5g), amplitude after 5 periods %.6f of the start "
+                "(exp(-5 pi beta omega_1) = %.6f)\n",
+                1.0 / period, f1, peaks.back() / amplitude, expected);
   }
 }

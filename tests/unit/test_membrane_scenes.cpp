@@ -50,16 +50,18 @@ TEST(MembraneScenes, EachCarriesTheSimilarityNumberOfItsExperiment) {
 }
 
 TEST(MembraneScenes, HardMembraneSubCyclesItsChainAndReportsIt) {
-  // At the derived sound speed (u_max 1 m/s: c0 10 m/s) the fluid step exceeds the
-  // hard chain's limit; the scene's own c0 = 20 m/s halves the step below it.
-  const ResolvedScene hard = load("valve_hard.toml", {"numerics.max_velocity=1.0"});
+  // At the scenes' own numerics (c0 = 20 m/s) the hard chain's limit (its fastest
+  // mode, omega_max^2 = 8 k_b / M with Gershgorin's bound) is below the fluid step:
+  // it is sub-cycled and says so; the soft chain (95 times less rigid) is not.
+  const ResolvedScene hard = load("valve_hard.toml");
   EXPECT_GT(hard.derived.membrane.substeps, 1);
   EXPECT_EQ(hard.derived.membrane.step_limited_by, "chain");
   EXPECT_LE(hard.derived.dt / hard.derived.membrane.substeps, hard.derived.membrane.dt_limit * (1 + 1e-12));
-  const ResolvedScene soft = load("valve_soft.toml", {"numerics.max_velocity=1.0"});
+  EXPECT_GT(hard.derived.dt / (hard.derived.membrane.substeps - 1), hard.derived.membrane.dt_limit);  // no more than needed
+  const ResolvedScene soft = load("valve_soft.toml");
   EXPECT_EQ(soft.derived.membrane.substeps, 1);
   EXPECT_EQ(soft.derived.membrane.step_limited_by, "fluid");
-  EXPECT_EQ(load("valve_hard.toml").derived.membrane.step_limited_by, "fluid");
+  EXPECT_LE(soft.derived.dt, soft.derived.membrane.dt_limit);
 }
 
 TEST(MembraneScenes, MembraneThicknessIsCheckedAgainstTheOtherInputs) {

@@ -30,6 +30,7 @@ std::optional<membrane::LeafletCoupling> leaflets_for(const ResolvedScene& rs, c
   for (int k = 0; k < 2; ++k) {
     auto c = membrane::clamped_chain(membrane::leaflet_chain_spec(rs, k));
     c.k.bond_damping = rs.derived.membrane.bond_damping;  // the coupled leaflet's dashpots
+    c.k.hinge_damping = rs.derived.membrane.hinge_damping;
     if (g.spec().root_fillet_radius > 0) {
       const LeafletFrame& f = frames[static_cast<std::size_t>(k)];
       auto arc = [&](double x, double y) { return (x - f.x0) * f.ex + (y - f.y0) * f.ey; };

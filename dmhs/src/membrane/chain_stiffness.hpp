@@ -17,10 +17,13 @@ namespace dmhs::membrane {
 struct ChainStiffness {
   double k_bond = 0;   // k_b [N/m^2]
   double k_hinge = 0;  // k_a [N]
-  // c_b [N s/m^2]: dashpot along each bond, f = -c_b ((v_j - v_i) . r_hat) r_hat on
-  // bead j (0: none, the LAMMPS-convention chain). Damps stretching only; see
-  // membrane/mass_spring_chain.hpp.
+  // Dashpots beside the springs (0: none, the LAMMPS-convention chain): along each
+  // bond, f_j = -c_b ((v_j - v_i) . r_hat) r_hat [c_b: N s/m^2]; at each hinge,
+  // f = -c_a (d phi/dt) d phi/dx [c_a: N s]. With c_b = 2 k_b beta, c_a = 2 k_a beta
+  // they are stiffness-proportional (Rayleigh) damping, damping ratio beta omega / 2
+  // on a mode of angular frequency omega.
   double bond_damping = 0;
+  double hinge_damping = 0;
 };
 
 struct BeamSection {

@@ -77,9 +77,13 @@ double internal_forces(MassSpringChain& c) {
     if (d > M_PI) d -= 2 * M_PI;
     if (d < -M_PI) d += 2 * M_PI;
     energy += c.k.k_hinge * d * d;
-    const double s = -2.0 * c.k.k_hinge * d;
     const double r1 = b1x * b1x + b1y * b1y, r2 = b2x * b2x + b2y * b2y;
     const double g1x = -b1y / r1, g1y = b1x / r1, g2x = -b2y / r2, g2y = b2x / r2;
+    double s = -2.0 * c.k.k_hinge * d;
+    // Dashpot: -c_a dphi/dt, dphi/dt = g1 . v_i - (g1 + g2) . v_j + g2 . v_k.
+    if (c.k.hinge_damping > 0)
+      s -= c.k.hinge_damping * (g1x * c.vx[i] + g1y * c.vy[i] - (g1x + g2x) * c.vx[j] - (g1y + g2y) * c.vy[j] +
+                                g2x * c.vx[k] + g2y * c.vy[k]);
     c.fx[i] += s * g1x;
     c.fy[i] += s * g1y;
     c.fx[j] -= s * (g1x + g2x);

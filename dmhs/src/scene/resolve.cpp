@@ -183,8 +183,10 @@ MembraneDerived resolve_membrane(const Scene& s, double dx, double dt, double u_
   // factor 1/2), where it is tighter than the chain's.
   r.dt_limit = std::min(r.dt_limit, 0.5 * 2.0 / std::sqrt(2.0 * r.contact_stiffness / bead_mass));
   r.substeps = std::max(1, static_cast<int>(std::ceil(dt / r.dt_limit - 1e-9)));
-  r.bond_damping_ratio = 0.5;
-  r.bond_damping = r.bond_damping_ratio * std::sqrt(2.0 * r.k_bond * bead_mass);
+  r.omega_max = 2.0 / stable_time_step(clamped_chain(spec));
+  r.damping_beta = 2.0 * 0.5 / r.omega_max;  // zeta = 1/2 on the fastest mode
+  r.bond_damping = 2.0 * r.k_bond * r.damping_beta;
+  r.hinge_damping = 2.0 * r.k_hinge * r.damping_beta;
   r.step_limited_by = r.substeps > 1 ? "chain" : "fluid";
   return r;
 }

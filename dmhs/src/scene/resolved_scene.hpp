@@ -22,17 +22,21 @@ struct MembraneDerived {
   double frequency_vacuum = 0;   // first natural frequency of the clamped leaflet in vacuum [Hz]
   double dt_limit = 0;           // the chain's own velocity-Verlet step: half of 2 / omega_max [s]
   int substeps = 1;              // chain steps per fluid step: ceil(dt / dt_limit)
-  // Bond dashpots of the coupled leaflet, c_b = zeta sqrt(2 k_b M) [N s/m^2]: damping
-  // ratio zeta = 1/2 on the chain's fastest mode (neighbours stretching against each
-  // other, omega_max^2 = 8 k_b / M), zeta (omega / omega_max) on slower stretching
-  // modes, none on bending. The fluid kicks the beads once per fluid step; a stiff
-  // leaflet's fastest mode near omega_max dt = pi is then driven resonantly (measured:
-  // the hard membrane at 50 across, omega_max dt = 2.9, zig-zag bead velocities of
-  // 1.5 -> 5.7 m/s over 0.1-0.16 s and a blow-up). Stretching is not what a
-  // leaflet does (strain T / EA ~ 1e-4): this removes only what the fluid step
-  // cannot resolve.
-  double bond_damping = 0;
-  double bond_damping_ratio = 0;  // zeta on the fastest mode
+  // Dashpots of the coupled leaflet (membrane/chain_stiffness.hpp): stiffness-
+  // proportional damping beta = 2 zeta / omega_max, c_b = 2 k_b beta, c_a = 2 k_a beta,
+  // with omega_max = 2 / (the chain's Gershgorin step) and zeta = 1/2: damping ratio
+  // 1/2 on the chain's fastest mode, (omega / omega_max) / 2 on the others (the first
+  // bending mode of the hard membrane at 50 across: 4e-4). The fluid kicks the beads
+  // once per fluid step, and the fastest modes near omega dt = pi are then driven
+  // resonantly (measured, hard membrane at 50 across: the zig-zag stretching mode at
+  // omega dt = 3.0 grew to 5.7 m/s bead velocities by 0.16 s; with bond dashpots
+  // alone the zig-zag bending mode grew to 10 m/s at the tip by 0.2 s; both blew the
+  // run up). Those modes are not what a leaflet does: this removes what the fluid
+  // step cannot resolve.
+  double damping_beta = 0;   // beta [s]
+  double bond_damping = 0;   // c_b [N s/m^2]
+  double hinge_damping = 0;  // c_a [N s]
+  double omega_max = 0;      // [rad/s]
   std::string step_limited_by;   // "fluid" (one chain step per fluid step) or "chain" (sub-cycled)
   // Contact (membrane/leaflet_coupling.hpp): beads of the two leaflets closer than
   // r_c = t + dx (room for one fluid row between the faces) repel with

@@ -235,10 +235,9 @@ std::string describe(const ResolvedScene& rs) {
     line(fmt::format("                  contact: r_c = t + dx = {:.4g} m, k_c = {:.4g} N/m^2, "
                      "wall clearance t/2 + dx = {:.4g} m",
                      m.contact_distance, m.contact_stiffness, m.wall_clearance));
-    line(fmt::format("                  bond dashpots c_b = zeta sqrt(2 k_b M) = {:.4g} N s/m^2, zeta = {:g} on the "
-                     "fastest (stretching) mode, omega_max dt = {:.3g}",
-                     m.bond_damping, m.bond_damping_ratio,
-                     std::sqrt(8.0 * m.k_bond / (m.mass_per_length * m.spacing)) * d.dt));
+    line(fmt::format("                  dashpots: stiffness-proportional, beta = 2 zeta / omega_max = {:.4g} s (zeta = 1/2 "
+                     "on the fastest mode, omega_max dt = {:.3g}): c_b = {:.4g} N s/m^2, c_a = {:.4g} N s",
+                     m.damping_beta, m.omega_max * d.dt, m.bond_damping, m.hinge_damping));
   }
   if (s.averaging.enabled)
     line(fmt::format("  averaging       window {:g} s from {}, samples every {:.4g} s", s.averaging.window,
