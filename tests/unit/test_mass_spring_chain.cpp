@@ -33,6 +33,16 @@ double flexural_rigidity() { return plate_section(kModulus, kThickness).EI; }
 ExternalForces tip_load(double P) {
   return [P](MassSpringChain& c) { c.fy.back() += P; };
 }
+// The chain bent into the continuum cantilever's first mode shape, tip deflection
+// tip_deflection [m] (beads beyond the clamp).
+void bend_into_first_mode(MassSpringChain& c, double L, double tip_deflection) {
+  const double bL = exact::cantilever_beta1_L, b = bL / L;
+  const double sigma = (std::cosh(bL) + std::cos(bL)) / (std::sinh(bL) + std::sin(bL));
+  auto mode = [&](double x) {
+    return std::cosh(b * x) - std::cos(b * x) - sigma * (std::sinh(b * x) - std::sin(b * x));
+  };
+  for (std::size_t j = 2; j < c.size(); ++j) c.y[j] = tip_deflection * mode(c.x[j]) / mode(L);
+}
 }  // namespace
 
 TEST(ChainStiffness, MapsToTheBeamSectionAndBack) {
@@ -132,13 +142,7 @@ TEST(MassSpringChain, FirstNaturalFrequencyMatchesTheBeamAtFortyBeads) {
   const ClampedChainSpec s = leaflet(40);
   const double L = clamped_length(s), EI = flexural_rigidity();
   MassSpringChain c = clamped_chain(s);
-  const double bL = exact::cantilever_beta1_L, b = bL / L;
-  const double sigma = (std::cosh(bL) + std::cos(bL)) / (std::sinh(bL) + std::sin(bL));
-  auto mode = [&](double x) {
-    return std::cosh(b * x) - std::cos(b * x) - sigma * (std::sinh(b * x) - std::sin(b * x));
-  };
-  const double amplitude = 1e-4 * L / mode(L);
-  for (std::size_t j = 2; j < c.size(); ++j) c.y[j] = amplitude * mode(c.x[j]);
+  bend_into_first_mode(c, L, 1e-4 * L);
   const double dt = 0.25 * stable_time_step(c);
   compute_forces(c);
   const double f1 = exact::cantilever_first_frequency(EI, s.mass_per_length, L);
@@ -262,13 +266,8 @@ TEST(MassSpringChain, DashpotsDampTheFastModesAndLeaveTheFirstBendingMode) {
   {
     const double L = clamped_length(s), EI = flexural_rigidity();
     MassSpringChain c = clamped_chain(s);
-    const double bL = exact::cantilever_beta1_L, b = bL / L;
-    const double sigma = (std::cosh(bL) + std::cos(bL)) / (std::sinh(bL) + std::sin(bL));
-    auto mode = [&](double x) {
-      return std::cosh(b * x) - std::cos(b * x) - sigma * (std::sinh(b * x) - std::sin(b * x));
-    };
     const double amplitude = 1e-4 * L;
-    for (std::size_t j = 2; j < c.size(); ++j) c.y[j] = amplitude * mode(c.x[j]) / mode(L);
+    bend_into_first_mode(c, L, amplitude);
     const double dt = 0.25 * stable_time_step(c), f1 = exact::cantilever_first_frequency(EI, s.mass_per_length, L);
     compute_forces(c);
     std::vector<double> crossings, peaks;
