@@ -163,16 +163,20 @@ TEST(ValveParticles, BodyFittedFluidHasLatticeDensityAlongTheCurvedWall) {
 
 // The default set-up relaxation: 500 shifting steps (relax_fluid_lattice), then 200
 // density-equalisation steps (equalise_fluid_density); computed once per spacing.
+// The set-up's default relaxation: 500 shifting steps, then 200 of density
+// equalisation.
+ParticleSet relaxed(const ValveGeometry& geo, int across) {
+  const double d = 0.025 / across, rc = 2.6 * d;
+  ParticleSet ps = make_valve_particles(geo, d, layers, rc, 1056.0);
+  relax_fluid_lattice(ps, geo, d, rc, 500);
+  equalise_fluid_density(ps, geo, d, rc, 200);
+  return ps;
+}
+
 const ParticleSet& relaxed_set(int across) {
   static std::map<int, ParticleSet> sets;
   auto it = sets.find(across);
-  if (it == sets.end()) {
-    const double d = 0.025 / across, rc = 2.6 * d;
-    ParticleSet ps = make_valve_particles(g, d, layers, rc, 1056.0);
-    relax_fluid_lattice(ps, g, d, rc, 500);
-    equalise_fluid_density(ps, g, d, rc, 200);
-    it = sets.emplace(across, std::move(ps)).first;
-  }
+  if (it == sets.end()) it = sets.emplace(across, relaxed(g, across)).first;
   return it->second;
 }
 
@@ -250,9 +254,7 @@ TEST(ValveParticles, InclinedLeafletsWithBuriedRootsGiveLatticeDensity) {
   s.root_fillet_radius = 0;
   const ValveGeometry gi(s);
   const double d = 0.025 / 50, rc = 2.6 * d;
-  ParticleSet ps = make_valve_particles(gi, d, layers, rc, 1056.0);
-  relax_fluid_lattice(ps, gi, d, rc, 500);
-  equalise_fluid_density(ps, gi, d, rc, 200);
+  const ParticleSet ps = relaxed(gi, 50);
   const auto rho = summation_density(ps, gi, rc);
   const double lattice = lattice_summation_density(1056.0, d, rc);
   double worst = 0;

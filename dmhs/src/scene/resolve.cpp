@@ -166,7 +166,9 @@ MembraneDerived resolve_membrane(const Scene& s, double dx, double dt, double u_
   r.mass_per_length = r.solid_density * pe.thickness;  // the plate the chain stands for (d = t unless k_b, k_a are given)
   r.frequency_vacuum = exact::cantilever_first_frequency(r.EI, r.mass_per_length, L);
   const ClampedChainSpec spec{0, 0, 0, r.free_beads, r.spacing, r.mass_per_length, k, 0};
-  r.dt_limit = 0.5 * stable_time_step(clamped_chain(spec));
+  const double dt_chain_stable = stable_time_step(clamped_chain(spec));  // 2 / omega_max (Gershgorin)
+  r.omega_max = 2.0 / dt_chain_stable;
+  r.dt_limit = 0.5 * dt_chain_stable;
   const double U = s.forcing.peak_velocity.value_or(u_max), f = s.forcing.frequency, d5 = std::pow(pe.thickness, 5);
   r.reynolds_peak = s.fluid.density * U * s.channel.half_width / s.fluid.viscosity;
   r.n_f = s.fluid.density * f * f * d5 / (r.EI / L);
@@ -183,7 +185,6 @@ MembraneDerived resolve_membrane(const Scene& s, double dx, double dt, double u_
   // factor 1/2), where it is tighter than the chain's.
   r.dt_limit = std::min(r.dt_limit, 0.5 * 2.0 / std::sqrt(2.0 * r.contact_stiffness / bead_mass));
   r.substeps = std::max(1, static_cast<int>(std::ceil(dt / r.dt_limit - 1e-9)));
-  r.omega_max = 2.0 / stable_time_step(clamped_chain(spec));
   r.damping_beta = 2.0 * 0.5 / r.omega_max;  // zeta = 1/2 on the fastest mode
   r.bond_damping = 2.0 * r.k_bond * r.damping_beta;
   r.hinge_damping = 2.0 * r.k_hinge * r.damping_beta;
