@@ -6,6 +6,8 @@
 //   dmhs foam run CASE [--np K]
 //   dmhs compare --particles RUN --mesh CASE --out DIR (--time T | --window T0 T1 [--phase PHI PERIOD] | --steady)
 //                [--method M]
+//   dmhs groups SCENE.toml [--velocity U | --run DIR] [--json] [--set ...]
+//   dmhs groups --table1 [FILE] [--json]
 //   dmhs export-lammps SCENE.toml --out DIR [--leaflet K] [--steps N] [--perturb A] [--seed S] [--overwrite]
 // Exit codes: 0 success, 1 bad scene or input, 2 bad command line,
 // 3 simulation stopped by the stability guard (or OpenFOAM run failed), 4 output error.
@@ -28,6 +30,8 @@
 #include "scene/resolved_scene.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/scene_reader.hpp"
+#include "similarity/scene_groups.hpp"
+#include "similarity/table1_audit.hpp"
 
 namespace fs = std::filesystem;
 
@@ -182,6 +186,45 @@ int cmd_export_lammps(const std::string& scene, const std::vector<std::string>& 
   return 0;
 }
 
+struct GroupsOptions {
+  std::optional<double> velocity;
+  fs::path run_dir;
+  bool json = false;
+  bool table1 = false;
+  std::string table1_file;
+};
+
+// The scene file: given, else the run directory's resolved scene.
+int cmd_groups(std::string scene, const std::vector<std::string>& sets, const GroupsOptions& o) {
+  if (o.table1) {
+    fs::path file = o.table1_file;
+    if (file.empty()) {
+      file = "reference_cases/table1.toml";
+      if (!fs::exists(file)) file = fs::path(DMHS_REFERENCE_CASES) / "table1.toml";
+    }
+    const auto audit = dmhs::similarity::audit_table1(dmhs::similarity::read_table1(file));
+    if (o.json) fmt::print("{}\n", dmhs::similarity::to_json(audit).dump(2));
+    else fmt::print("{}", dmhs::similarity::describe(audit));
+    return 0;
+  }
+  if (scene.empty()) {
+    if (o.run_dir.empty()) throw dmhs::SceneError("groups: give a scene file, --run DIR or --table1");
+    scene = (o.run_dir / "scene.resolved.toml").string();
+  }
+  const dmhs::ResolvedScene rs = dmhs::resolve(dmhs::read_scene_file(scene, sets));
+  std::optional<double> u = o.velocity;
+  std::string source;
+  if (!o.run_dir.empty()) {
+    const auto m = dmhs::similarity::max_channel_velocity(o.run_dir);
+    u = m.value;
+    source = fmt::format("measured: max |{}| in {}/probes.csv, at t = {:.4g} s", m.column, o.run_dir.string(), m.time);
+  }
+  const auto g = dmhs::similarity::scene_groups(rs, u, source);
+  if (o.json) fmt::print("{}\n", dmhs::similarity::to_json(g).dump(2));
+  else fmt::print("{}", dmhs::similarity::describe(g));
+  return 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"dmhs: discrete multi-physics solver for blood flow through flexible valves"};
   app.set_version_flag("--version", std::string("dmhs ") + dmhs::kVersion);
@@ -279,6 +322,26 @@ int main(int argc, char** argv) {
                     "With --steady: the particle snapshots inside the run's averaging window instead of "
                     "mean_fields.vtp (Shepard-sampled at fixed points, zeroth order next to walls)");
 
+  GroupsOptions grp;
+  double velocity = 0;
+  auto* groups = app.add_subcommand(
+      "groups", "Print a scene's dimensionless groups (Re, N_f, Lambda, N_R, Womersley) and the leaflet's E, F, d; "
+                "or audit the paper's Table 1 (--table1)");
+  groups->add_option("scene", scene, "Scene file (TOML); default with --run: the run's scene.resolved.toml");
+  groups->add_option("--set", sets, "Override a scene value: section.key=value (repeatable)");
+  auto* o_velocity = groups->add_option("--velocity", velocity, "Reference velocity U [m/s] (default: the scene's "
+                                                               "expected channel maximum)")
+                         ->check(CLI::PositiveNumber);
+  auto* o_run = groups->add_option("--run", grp.run_dir,
+                                   "Take U from a run: the maximum channel velocity in DIR/probes.csv")
+                    ->check(CLI::ExistingDirectory);
+  o_velocity->excludes(o_run);
+  groups->add_flag("--json", grp.json, "Print JSON");
+  auto* o_table1 = groups->add_option("--table1", grp.table1_file,
+                                      "Audit Table 1 of the paper (FILE, default reference_cases/table1.toml)")
+                       ->expected(0, 1);
+  o_table1->excludes(o_velocity)->excludes(o_run);
+
   ExportLammpsOptions lmp;
   auto* export_lammps = app.add_subcommand(
       "export-lammps", "Write one leaflet of a mass-spring valve scene as a LAMMPS data file and input script");
@@ -302,6 +365,11 @@ int main(int argc, char** argv) {
     if (*check) return cmd_check(scene, sets);
     if (*geometry) return cmd_geometry(scene, sets, out);
     if (*export_lammps) return cmd_export_lammps(scene, sets, out, lmp);
+    if (*groups) {
+      if (*o_velocity) grp.velocity = velocity;
+      grp.table1 = o_table1->count() > 0;
+      return cmd_groups(scene, sets, grp);
+    }
     if (*run) return cmd_run(scene, sets, out, threads, quiet, resume, overwrite);
     if (*foam_generate) return cmd_foam_generate(scene, sets, out, level, foam_end, overwrite, initial_from);
     if (*foam_run) return cmd_foam_run(case_dir, np, post_only, until_steady);

@@ -120,3 +120,16 @@ add_test(NAME valve_hard_does_not_open_fully COMMAND ${OUTCOME} ${DMHS_BIN}
   ${CMAKE_SOURCE_DIR}/reference_cases/valve_hard.toml ${OUT}/valve_hard_outcome not_opens closes not_reversed)
 set_tests_properties(valve_intermediate_opens_and_closes valve_soft_reversed_by_the_backflow
   valve_hard_does_not_open_fully PROPERTIES LABELS valve_outcome TIMEOUT 1500)
+
+# dmhs groups: the Table 1 audit finds the printed slips; a scene's groups; bad input.
+add_test(NAME cli_groups_table1_audit COMMAND ${DMHS_BIN} groups --table1 ${DMHS_SCENES}/table1.toml)
+set_tests_properties(cli_groups_table1_audit PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "experiments +soft +N_R/\\(Re N_f\\) +1.96e-07 +1.959e-06 +0.1 +OFF.*printed exponent is one too low")
+add_test(NAME cli_groups_scene COMMAND ${DMHS_BIN} groups ${DMHS_SCENES}/valve_hard.toml)
+set_tests_properties(cli_groups_scene PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "U = 0.9 m/s \\(forcing.peak_velocity\\).*N_R += Re N_f += 1.92")
+add_test(NAME cli_groups_table1_missing COMMAND ${EXPECT} 1 "table1: file not found" ${OUT}/groups_missing
+  ${DMHS_BIN} groups --table1 ${OUT}/no_such_table1.toml)
+add_test(NAME cli_groups_needs_a_scene COMMAND ${EXPECT} 1 "give a scene file, --run DIR or --table1" ${OUT}/groups_none
+  ${DMHS_BIN} groups)
+set_tests_properties(cli_groups_table1_missing cli_groups_needs_a_scene PROPERTIES LABELS cli)

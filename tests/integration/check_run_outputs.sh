@@ -17,6 +17,21 @@ head -c 200 "$out/snapshots/particles_00000.vtp" | grep -q 'PolyData'
 # The resolved scene is itself a valid scene that resolves to the same numbers.
 "$dmhs" check "$out/scene.resolved.toml" > "$out/check.txt"
 grep -q "20 particles across" "$out/check.txt"
+# dmhs groups takes U from the run (the largest |centreline velocity| of a channel
+# run's probes.csv) and the rest from its resolved scene: Re = rho U Z / mu.
+"$dmhs" groups --run "$out" --json > "$out/groups.json"
+/usr/bin/python3 - "$out" <<'PY'
+import csv, json, sys, tomllib
+out = sys.argv[1]
+g = json.load(open(f"{out}/groups.json"))
+rows = list(csv.DictReader(open(f"{out}/probes.csv")))
+u = max(abs(float(r["centreline_velocity_m_per_s"])) for r in rows)
+s = tomllib.load(open(f"{out}/scene.resolved.toml", "rb"))
+re = s["fluid"]["density"] * u * s["geometry"]["half_width"] / s["fluid"]["viscosity"]
+assert abs(g["inputs"]["velocity_m_per_s"] / u - 1) < 1e-9, (g["inputs"], u)
+assert abs(g["groups"]["reynolds"] / re - 1) < 1e-9, (g["groups"], re)
+assert g["groups"]["n_r"] is None and g["leaflet"] is None
+PY
 # A second run into the same directory is refused without --overwrite (exit 1), accepted with it.
 if "$dmhs" run "$scene" --out "$out" --quiet 2>/dev/null; then echo "re-run not refused"; exit 1; fi
 "$dmhs" run "$scene" --out "$out" --quiet --overwrite

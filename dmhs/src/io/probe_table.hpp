@@ -17,4 +17,8 @@ struct ProbeTable {
   void write_csv(const std::filesystem::path& path) const;  // atomic
 };
 
+/// Reads a CSV written by ProbeTable::write_csv (a header row, then numbers);
+/// errors name the file and the line.
+ProbeTable read_probe_csv(const std::filesystem::path& path);
+
 }  // namespace dmhs

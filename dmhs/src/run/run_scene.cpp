@@ -146,6 +146,9 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
     CheckpointData c = read_checkpoint(out / "checkpoint.bin");
     if (c.scene_fingerprint != fingerprint(rs))
       throw std::runtime_error("checkpoint.bin belongs to a different resolved scene; cannot resume");
+    if (c.probe_columns != probes.columns)
+      throw std::runtime_error("checkpoint.bin was written by a dmhs with other probe columns (an older version); "
+                               "cannot resume: rerun the scene");
     sim.restore(std::move(c.particles), c.time, c.step, c.leaflet_state);
     sim.forcing().set_state(c.forcing_state);
     next_snapshot = c.next_snapshot;

@@ -57,8 +57,16 @@ std::vector<std::string> ValveOutputs::probe_columns() const {
   for (const char* p : ValveGeometry::probe_names())
     for (const char* q : {"u_m_per_s", "v_m_per_s", "p_pa"}) c.push_back(std::string(p) + "_" + q);
   c.insert(c.end(), {"flux_velocity_m_per_s", "driving_pressure_drop_pa", "section_pressure_drop_pa",
-                     "sinus_kinetic_energy_j_per_m"});
+                     "sinus_kinetic_energy_j_per_m", "channel_max_velocity_m_per_s"});
   return c;
+}
+
+// The largest |u| across a section (signed), over the sampled points inside the fluid.
+double ValveOutputs::section_max_velocity(const SampledFields& f, std::size_t first) const {
+  double best = 0;
+  for (std::size_t j = first; j < first + section_points_; ++j)
+    if (f.weight[j] > 0.5 && std::abs(f.u[j]) > std::abs(best)) best = f.u[j];
+  return best;
 }
 
 double ValveOutputs::section_pressure(const SampledFields& f, std::size_t first) const {
@@ -89,7 +97,12 @@ std::vector<double> ValveOutputs::probe_values(const Simulation& sim) const {
                ? 0.5 * ps.m[i] * (ps.vx[i] * ps.vx[i] + ps.vy[i] * ps.vy[i])
                : 0.0;
   });
-  v.insert(v.end(), {sim.flux_velocity(), rho0 * g * L, dp, ke_sinus});
+  // The channel velocity the paper's U is (its maximum in the channel), taken on the
+  // side the flow comes from (the upstream section in forward flow, the downstream one
+  // in backflow), where the valve's jet does not reach.
+  const double flux = sim.flux_velocity();
+  const double u_channel = section_max_velocity(f, flux >= 0 ? 3 : 3 + section_points_);
+  v.insert(v.end(), {flux, rho0 * g * L, dp, ke_sinus, u_channel});
   return v;
 }
 

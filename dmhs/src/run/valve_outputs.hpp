@@ -45,6 +45,7 @@ class ValveOutputs {
 
  private:
   double section_pressure(const SampledFields& f, std::size_t first) const;
+  double section_max_velocity(const SampledFields& f, std::size_t first) const;
 
   ResolvedScene rs_;
   // Set while probes_ is built (declared first: members initialise in this order).
