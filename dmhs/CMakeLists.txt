@@ -9,5 +9,6 @@ target_link_libraries(dmhs_core
 
 add_executable(dmhs app/main.cpp)
 target_link_libraries(dmhs PRIVATE dmhs_core dmhs_foam dmhs_compare dmhs_warnings CLI11::CLI11)
-target_compile_definitions(dmhs PRIVATE DMHS_REFERENCE_CASES="${PROJECT_SOURCE_DIR}/reference_cases")
+target_compile_definitions(dmhs PRIVATE DMHS_REFERENCE_CASES="${PROJECT_SOURCE_DIR}/reference_cases"
+  DMHS_REPORTS_DIR="${PROJECT_SOURCE_DIR}/reports")
 vtk_module_autoinit(TARGETS dmhs_core MODULES ${VTK_LIBRARIES})

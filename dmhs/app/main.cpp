@@ -8,6 +8,7 @@
 //                [--method M]
 //   dmhs groups SCENE.toml [--velocity U | --run DIR] [--json] [--set ...]
 //   dmhs groups --table1 [FILE] [--json]
+//   dmhs similarity DIR --out OUT [--level L] [--only A,B] [--startup-cycles S] [--cycles C] [--threads N]
 //   dmhs export-lammps SCENE.toml --out DIR [--leaflet K] [--steps N] [--perturb A] [--seed S] [--overwrite]
 // Exit codes: 0 success, 1 bad scene or input, 2 bad command line,
 // 3 simulation stopped by the stability guard (or OpenFOAM run failed), 4 output error.
@@ -30,7 +31,9 @@
 #include "scene/resolved_scene.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/scene_reader.hpp"
+#include "io/atomic_file.hpp"
 #include "similarity/scene_groups.hpp"
+#include "similarity/similarity_study.hpp"
 #include "similarity/table1_audit.hpp"
 
 namespace fs = std::filesystem;
@@ -218,10 +221,40 @@ int cmd_groups(std::string scene, const std::vector<std::string>& sets, const Gr
     const auto m = dmhs::similarity::max_channel_velocity(o.run_dir);
     u = m.value;
     source = fmt::format("measured: max |{}| in {}/probes.csv, at t = {:.4g} s", m.column, o.run_dir.string(), m.time);
+    if (rs.scene.geometry == dmhs::GeometryKind::valve && m.column == "centreline_velocity_m_per_s")
+      source += "; a run of an older dmhs without channel_max_velocity_m_per_s: the centreline mean over the "
+                "whole length, the chamber included";
   }
   const auto g = dmhs::similarity::scene_groups(rs, u, source);
   if (o.json) fmt::print("{}\n", dmhs::similarity::to_json(g).dump(2));
   else fmt::print("{}", dmhs::similarity::describe(g));
+  return 0;
+}
+
+// Runs the set, writes similarity.json and motion.csv, then the report section
+// (reports/similarity_report.py). Exit 3 when a run was stopped by the guard.
+int cmd_similarity(const dmhs::similarity::StudyOptions& o, bool report) {
+  namespace sim = dmhs::similarity;
+  const sim::StudyManifest m = sim::read_manifest(o.dir);
+  m.level_sets(o.level);  // an unknown level is refused before anything runs
+  if (o.cycles && !(*o.cycles > 0)) throw dmhs::SceneError("similarity: --cycles must be > 0");
+  fs::create_directories(o.out);
+  const auto members = sim::run_study(o, m);
+  const auto j = sim::analyse_study(members, o, m);
+  dmhs::write_text_atomic(o.out / "similarity.json", j.dump(2) + "\n");
+  dmhs::write_text_atomic(o.out / "motion.csv", sim::motion_csv(members));
+  fmt::print("similarity: verdict: {}\n", j["verdict"].get<std::string>());
+  for (const auto& f : j["findings"]) fmt::print("  - {}\n", f.get<std::string>());
+  if (report) {
+    std::fflush(stdout);
+    const std::string cmd = fmt::format("/usr/bin/python3 '{}/similarity_report.py' '{}'", DMHS_REPORTS_DIR, o.out.string());
+    if (std::system(cmd.c_str()) != 0) {
+      fmt::print(stderr, "dmhs similarity: the report script failed: {}\n", cmd);
+      return 4;
+    }
+  }
+  for (const auto& s : members)
+    if (!s.motion) return 3;
   return 0;
 }
 
@@ -342,6 +375,28 @@ int main(int argc, char** argv) {
                        ->expected(0, 1);
   o_table1->excludes(o_velocity)->excludes(o_run);
 
+  dmhs::similarity::StudyOptions study;
+  double startup_cycles = 0, cycles = 0;
+  bool no_report = false;
+  auto* similarity = app.add_subcommand(
+      "similarity", "Run the N_R similarity set of a directory (similarity.toml) and compare the normalised leaflet "
+                    "motions; writes similarity.json, motion.csv and report/similarity.html into --out");
+  similarity->add_option("dir", study.dir, "Directory with similarity.toml and its scenes")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  similarity->add_option("--out", study.out, "Output directory (runs/NAME for each run; finished runs are reused)")
+      ->required();
+  similarity->add_option("--level", study.level, "Resolution level of similarity.toml (default coarse)");
+  similarity->add_option("--only", study.only, "Run only these (comma-separated names)")->delimiter(',');
+  auto* o_startup = similarity->add_option("--startup-cycles", startup_cycles, "Start-up cycles left out (default: "
+                                                                               "the manifest's)")
+                        ->check(CLI::NonNegativeNumber);
+  auto* o_cycles = similarity->add_option("--cycles", cycles, "Cycles compared (default: the manifest's)")
+                       ->check(CLI::PositiveNumber);
+  similarity->add_option("--threads", study.threads, "OpenMP threads per run")->check(CLI::Range(0, 1024));
+  similarity->add_flag("--quiet", study.quiet, "No progress output");
+  similarity->add_flag("--no-report", no_report, "Skip the figures and HTML (JSON and CSV only)");
+
   ExportLammpsOptions lmp;
   auto* export_lammps = app.add_subcommand(
       "export-lammps", "Write one leaflet of a mass-spring valve scene as a LAMMPS data file and input script");
@@ -365,6 +420,11 @@ int main(int argc, char** argv) {
     if (*check) return cmd_check(scene, sets);
     if (*geometry) return cmd_geometry(scene, sets, out);
     if (*export_lammps) return cmd_export_lammps(scene, sets, out, lmp);
+    if (*similarity) {
+      if (*o_startup) study.startup_cycles = startup_cycles;
+      if (*o_cycles) study.cycles = cycles;
+      return cmd_similarity(study, !no_report);
+    }
     if (*groups) {
       if (*o_velocity) grp.velocity = velocity;
       grp.table1 = o_table1->count() > 0;

@@ -133,3 +133,13 @@ add_test(NAME cli_groups_table1_missing COMMAND ${EXPECT} 1 "table1: file not fo
 add_test(NAME cli_groups_needs_a_scene COMMAND ${EXPECT} 1 "give a scene file, --run DIR or --table1" ${OUT}/groups_none
   ${DMHS_BIN} groups)
 set_tests_properties(cli_groups_table1_missing cli_groups_needs_a_scene PROPERTIES LABELS cli)
+
+# dmhs similarity end to end on two scenes of the shipped set, briefly (the
+# pipeline: runs, normalised motions, distances, verdict, report; it asserts no
+# scientific conclusion, the report states that).
+add_test(NAME cli_similarity_pipeline COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_similarity_pipeline.sh ${DMHS_BIN}
+  ${DMHS_SCENES}/similarity ${OUT}/similarity)
+set_tests_properties(cli_similarity_pipeline PROPERTIES LABELS cli TIMEOUT 600)
+add_test(NAME cli_similarity_unknown_level COMMAND ${EXPECT} 1 "--level ultra is not in similarity.toml; allowed: coarse"
+  ${OUT}/similarity_bad ${DMHS_BIN} similarity ${DMHS_SCENES}/similarity --out ${OUT}/similarity_bad --level ultra)
+set_tests_properties(cli_similarity_unknown_level PROPERTIES LABELS cli)
