@@ -1,16 +1,39 @@
 #include "particles/initial_particles.hpp"
 
+#include <random>
+
 #include "particles/channel_lattice.hpp"
 #include "particles/density_equalisation.hpp"
 #include "particles/valve_particles.hpp"
 
 namespace dmhs {
 
+void jitter_fluid_positions(ParticleSet& ps, const DomainShape& shape, double amplitude, std::uint64_t seed,
+                            double dx) {
+  if (!(amplitude > 0)) return;
+  std::mt19937_64 rng(seed);
+  auto uniform = [&] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+  // Distance to the nearest solid at the set-up (the leaflets' rest shape included).
+  auto clearance = [&](double x, double y) {
+    return shape.valve() ? shape.valve()->query(x, y).distance : shape.signed_distance(x, y);
+  };
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.phase[i] != Phase::fluid) continue;
+    const double x = shape.wrap_x(ps.x[i] + amplitude * (2.0 * uniform() - 1.0));
+    const double y = ps.y[i] + amplitude * (2.0 * uniform() - 1.0);
+    if (clearance(x, y) < std::min(clearance(ps.x[i], ps.y[i]), 0.5 * dx)) continue;  // no closer to a solid
+    ps.x[i] = x;
+    ps.y[i] = y;
+  }
+}
+
 ParticleSet make_initial_particles(const ResolvedScene& rs, const DomainShape& shape,
                                    const std::function<double(double)>& initial_u, InitialParticleReport* report) {
   InitialParticleReport r;
   if (!shape.valve()) {
     ParticleSet ps = make_channel_lattice(rs, initial_u);
+    jitter_fluid_positions(ps, shape, rs.scene.initial.position_jitter * rs.derived.dx, rs.scene.run.seed,
+                           rs.derived.dx);
     r.fluid = static_cast<long long>(ps.count(Phase::fluid));
     r.wall = static_cast<long long>(ps.count(Phase::wall));
     if (report) *report = r;
@@ -20,6 +43,7 @@ ParticleSet make_initial_particles(const ResolvedScene& rs, const DomainShape& s
   const double rho0 = rs.scene.fluid.density, Z = shape.half_width();
   ValveParticleCounts c;
   ParticleSet ps = make_valve_particles(*shape.valve(), d.dx, d.wall_layers, d.support, rho0, &c);
+  jitter_fluid_positions(ps, shape, rs.scene.initial.position_jitter * d.dx, rs.scene.run.seed, d.dx);
   r.fluid = c.fluid;
   r.wall = c.wall;
   r.leaflet = c.leaflet;

@@ -45,6 +45,10 @@ enum class InitialVelocity { rest, developed, file };
 struct InitialSpec {
   InitialVelocity velocity = InitialVelocity::rest;
   std::string file;  // velocity = file: a .vtp particle snapshot written by dmhs run
+  // Random displacement of every fluid particle's start position, uniform in
+  // [-j dx, j dx] per coordinate, drawn with run.seed before the set-up relaxation:
+  // an imperfection that breaks the set-up's exact mirror symmetry (0: none).
+  double position_jitter = 0;
 };
 
 /// Time averaging of statistically steady flows (valve scenes). The run is

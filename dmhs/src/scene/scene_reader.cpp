@@ -163,6 +163,7 @@ void read_initial(const toml::table& root, Scene& s) {
     if (!std::filesystem::is_regular_file(s.initial.file))
       throw SceneError(fmt::format("initial.file: cannot open '{}' (missing or not a file)", s.initial.file));
   }
+  s.initial.position_jitter = sec.number("position_jitter", Range::closed(0, 0.25), "particle spacings", 0.0);
   sec.finish();
 }
 

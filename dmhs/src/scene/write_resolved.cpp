@@ -42,6 +42,7 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
   toml::table initial{{"velocity", to_string(s.initial.velocity)}};
   if (s.initial.velocity == InitialVelocity::file)
     initial.insert("file", std::filesystem::absolute(s.initial.file).string());
+  if (s.initial.position_jitter > 0) initial.insert("position_jitter", s.initial.position_jitter);
   root.insert("initial", initial);
   root.insert("resolution", toml::table{{"particles_across", d.particles_across}});
   const auto& n = s.numerics;
