@@ -8,6 +8,18 @@
 
 namespace dmhs {
 
+toml::table parse_toml_file(const std::filesystem::path& file, std::string_view what) {
+  if (!std::filesystem::exists(file)) throw SceneError(fmt::format("{}: file not found: {}", what, file.string()));
+  try {
+    return toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw SceneError(fmt::format("{}: {}:{}:{}: malformed TOML: {}", what, file.string(), b.line, b.column,
+                                 e.description()));
+  }
+}
+
+
 bool Range::contains(double v) const {
   if (!std::isfinite(v)) return false;
   const bool above = lo_open ? v > lo : v >= lo;

@@ -3,6 +3,7 @@
 // allowed range, and finish() rejects keys nobody asked for.
 #include <toml++/toml.h>
 
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <set>
@@ -27,6 +28,10 @@ struct Range {
   bool contains(double v) const;
   std::string describe(std::string_view unit) const;
 };
+
+/// A whole TOML file (reference tables, study manifests); SceneError naming `what`
+/// and the file when it is missing, with the line and column when it is malformed.
+toml::table parse_toml_file(const std::filesystem::path& file, std::string_view what);
 
 class TomlSection {
  public:

@@ -15,6 +15,7 @@
 #include "scene/resolved_scene.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/scene_reader.hpp"
+#include "scene/toml_section.hpp"
 #include "similarity/scene_groups.hpp"
 
 namespace dmhs::similarity {
@@ -33,13 +34,7 @@ const std::vector<std::string>& StudyManifest::level_sets(const std::string& lev
 
 StudyManifest read_manifest(const fs::path& dir) {
   const fs::path file = dir / "similarity.toml";
-  if (!fs::exists(file)) throw SceneError(fmt::format("similarity: {} not found", file.string()));
-  toml::table root;
-  try {
-    root = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw SceneError(fmt::format("similarity: {}: malformed TOML: {}", file.string(), e.description()));
-  }
+  const toml::table root = parse_toml_file(file, "similarity");
   StudyManifest m;
   auto positive = [&](const char* key, double& v) {
     if (const toml::node* n = root.get(key)) {

@@ -7,6 +7,7 @@
 #include <toml++/toml.h>
 
 #include "scene/scene_error.hpp"
+#include "scene/toml_section.hpp"
 #include "similarity/dimensionless_groups.hpp"
 #include "similarity/unit_dimension.hpp"
 
@@ -148,13 +149,7 @@ const std::map<std::string, std::pair<std::string, std::string>>& required_units
 }  // namespace
 
 PrintedTable read_table1(const std::filesystem::path& file) {
-  if (!std::filesystem::exists(file)) throw SceneError(fmt::format("table1: file not found: {}", file.string()));
-  toml::table root;
-  try {
-    root = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw SceneError(fmt::format("table1: {}: malformed TOML: {}", file.string(), e.description()));
-  }
+  const toml::table root = parse_toml_file(file, "table1");
   PrintedTable t;
   const toml::table& units = table_at(root, "", "units");
   for (const auto& [row, _] : required_units()) {
