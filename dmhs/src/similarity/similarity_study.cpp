@@ -248,14 +248,14 @@ nlohmann::json analyse_study(const std::vector<StudyMember>& members, const Stud
   // correction, reported on its own) against between groups.
   auto law_member = [](const StudyMember* s) { return s->run.route != "Lambda"; };
   PairStats within_tip, between_tip, within_open, between_open;
-  std::vector<std::tuple<double, std::string, std::string>> within_pairs;
+  std::vector<std::tuple<MotionDistance, std::string, std::string>> within_pairs;
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = a + 1; b < n; ++b) {
       if (!law_member(ok[a]) || !law_member(ok[b])) continue;
       if (ok[a]->run.group == ok[b]->run.group) {
         within_tip.add(d[a][b].tip);
         within_open.add(d[a][b].opening);
-        within_pairs.emplace_back(d[a][b].tip, ok[a]->run.name, ok[b]->run.name);
+        within_pairs.emplace_back(d[a][b], ok[a]->run.name, ok[b]->run.name);
       } else {
         between_tip.add(d[a][b].tip);
         between_open.add(d[a][b].opening);
@@ -269,35 +269,35 @@ nlohmann::json analyse_study(const std::vector<StudyMember>& members, const Stud
   if (within_tip.count && between_tip.count) {
     const double ratio = within_tip.average() / between_tip.average();
     j["within_over_between_tip"] = ratio;
-    j["within_over_between_opening"] = within_open.average() / between_open.average();
-    if (within_tip.max < between_tip.min && within_open.max < between_open.min) {
+    const double ratio_open = within_open.average() / between_open.average();
+    j["within_over_between_opening"] = ratio_open;
+    const bool tip_apart = within_tip.max < between_tip.min, open_apart = within_open.max < between_open.min;
+    auto describe_measure = [](const char* what, const char* unit, const PairStats& w, const PairStats& bt) {
+      return fmt::format("{}: mean {:.3g} {} within groups, {:.3g} between (ratio {:.2f}); largest within {:.3g}, "
+                         "smallest between {:.3g} ({})",
+                         what, w.average(), unit, bt.average(), w.average() / bt.average(), w.max, bt.min,
+                         w.max < bt.min ? "separated" : "overlapping");
+    };
+    const std::string detail = describe_measure("tip trajectory", "L", within_tip, between_tip) + "; " +
+                               describe_measure("opening", "x 2Z", within_open, between_open) + ".";
+    if (tip_apart && open_apart) {
       verdict = "supported";
-      findings.push_back(fmt::format(
-          "The N_R groups separate completely: every tip-trajectory distance within a group (at most {:.3g} L) is "
-          "below every distance between groups (at least {:.3g} L), and likewise for the opening ({:.3g} vs {:.3g} "
-          "x 2Z); within/between mean ratio {:.2f} (tip), {:.2f} (opening).",
-          within_tip.max, between_tip.min, within_open.max, between_open.min, ratio,
-          within_open.average() / between_open.average()));
-    } else if (ratio < 1.0) {
+      findings.push_back("The N_R groups separate completely: every distance within a group is below every distance "
+                         "between groups. " + detail);
+    } else if (ratio < 1.0 && ratio_open < 1.0) {
       verdict = "partly supported";
-      findings.push_back(fmt::format(
-          "Runs of equal N_R move more alike on average than runs of different N_R (mean tip distance {:.3g} L within "
-          "groups, {:.3g} L between; ratio {:.2f}; opening {:.3g} vs {:.3g} x 2Z), but the ranges overlap (largest "
-          "within {:.3g} L, smallest between {:.3g} L).",
-          within_tip.average(), between_tip.average(), ratio, within_open.average(), between_open.average(),
-          within_tip.max, between_tip.min));
+      findings.push_back("Runs of equal N_R move more alike on average than runs of different N_R, but not every "
+                         "pair: " + detail);
     } else {
       verdict = "not supported";
-      findings.push_back(fmt::format(
-          "Runs of equal N_R are not closer to each other than runs of different N_R: mean tip distance {:.3g} L "
-          "within groups, {:.3g} L between (ratio {:.2f}); opening {:.3g} vs {:.3g} x 2Z.",
-          within_tip.average(), between_tip.average(), ratio, within_open.average(), between_open.average()));
+      findings.push_back("Runs of equal N_R are not closer to each other on average than runs of different N_R: " +
+                         detail);
     }
     for (const auto& [dist, a, b] : within_pairs)
-      if (dist >= between_tip.min)
-        findings.push_back(fmt::format("Where it breaks: {} and {} (equal N_R) are {:.3g} L apart, further than the "
-                                       "closest pair of different N_R ({:.3g} L).",
-                                       a, b, dist, between_tip.min));
+      if (dist.tip >= between_tip.min || dist.opening >= between_open.min)
+        findings.push_back(fmt::format("Where it breaks: {} and {} (equal N_R) are {:.3g} L / {:.3g} x 2Z apart, "
+                                       "at least as far as the closest pair of different N_R ({:.3g} L / {:.3g} x 2Z).",
+                                       a, b, dist.tip, dist.opening, between_tip.min, between_open.min));
   } else {
     findings.push_back("Too few finished runs to compare groups (need two groups, one with two members).");
   }
