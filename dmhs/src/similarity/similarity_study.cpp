@@ -1,5 +1,6 @@
 #include "similarity/similarity_study.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
