@@ -1,15 +1,20 @@
 // The valve with flexible leaflets run end to end for a short time (the coupled
 // integrator, the crossing monitor, leaflets.csv, the chain's sub-steps), and a
 // stopped-and-resumed coupled run ending where the uninterrupted one ends (the bead
-// state is in the checkpoint). The hard membrane is the one whose chain limit is
+// state is in the checkpoint), and a restore that forgets which face each fluid
+// particle was on before (a resume sees a state far from the start). The hard membrane is the one whose chain limit is
 // below the fluid step, so these runs sub-cycle it.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
+#include "integrator/simulation.hpp"
 #include "io/checkpoint.hpp"
+#include "neighbors/leaflet_faces.hpp"
 #include "run/run_scene.hpp"
 #include "scene_paths.hpp"
 
@@ -99,4 +104,38 @@ TEST(FlexibleValve, StoppedAndResumedCoupledRunEndsWhereTheUninterruptedRunEnds)
   for (std::size_t k = 1; k <= 4; ++k) EXPECT_NEAR(va[k], vb[k], 1e-9) << "tip coordinate column " << k;
   fs::remove_all(a);
   fs::remove_all(b);
+}
+
+// A restored state is watched afresh: a particle that faced the upper face of a
+// leaflet at t = 0 and faces the lower one in the restored state (in a real run: it
+// went round the tip in between) has not gone through the leaflet. Here two fluid
+// particles on either side of the upper leaflet, within 0.9 support of its centre line and
+// clear of the plate, exchange places in the restored state; no crossing may be counted.
+TEST(FlexibleValve, RestoredStateIsWatchedAfreshByTheCrossingMonitor) {
+  const ResolvedScene rs = load_scene("valve_hard.toml", kShort);
+  Simulation sim(rs, [](double) { return 0.0; });
+  ASSERT_NE(sim.leaflets(), nullptr);
+  const LeafletFrame f = sim.leaflets()->frames()[0];
+  const double period = rs.derived.length, h = 0.5 * rs.scene.valve.leaflet_thickness;
+  const ParticleSet& ps0 = sim.particles();
+  std::size_t above = ps0.size(), below = ps0.size();
+  for (std::size_t i = 0; i < ps0.size(); ++i) {
+    if (ps0.phase[i] != Phase::fluid) continue;
+    // Distance along the (straight, rest) centre segment and across it.
+    const double rx = ps0.x[i] - f.x0, ry = ps0.y[i] - f.y0;
+    const double along = rx * f.ex + ry * f.ey, across = std::abs(rx * f.ey - ry * f.ex);
+    if (along < 0.3 * f.length || along > 0.7 * f.length) continue;
+    if (across < h + 0.25 * rs.derived.dx || across > 0.9 * rs.derived.support) continue;
+    const auto face = nearest_leaflet_face(f, ps0.x[i], ps0.y[i], period);
+    if (face == LeafletFace::upper && above == ps0.size()) above = i;
+    if (face == LeafletFace::lower && below == ps0.size()) below = i;
+  }
+  ASSERT_LT(above, ps0.size());
+  ASSERT_LT(below, ps0.size());
+  ParticleSet ps = ps0;
+  std::swap(ps.x[above], ps.x[below]);
+  std::swap(ps.y[above], ps.y[below]);
+  sim.restore(std::move(ps), 0.5, 1000, sim.leaflets()->state());
+  sim.step(rs.derived.dt);
+  EXPECT_EQ(sim.crossings().total(), 0) << "a restored state was judged against the faces of the start";
 }

@@ -223,6 +223,12 @@ void Simulation::restore(ParticleSet ps, double t, long long step, const std::ve
   step_ = step;
   if (leaflets_) leaflets_->set_state(leaflet_state);
   refresh_forces();
+  // The crossing monitor's memory of which face each particle was on belongs to the
+  // state it watched before (at a resume: the scene's start), not to the restored
+  // one: start it afresh from the restored positions, or a particle that has moved
+  // round a tip since t = 0 would count as having gone through.
+  crossings_ = crossings_for(rs_);
+  watch_crossings();
 }
 
 void Simulation::refresh_forces() {

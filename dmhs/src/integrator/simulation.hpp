@@ -78,7 +78,8 @@ class Simulation {
   /// the list's face assignment depends on when it was built.
   void refresh_forces();
 
-  /// Restore a state (from a checkpoint): particles, time, step count, leaflet beads.
+  /// Restore a state (from a checkpoint): particles, time, step count, leaflet beads;
+  /// the crossing monitor starts afresh from the restored positions.
   void restore(ParticleSet ps, double t, long long step, const std::vector<double>& leaflet_state = {});
 
   /// The flexible leaflets, or null (rigid leaflets, plane channel).
