@@ -4,11 +4,20 @@
 // c0 = 10 u_max, kernel support 2.6 dx. Run with 1 and 2 threads; reports
 // particle-steps per second, pair interactions (pairs within the support) per
 // second, and simulated seconds per wall-clock second.
+//   * Default: the numerics dmhs derives for the scene (Wendland C2, normalised
+//     operators, density diffusion and transport velocity where the cell Reynolds
+//     number asks for them).
+//   * Plain: the plain physics of the usual fast codes (Lucy kernel, continuity,
+//     Morris viscosity; no normalisation, density diffusion or transport velocity).
+//   * PeakMemory: peak resident memory per particle of a 1-million-particle channel
+//     (set-up and ten steps), the memory figure of bench/NOTES.md.
 //   build/bench/bench_channel_step [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
 #include <cmath>
+#include <fstream>
+#include <string>
 
 #include "integrator/simulation.hpp"
 #include "scene/scene_reader.hpp"
@@ -17,23 +26,25 @@ using namespace dmhs;
 
 namespace {
 
-ResolvedScene bench_scene(const std::string& kernel, bool normalized) {
+ResolvedScene bench_scene(const std::string& kernel, bool normalized, bool plain = false, int across = 50,
+                          double length = 0.5) {
   const double Z = 0.0125, nu = 0.0035 / 1056.0, umax = 0.01;
   const double g = 2.0 * nu * umax / (Z * Z);
   const std::string toml = "[fluid]\ndensity = 1056.0\nviscosity = 0.0035\n"
-                           "[geometry]\nhalf_width = 0.0125\nlength = 0.5\n"
+                           "[geometry]\nhalf_width = 0.0125\nlength = " + std::to_string(length) + "\n"
                            "[forcing]\ntype = \"constant\"\nacceleration = " + std::to_string(g) + "\n"
-                           "[resolution]\nparticles_across = 50\n"
+                           "[resolution]\nparticles_across = " + std::to_string(across) + "\n"
                            "[numerics]\nsound_speed = 0.1\nkernel = \"" + kernel + "\"\n"
-                           "gradient_normalization = " + (normalized ? "true" : "false") + "\n"
+                           "gradient_normalization = " + (normalized ? "true" : "false") + "\n" +
+                           (plain ? "density_diffusion = 0.0\ntransport_velocity = 0.0\n" : "") +
                            "[initial]\nvelocity = \"developed\"\n"
                            "[run]\nend_time = 1.0\n";
   return resolve(read_scene_string(toml));
 }
 
-void run_steps(benchmark::State& state, const std::string& kernel, bool normalized) {
+void run_steps(benchmark::State& state, const std::string& kernel, bool normalized, bool plain) {
   omp_set_num_threads(static_cast<int>(state.range(0)));
-  const ResolvedScene rs = bench_scene(kernel, normalized);
+  const ResolvedScene rs = bench_scene(kernel, normalized, plain);
   Simulation sim(rs, [&](double y) { return 0.01 * (1 - y * y / (0.0125 * 0.0125)); });
   for (int i = 0; i < 20; ++i) sim.step(rs.derived.dt);  // warm up
   // Pairs within the support (not the skin) per step.
@@ -59,14 +70,43 @@ void run_steps(benchmark::State& state, const std::string& kernel, bool normaliz
       benchmark::Counter(steps * static_cast<double>(rs.n_particles()), benchmark::Counter::kIsRate);
   state.counters["pair_interactions_per_s"] = benchmark::Counter(steps * pairs, benchmark::Counter::kIsRate);
   state.counters["sim_seconds_per_s"] = benchmark::Counter(steps * rs.derived.dt, benchmark::Counter::kIsRate);
-  state.SetLabel("double precision, dt = " + std::to_string(rs.derived.dt) + " s (" + rs.derived.dt_limited_by + ")");
+  std::string terms;
+  for (const auto& t : sim.term_names()) terms += " " + t;
+  state.SetLabel("double precision, dt = " + std::to_string(rs.derived.dt) + " s (" + rs.derived.dt_limited_by +
+                 "), terms:" + terms);
 }
 
-void BM_ChannelStep_Wendland(benchmark::State& s) { run_steps(s, "wendland_c2", true); }
-void BM_ChannelStep_LucyPlain(benchmark::State& s) { run_steps(s, "lucy", false); }
+void BM_ChannelStep_Default(benchmark::State& s) { run_steps(s, "wendland_c2", true, false); }
+void BM_ChannelStep_Plain(benchmark::State& s) { run_steps(s, "lucy", false, true); }
+
+/// Resident memory of this process from /proc/self/status ("VmHWM" peak, "VmRSS" now) [bytes].
+double proc_memory(const std::string& key) {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(key + ":", 0) == 0) return 1024.0 * std::stod(line.substr(key.size() + 1));
+  return 0;
+}
+
+// Peak RSS over particle count: 1000 across, 1000 columns (1.0e6 fluid + 1.2e4 wall
+// particles), the default numerics. The peak includes the set-up's transients.
+void BM_PeakMemory(benchmark::State& state) {
+  omp_set_num_threads(1);
+  const double before = proc_memory("VmRSS");
+  double per_particle = 0, n = 0;
+  for (auto _ : state) {
+    const ResolvedScene rs = bench_scene("wendland_c2", true, false, 1000, 0.025);
+    Simulation sim(rs, [&](double y) { return 0.01 * (1 - y * y / (0.0125 * 0.0125)); });
+    for (int i = 0; i < 10; ++i) sim.step(rs.derived.dt);
+    n = static_cast<double>(rs.n_particles());
+    per_particle = (proc_memory("VmHWM") - before) / n;
+  }
+  state.counters["particles"] = n;
+  state.counters["peak_bytes_per_particle"] = per_particle;
+}
 
 }  // namespace
 
-BENCHMARK(BM_ChannelStep_Wendland)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
-BENCHMARK(BM_ChannelStep_LucyPlain)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_ChannelStep_Default)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_ChannelStep_Plain)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_PeakMemory)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK_MAIN();

@@ -23,8 +23,8 @@ WallTraction wall_traction(const ResolvedScene& rs, const ParticleSet& ps, const
         const double F0 = k.F(std::sqrt(r2));
         const double F = normalize ? 2.0 * F0 / (ps.moment[f] + ps.moment[w]) : F0;
         const auto a = pair_momentum(F, dx, dy, ps.p[f] / (ps.rho[f] * ps.rho[f]),
-                                     ps.p[w] / (ps.rho[w] * ps.rho[w]), ps.m[w], ps.rho[f], ps.rho[w],
-                                     ps.ux[f] - ps.ux[w], ps.uy[f] - ps.uy[w], mu);
+                                     ps.p[w] / (ps.rho[w] * ps.rho[w]), ps.m[w], 2.0 * mu / ps.rho[f],
+                                     ps.m[w] / ps.rho[w], ps.ux[f] - ps.ux[w], ps.uy[f] - ps.uy[w]);
         fx -= ps.m[f] * a.ax;
       });
       (ps.y[w] < 0 ? lower : upper) += fx;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <omp.h>
 #include <utility>
 
 namespace dmhs {
@@ -91,20 +92,33 @@ void NeighborList::build(const ParticleSet& ps) {
     }
   };
 
-  counts_.assign(n, 0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t c = 0;
-    visit(i, [&c](std::uint32_t) { ++c; });
-    counts_[i] = c;
-  }
-  offsets_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + counts_[i];
-  nbr_.resize(offsets_[n]);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = offsets_[i];
-    visit(i, [&](std::uint32_t j) { nbr_[k++] = j; });
+  // One pass over the candidates: each thread lists a contiguous block of particles
+  // (the same blocks as a static schedule) into its own buffer, then the buffers are
+  // copied into the compressed rows in particle order. The list is the same for any
+  // thread count. (Counting first and filling second visits every candidate twice.)
+  counts_.resize(n);
+#pragma omp parallel
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num()), nt = static_cast<std::size_t>(omp_get_num_threads());
+#pragma omp single
+    thread_lists_.resize(nt);
+    std::vector<std::uint32_t>& buf = thread_lists_[t];
+    buf.clear();
+    const std::size_t a = n * t / nt, b = n * (t + 1) / nt;
+    for (std::size_t i = a; i < b; ++i) {
+      const std::size_t before = buf.size();
+      visit(i, [&buf](std::uint32_t j) { buf.push_back(j); });
+      counts_[i] = static_cast<std::uint32_t>(buf.size() - before);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      offsets_.resize(n + 1);
+      offsets_[0] = 0;
+      for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + counts_[i];
+      nbr_.resize(offsets_[n]);
+    }
+    std::copy(buf.begin(), buf.end(), nbr_.begin() + offsets_[a]);
   }
   x0_ = ps.x;
   y0_ = ps.y;

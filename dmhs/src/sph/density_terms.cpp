@@ -29,35 +29,52 @@ namespace dmhs {
 
 namespace {
 
-template <class Kernel>
+// Normalize / Diffuse are the scene's gradient normalisation and density diffusion
+// (delta > 0), fixed at set-up: without them the pair loop is the plain continuity
+// equation. The kernel moment C_i is measured only where the operators use it.
+template <class Kernel, bool Normalize, bool Diffuse>
 class Continuity final : public PhysicsTerm {
  public:
-  Continuity(Kernel k, bool normalize, double diffusivity)
-      : k_(k), normalize_(normalize), diffusivity_(diffusivity) {}
+  Continuity(Kernel k, double diffusivity) : k_(k), diffusivity_(diffusivity) {}
   std::string name() const override { return "continuity"; }
   Stage stage() const override { return Stage::density; }
   void apply(ParticleSet& ps, const StepContext& ctx) override {
     const double rc2 = k_.rc * k_.rc;
     const std::size_t n = ps.size();
     next_moment_.resize(n);
+    volume_.resize(n);
     const double* C = ps.moment.data();
+    const double* m = ps.m.data();
+    const double* rho = ps.rho.data();
+    const double* wx = ps.wx.data();
+    const double* wy = ps.wy.data();
+    // V_j = m_j / rho_j, and 0 for walls in the diffusion sum (fluid only).
+    double* V = volume_.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) V[i] = m[i] / rho[i];
+    const Phase* phase = ps.phase.data();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      if (ps.phase[i] != Phase::fluid) continue;
+      if (phase[i] != Phase::fluid) continue;
       double drho = 0, moment = 0, laplace_rho = 0;
-      const double wxi = ps.wx[i], wyi = ps.wy[i], rhoi = ps.rho[i];
+      const double wxi = wx[i], wyi = wy[i], rhoi = rho[i], Ci = C[i];
       for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
         const double F0 = k_.F(std::sqrt(r2));
-        moment += ps.m[j] / ps.rho[j] * r2 * F0;
-        const double F = normalize_ ? 2.0 * F0 / (C[i] + C[j]) : F0;
-        drho += ps.m[j] * F * ((wxi - ps.wx[j]) * dx + (wyi - ps.wy[j]) * dy);
-        const double fluid_j = ps.phase[j] == Phase::fluid ? 1.0 : 0.0;
-        laplace_rho += fluid_j * ps.m[j] / ps.rho[j] * (rhoi - ps.rho[j]) * F;
+        double F = F0;
+        if constexpr (Normalize) {
+          moment += V[j] * r2 * F0;
+          F = 2.0 * F0 / (Ci + C[j]);
+        }
+        drho += m[j] * F * ((wxi - wx[j]) * dx + (wyi - wy[j]) * dy);
+        if constexpr (Diffuse) {
+          const double fluid_j = phase[j] == Phase::fluid ? 1.0 : 0.0;
+          laplace_rho += fluid_j * V[j] * (rhoi - rho[j]) * F;
+        }
       });
       ps.drho[i] += drho + 2.0 * diffusivity_ * laplace_rho;
       next_moment_[i] = -0.5 * moment;
     }
-    if (normalize_) commit_moment(ps);
+    if constexpr (Normalize) commit_moment(ps);
   }
 
  private:
@@ -68,9 +85,9 @@ class Continuity final : public PhysicsTerm {
       if (ps.phase[i] == Phase::fluid) ps.moment[i] = next_moment_[i];
   }
   Kernel k_;
-  bool normalize_;
   double diffusivity_;               // delta h c0 [m^2/s]
   std::vector<double> next_moment_;  // double buffer: no read-after-write across threads
+  std::vector<double> volume_;       // V = m / rho per particle [m^2 per depth]
 };
 
 template <class Kernel>
@@ -153,9 +170,12 @@ class BodyForce final : public PhysicsTerm {
 
 std::unique_ptr<PhysicsTerm> make_continuity(const ResolvedScene& rs) {
   return with_kernel(rs.scene.numerics.kernel, rs.derived.support, [&](auto k) -> std::unique_ptr<PhysicsTerm> {
-    return std::make_unique<Continuity<decltype(k)>>(
-        k, rs.scene.numerics.gradient_normalization,
-        rs.derived.density_diffusion * rs.derived.h * rs.derived.sound_speed);
+    const double D = rs.derived.density_diffusion * rs.derived.h * rs.derived.sound_speed;
+    return with_flag(rs.scene.numerics.gradient_normalization, [&](auto normalize) {
+      return with_flag(D > 0, [&](auto diffuse) -> std::unique_ptr<PhysicsTerm> {
+        return std::make_unique<Continuity<decltype(k), decltype(normalize)::value, decltype(diffuse)::value>>(k, D);
+      });
+    });
   });
 }
 std::unique_ptr<PhysicsTerm> make_summation_density(const ResolvedScene& rs) {

@@ -20,11 +20,12 @@ namespace dmhs {
 
 namespace {
 
-template <class Kernel>
+// Normalize (the scene's gradient normalisation) is fixed at set-up, so the plain
+// operator's pair loop has no branch and no division by the moments.
+template <class Kernel, bool Normalize>
 class SphFluid final : public PhysicsTerm {
  public:
-  SphFluid(Kernel k, double mu, bool normalize, bool moving_leaflets)
-      : k_(k), mu_(mu), normalize_(normalize), moving_leaflets_(moving_leaflets) {}
+  SphFluid(Kernel k, double mu, bool moving_leaflets) : k_(k), mu_(mu), moving_leaflets_(moving_leaflets) {}
   std::string name() const override { return "sph_fluid"; }
 
   void apply(ParticleSet& ps, const StepContext& ctx) override {
@@ -36,18 +37,27 @@ class SphFluid final : public PhysicsTerm {
     const double* p = ps.p.data();
     const double* m = ps.m.data();
     const double* C = ps.moment.data();
+    // p / rho^2 and V = m / rho of every particle, once per step instead of once per pair.
+    p_rho2_.resize(n);
+    volume_.resize(n);
+    double* P = p_rho2_.data();
+    double* V = volume_.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      P[i] = p[i] / (rho[i] * rho[i]);
+      V[i] = m[i] / rho[i];
+    }
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       if (ps.phase[i] != Phase::fluid) continue;
-      const double rhoi = rho[i];
-      const double p_rho2_i = p[i] / (rhoi * rhoi);
+      const double Ci = C[i], uxi = ux[i], uyi = uy[i];
+      const double p_rho2_i = P[i], visc_i = 2.0 * mu_ / rho[i];
       double ax = 0, ay = 0;
       for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
         const double F0 = k_.F(std::sqrt(r2));
-        const double F = normalize_ ? 2.0 * F0 / (C[i] + C[j]) : F0;
-        const double rhoj = rho[j];
-        const auto a = pair_momentum(F, dx, dy, p_rho2_i, p[j] / (rhoj * rhoj), m[j], rhoi, rhoj, ux[i] - ux[j],
-                                     uy[i] - uy[j], mu_);
+        double F = F0;
+        if constexpr (Normalize) F = 2.0 * F0 / (Ci + C[j]);
+        const auto a = pair_momentum(F, dx, dy, p_rho2_i, P[j], m[j], visc_i, V[j], uxi - ux[j], uyi - uy[j]);
         ax += a.ax;
         ay += a.ay;
       });
@@ -58,16 +68,16 @@ class SphFluid final : public PhysicsTerm {
 #pragma omp parallel for schedule(static)
     for (std::size_t w = 0; w < n; ++w) {
       if (ps.phase[w] != Phase::wall || ps.face[w] == 0.0) continue;
-      const double rhow = rho[w], p_rho2_w = p[w] / (rhow * rhow);
+      const double p_rho2_w = P[w];
       double fx = 0, fy = 0;
       for_each_in_support(ps, ctx.neighbors, w, rc2, [&](std::uint32_t f, double dx, double dy, double r2) {
         // The fluid particle's pair term with the copy, as the fluid loop computes it
         // (r_f - r_w = -(dx, dy)).
         const double F0 = k_.F(std::sqrt(r2));
-        const double F = normalize_ ? 2.0 * F0 / (C[f] + C[w]) : F0;
-        const double rhof = rho[f];
-        const auto a = pair_momentum(F, -dx, -dy, p[f] / (rhof * rhof), p_rho2_w, m[w], rhof, rhow, ux[f] - ux[w],
-                                     uy[f] - uy[w], mu_);
+        double F = F0;
+        if constexpr (Normalize) F = 2.0 * F0 / (C[f] + C[w]);
+        const auto a = pair_momentum(F, -dx, -dy, P[f], p_rho2_w, m[w], 2.0 * mu_ / rho[f], V[w], ux[f] - ux[w],
+                                     uy[f] - uy[w]);
         fx -= m[f] * a.ax;
         fy -= m[f] * a.ay;
       });
@@ -79,17 +89,19 @@ class SphFluid final : public PhysicsTerm {
  private:
   Kernel k_;
   double mu_;
-  bool normalize_;
   bool moving_leaflets_;
+  std::vector<double> p_rho2_;  // p / rho^2 per particle [m^5 kg^-1 s^-2]
+  std::vector<double> volume_;  // V = m / rho per particle [m^2 per depth]
 };
 
 }  // namespace
 
 std::unique_ptr<PhysicsTerm> make_sph_fluid(const ResolvedScene& rs) {
   return with_kernel(rs.scene.numerics.kernel, rs.derived.support, [&](auto k) -> std::unique_ptr<PhysicsTerm> {
-    return std::make_unique<SphFluid<decltype(k)>>(
-        k, rs.scene.fluid.viscosity, rs.scene.numerics.gradient_normalization,
-        rs.scene.membrane.model == MembraneModel::mass_spring);
+    return with_flag(rs.scene.numerics.gradient_normalization, [&](auto normalize) -> std::unique_ptr<PhysicsTerm> {
+      return std::make_unique<SphFluid<decltype(k), decltype(normalize)::value>>(
+          k, rs.scene.fluid.viscosity, rs.scene.membrane.model == MembraneModel::mass_spring);
+    });
   });
 }
 

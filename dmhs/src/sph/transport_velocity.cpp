@@ -47,15 +47,22 @@ class TransportVelocity final : public PhysicsTerm {
     const std::size_t n = ps.size();
     const double* m = ps.m.data();
     const double* rho = ps.rho.data();
+    // V^2 = (m / rho)^2 of every particle, once per step instead of once per pair.
+    volume2_.resize(n);
+    double* V2 = volume2_.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double V = m[i] / rho[i];
+      V2[i] = V * V;
+    }
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       if (ps.phase[i] != Phase::fluid) continue;
-      const double Vi = m[i] / rho[i], Vi2 = Vi * Vi;
+      const double Vi2 = V2[i];
       double bx = 0, by = 0;
       for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
-        const double Vj = m[j] / rho[j];
         const double F = k_.F(std::sqrt(r2));
-        const double wF = (Vi2 + Vj * Vj) * F;  // (V_i^2 + V_j^2) grad_i W_ij = wF r_ij
+        const double wF = (Vi2 + V2[j]) * F;  // (V_i^2 + V_j^2) grad_i W_ij = wF r_ij
         bx -= wF * dx;
         by -= wF * dy;
       });
@@ -66,7 +73,8 @@ class TransportVelocity final : public PhysicsTerm {
 
  private:
   Kernel k_;
-  double pb_;  // background pressure p_b [Pa]
+  double pb_;                    // background pressure p_b [Pa]
+  std::vector<double> volume2_;  // (m / rho)^2 per particle [m^4 per depth^2]
 };
 
 }  // namespace
