@@ -39,8 +39,72 @@ TEST(NeighborList, MatchesBruteForceWithPeriodicX) {
     ASSERT_EQ(got, expect) << "particle " << i;
   }
   EXPECT_FALSE(nl.needs_rebuild(ps));
-  ps.x[3] = std::fmod(ps.x[3] + 0.6 * skin, L);
+  // One particle moved by 0.6 skin: no distance changed by more than that, the list
+  // still holds every pair within rc (the test below); by 1.1 skin it may not.
+  const double x3 = ps.x[3];
+  ps.x[3] = std::fmod(x3 + 0.6 * skin, L);
+  EXPECT_FALSE(nl.needs_rebuild(ps));
+  ps.x[3] = std::fmod(x3 + 1.1 * skin, L);
   EXPECT_TRUE(nl.needs_rebuild(ps));
+  // All particles shifted alike by 3 skins (across the periodic end): no pair changed.
+  ps.x[3] = x3;
+  ParticleSet shifted = ps;
+  for (auto& x : shifted.x) x = std::fmod(x + 3 * skin, L);
+  EXPECT_FALSE(nl.needs_rebuild(shifted));
+}
+
+// The rebuild test is exact about what matters: whenever it says the list can be
+// kept, every pair now within rc is in the list. Random displacements, some shared
+// by all particles (a bulk flow), some only by the fluid (walls at rest), of sizes
+// around the skin; checked by brute force each time.
+TEST(NeighborList, KeptListHoldsEveryPairWithinTheSupport) {
+  const double L = 1.0, ylo = -0.5, yhi = 0.5, rc = 0.08, skin = 0.02;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> ux(0, L), uy(ylo + 0.1, yhi - 0.1), unit(-1, 1);
+  ParticleSet ps;
+  ps.resize(400);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    ps.x[i] = ux(rng);
+    ps.y[i] = uy(rng);
+    ps.phase[i] = i % 5 == 0 ? Phase::wall : Phase::fluid;
+    ps.id[i] = static_cast<int>(i);
+  }
+  NeighborList nl(L, ylo, yhi, rc, skin);
+  ps.permute(nl.cell_order(ps));
+  nl.build(ps);
+  int kept = 0, rebuilt = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    ParticleSet moved = ps;
+    const double bulk_x = 2 * skin * unit(rng), bulk_y = 0.5 * skin * unit(rng), own = 0.6 * skin * std::abs(unit(rng));
+    const bool walls_rest = trial % 2 == 0;
+    for (std::size_t i = 0; i < moved.size(); ++i) {
+      const bool still = walls_rest && moved.phase[i] == Phase::wall;
+      const double dx = still ? 0 : bulk_x + own * unit(rng), dy = still ? 0 : bulk_y + own * unit(rng);
+      moved.x[i] = std::fmod(moved.x[i] + dx + L, L);
+      moved.y[i] += dy;
+    }
+    if (nl.needs_rebuild(moved)) {
+      ++rebuilt;
+      continue;
+    }
+    ++kept;
+    for (std::size_t i = 0; i < moved.size(); ++i) {
+      std::set<std::uint32_t> listed;
+      for (auto k = nl.begin(i); k < nl.end(i); ++k) listed.insert(nl.neighbors()[k]);
+      for (std::size_t j = 0; j < moved.size(); ++j) {
+        if (i == j || (moved.phase[i] == Phase::wall && moved.phase[j] == Phase::wall)) continue;
+        double dx = moved.x[i] - moved.x[j];
+        dx -= L * std::round(dx / L);
+        const double dy = moved.y[i] - moved.y[j];
+        if (dx * dx + dy * dy < rc * rc) {
+          ASSERT_TRUE(listed.count(static_cast<std::uint32_t>(j))) << "trial " << trial << ": pair " << i << ", " << j;
+        }
+      }
+    }
+  }
+  // Both verdicts occur, so both branches were exercised.
+  EXPECT_GT(kept, 5);
+  EXPECT_GT(rebuilt, 5);
 }
 
 TEST(NeighborList, CellOrderIsAPermutationSortedByCell) {

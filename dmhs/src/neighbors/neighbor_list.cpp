@@ -1,6 +1,7 @@
 #include "neighbors/neighbor_list.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <omp.h>
 #include <utility>
@@ -126,17 +127,39 @@ void NeighborList::build(const ParticleSet& ps) {
 }
 
 bool NeighborList::needs_rebuild(const ParticleSet& ps) const {
+  // A listed pair stays valid while its distance has changed by less than the skin.
+  // With d_k the displacement of particle k since the build and any common shift s,
+  //   | |r_ij| - |r_ij^0| | <= |d_i - d_j| = |(d_i - s) - (d_j - s)| <= 2 max_k |d_k - s|,
+  // so the list is rebuilt once 2 max_k |d_k - s| exceeds the skin. s = 0 is the usual
+  // test; s = the centre of the displacements' bounding box halves the bound when the
+  // whole flow moves one way (walls at rest, the bulk flowing: a channel rebuilds half
+  // as often).
   if (x0_.size() != ps.size()) return true;
   const double lim2 = 0.25 * skin_ * skin_;
   const double L = grid_.length, halfL = 0.5 * L;
   const std::size_t n = ps.size();
-  int moved = 0;
-#pragma omp parallel for schedule(static) reduction(| : moved)
-  for (std::size_t i = 0; i < n; ++i) {
+  auto displacement_x = [&](std::size_t i) {
     double dx = ps.x[i] - x0_[i];
     if (dx > halfL) dx -= L;
     else if (dx < -halfL) dx += L;
-    const double dy = ps.y[i] - y0_[i];
+    return dx;
+  };
+  if (n == 0) return false;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  double xlo = inf, xhi = -inf, ylo = inf, yhi = -inf;
+#pragma omp parallel for schedule(static) reduction(min : xlo, ylo) reduction(max : xhi, yhi)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = displacement_x(i), dy = ps.y[i] - y0_[i];
+    xlo = std::min(xlo, dx);
+    xhi = std::max(xhi, dx);
+    ylo = std::min(ylo, dy);
+    yhi = std::max(yhi, dy);
+  }
+  const double sx = 0.5 * (xlo + xhi), sy = 0.5 * (ylo + yhi);
+  int moved = 0;
+#pragma omp parallel for schedule(static) reduction(| : moved)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = displacement_x(i) - sx, dy = ps.y[i] - y0_[i] - sy;
     moved |= (dx * dx + dy * dy > lim2) ? 1 : 0;
   }
   return moved != 0;

@@ -30,7 +30,8 @@ class NeighborList {
   std::vector<std::uint32_t> cell_order(const ParticleSet& ps) const;
   /// Build the list for the current positions and remember them for the skin test.
   void build(const ParticleSet& ps);
-  /// True once some fluid particle moved more than half the skin since the last build.
+  /// True once some pair's distance may have changed by more than the skin since the
+  /// last build (2 max_k |d_k - s| > skin, displacements d_k about their common centre s).
   bool needs_rebuild(const ParticleSet& ps) const;
 
   std::uint32_t begin(std::size_t i) const { return offsets_[i]; }
