@@ -8,6 +8,10 @@ writes DIR/report/:
                         coloured by route;
   collapse_opening.png  opening over 2Z against t/T, one panel per group;
   distance.png          the tip-distance matrix (RMS over the analysed cycles, in L);
+  distance_vs_nr.png    every pair's tip distance against its N_R ratio (log): if
+                        the law holds, pairs at ratio 1 are close and distance
+                        grows with the ratio; pairs with a thickness or a fluid
+                        route are coloured;
   similarity.html       the figures (embedded), the members' groups, the distance
                         table, the within/between statistics and the verdict.
 
@@ -115,6 +119,48 @@ def main():
         fig.savefig(out / "distance.png", dpi=110)
         plt.close(fig)
 
+    if names:
+        d = np.array(js["distance"]["tip_rms_over_L"])
+        nr = {m["name"]: m["n_r"] for m in js["members"]}
+        route = {m["name"]: m["route"] for m in js["members"]}
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        marks = {}
+        for i in range(len(names)):
+            for j in range(i + 1, len(names)):
+                a, b = names[i], names[j]
+                ratio = max(nr[a], nr[b]) / min(nr[a], nr[b])
+                kinds = {route[a], route[b]}
+                label = ("a thickness route" if "thickness" in kinds else
+                         "a fluid route" if "fluid" in kinds else "other routes")
+                if label not in marks:
+                    marks[label] = {"a thickness route": "tab:red", "a fluid route": "tab:blue"}.get(label, "tab:gray")
+                ax.scatter(ratio, d[i, j], color=marks[label], s=18, label=label, alpha=0.8)
+        handles, labels = ax.get_legend_handles_labels()
+        uniq = dict(zip(labels, handles))
+        ax.legend(uniq.values(), uniq.keys(), fontsize=7, title="pair includes", title_fontsize=7, loc="upper left")
+        ax.set_xscale("symlog", linthresh=1.0)
+        ax.set_xlim(left=0.9)
+        ax.set_xlabel("N_R ratio of the pair (larger / smaller)")
+        ax.set_ylabel("RMS tip distance / L")
+        ax.set_title("Distance against N_R ratio", fontsize=9)
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(out / "distance_vs_nr.png", dpi=110)
+        plt.close(fig)
+
+    route_rows = "".join(
+        f"<tr><td>{html.escape(r['route'])}</td><td>{html.escape(r['name'])}</td><td>{html.escape(r['against'])}</td>"
+        f"<td>{r['tip_rms_over_L']:.3f} / {r['opening_rms_over_2Z']:.3f}</td>"
+        f"<td>{r['tip_amplitude_over_L']:.3f} / {r['base_tip_amplitude_over_L']:.3f}</td><td>{r['relative_to_motion']:.2f}</td>"
+        f"<td>{html.escape(r['nearest_other'])} (N_R x {r['nearest_other_n_r_ratio']:.3g})</td>"
+        f"<td>{r['nearest_other_tip_rms_over_L']:.3f}</td><td>{'collapses' if r['collapses'] else 'breaks'}</td></tr>"
+        for r in js.get("routes", []))
+    route_table = (
+        "<table><tr><th>route</th><th>run</th><th>group base</th><th>distance to base (tip L / opening 2Z)</th>"
+        "<th>tip motion, run / base [L]</th><th>distance / larger motion</th>"
+        "<th>nearest run of clearly different N_R</th><th>its tip distance [L]</th><th>outcome</th></tr>"
+        f"{route_rows}</table>") if route_rows else "<p>No route compared.</p>"
+
     rows = "".join(
         f"<tr><td>{html.escape(m['name'])}</td><td>{html.escape(m['group'])}</td><td>{html.escape(m['route'])}</td>"
         f"<td>{m['reynolds']:.4g}</td><td>{m['n_f']:.4g}</td><td>{m['n_r']:.4g}</td><td>{m['lambda']:.3g}</td>"
@@ -131,7 +177,7 @@ def main():
             for i, n in enumerate(names))
         dist = f"<table><tr><th></th>{head}</tr>{body}</table>"
     figs = "".join(f'<p><img src="{embed(out / f)}" alt="{f}"></p>'
-                   for f in ("collapse_tip.png", "collapse_opening.png", "distance.png") if (out / f).exists())
+                   for f in ("collapse_tip.png", "collapse_opening.png", "distance.png", "distance_vs_nr.png") if (out / f).exists())
     findings = "".join(f"<li>{html.escape(f)}</li>" for f in js["findings"])
     stats = html.escape(json.dumps({"within_groups": js["within_groups"], "between_groups": js["between_groups"]},
                                    indent=1))
@@ -143,6 +189,9 @@ table{{border-collapse:collapse}} img{{max-width:100%}}</style></head><body>
 cycle(s) left out, {js['cycles']:g} cycle(s) compared. Time over the forcing period T, tip displacement from rest over
 the leaflet length L, opening over the channel width 2Z. Distances are RMS over the compared cycles (both tips).</p>
 <h2>Verdict: {html.escape(js['verdict'])}</h2><ul>{findings}</ul>
+<h2>Routes</h2><p>Each run against its N_R group's base run and against the nearest run whose N_R differs by a factor
+3 or more: a route collapses when its run is closer to its own base than to that run, and less than half the larger
+of the two motions (RMS tip displacement from rest) away from its base.</p>{route_table}
 <h2>Runs</h2><table><tr><th>run</th><th>group</th><th>route</th><th>Re</th><th>N_f</th><th>N_R</th><th>Lambda</th>
 <th>Womersley</th><th>wall time [s]</th><th>status</th></tr>{rows}</table>
 <h2>Figures</h2>{figs}

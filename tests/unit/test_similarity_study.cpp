@@ -110,6 +110,57 @@ TEST(SimilarityVerdict, FollowsTheDistances) {
   EXPECT_NE(j["findings"].back().get<std::string>().find("h2 did not finish"), std::string::npos);
 }
 
+TEST(SimilarityVerdict, NamesEachRouteThatCollapsesAndEachThatBreaks) {
+  StudyOptions opt;
+  StudyManifest m;
+  m.levels = {{"coarse", {}}};
+  // Tip distances are |a - b| sqrt(7/8) (DistanceOfTwoSinusoidsIsExact). s2 is 0.02
+  // from its base and >= 0.38 from every run of clearly different N_R: it collapses.
+  // i2 is 0.19 from its base but 0.01 from h1 (N_R x 0.05): it breaks. x (its own
+  // group, N_R 1.2 x hard's) has no base: no route line, but it makes the near-equal
+  // pairs with h1 and h2 across groups (0.025, 0.095). h2 barely moves (0.03): it is
+  // closer to h1 (0.07) than to any run of clearly different N_R (i2, 0.08), but 0.7 x
+  // h1's motion away: not alike, it breaks. The motion of amplitude a is a sqrt(7/8).
+  const double k = std::sqrt(7.0 / 8.0);
+  const std::vector<StudyMember> s = {member("s1", "soft", "base", 0.50, 1e-6),
+                                      member("s2", "soft", "fluid", 0.52, 1e-6),
+                                      member("i1", "intermediate", "base", 0.30, 2e-7),
+                                      member("i2", "intermediate", "thickness", 0.11, 2e-7),
+                                      member("h1", "hard", "base", 0.10, 1e-8),
+                                      member("h2", "hard", "thickness", 0.03, 1e-8),
+                                      member("x", "intermediate_x0.1", "stiffness", 0.125, 1.2e-8)};
+  const auto j = analyse_study(s, opt, m);
+  ASSERT_EQ(j["routes"].size(), 3u);
+  const auto& s2 = j["routes"][0];
+  EXPECT_EQ(s2["name"], "s2");
+  EXPECT_EQ(s2["against"], "s1");
+  EXPECT_TRUE(s2["collapses"].get<bool>());
+  EXPECT_NEAR(s2["tip_rms_over_L"].get<double>(), 0.02 * k, 2.5e-3 * 0.02);  // end-point bias 1 / 400
+  EXPECT_EQ(s2["nearest_other"], "i1");  // N_R ratio 0.2 <= 1/3; 0.20 away
+  EXPECT_NEAR(s2["relative_to_motion"].get<double>(), 0.02 / 0.52, 3e-3 * 0.02 / 0.52);
+  const auto& i2 = j["routes"][1];
+  EXPECT_EQ(i2["name"], "i2");
+  EXPECT_FALSE(i2["collapses"].get<bool>());
+  EXPECT_EQ(i2["nearest_other"], "h1");
+  EXPECT_NEAR(i2["nearest_other_n_r_ratio"].get<double>(), 0.05, 1e-12);
+  EXPECT_NEAR(i2["nearest_other_tip_rms_over_L"].get<double>(), 0.01 * k, 2.5e-3 * 0.01);
+  const auto& h2 = j["routes"][2];
+  EXPECT_EQ(h2["name"], "h2");
+  EXPECT_EQ(h2["nearest_other"], "i2");
+  EXPECT_LT(h2["tip_rms_over_L"].get<double>(), h2["nearest_other_tip_rms_over_L"].get<double>());
+  EXPECT_NEAR(h2["relative_to_motion"].get<double>(), 0.7, 3e-3 * 0.7);
+  EXPECT_FALSE(h2["collapses"].get<bool>());
+  int named = 0;
+  for (const auto& f : j["findings"]) {
+    named += f.get<std::string>().find("Where it breaks: route thickness (i2)") == 0;
+    named += f.get<std::string>().find("Where it breaks: route thickness (h2)") == 0;
+  }
+  EXPECT_EQ(named, 2);
+  ASSERT_TRUE(j.contains("near_equal_n_r_across_groups"));
+  EXPECT_EQ(j["near_equal_n_r_across_groups"]["pairs"], 2);
+  EXPECT_NEAR(j["near_equal_n_r_across_groups"]["mean_over_L"].get<double>(), 0.06 * k, 2.5e-3 * 0.06);
+}
+
 TEST(SimilaritySet, GroupsShareNrAndThePairsAreWhatTheyClaim) {
   const StudyManifest m = read_manifest(fs::path(DMHS_SCENES) / "similarity");
   std::map<std::string, std::vector<std::pair<StudyRun, SceneGroups>>> by_group;

@@ -249,14 +249,12 @@ nlohmann::json analyse_study(const std::vector<StudyMember>& members, const Stud
   // correction, reported on its own) against between groups.
   auto law_member = [](const StudyMember* s) { return s->run.route != "Lambda"; };
   PairStats within_tip, between_tip, within_open, between_open;
-  std::vector<std::tuple<MotionDistance, std::string, std::string>> within_pairs;
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = a + 1; b < n; ++b) {
       if (!law_member(ok[a]) || !law_member(ok[b])) continue;
       if (ok[a]->run.group == ok[b]->run.group) {
         within_tip.add(d[a][b].tip);
         within_open.add(d[a][b].opening);
-        within_pairs.emplace_back(d[a][b], ok[a]->run.name, ok[b]->run.name);
       } else {
         between_tip.add(d[a][b].tip);
         between_open.add(d[a][b].opening);
@@ -294,11 +292,79 @@ nlohmann::json analyse_study(const std::vector<StudyMember>& members, const Stud
       findings.push_back("Runs of equal N_R are not closer to each other on average than runs of different N_R: " +
                          detail);
     }
-    for (const auto& [dist, a, b] : within_pairs)
-      if (dist.tip >= between_tip.min || dist.opening >= between_open.min)
-        findings.push_back(fmt::format("Where it breaks: {} and {} (equal N_R) are {:.3g} L / {:.3g} x 2Z apart, "
-                                       "at least as far as the closest pair of different N_R ({:.3g} L / {:.3g} x 2Z).",
-                                       a, b, dist.tip, dist.opening, between_tip.min, between_open.min));
+    // Where it breaks, route by route: each run against the base run of its N_R group
+    // and against the nearest run whose N_R is clearly different (a factor
+    // kClearlyDifferent or more). A route collapses if its run is closer to its own
+    // base than to any such run, and closer than half the larger of the two motions
+    // (tip_amplitude): two leaflets whose difference is half their motion do not
+    // deform alike, however small both motions are (stiff leaflets barely move).
+    constexpr double kClearlyDifferent = 3.0, kAlike = 0.5;
+    j["routes"] = json::array();
+    for (std::size_t a = 0; a < n; ++a) {
+      const StudyMember& s = *ok[a];
+      if (!law_member(ok[a]) || s.run.route == "base") continue;
+      std::optional<std::size_t> base;
+      for (std::size_t b = 0; b < n; ++b)
+        if (ok[b]->run.group == s.run.group && ok[b]->run.route == "base") base = b;
+      if (!base) continue;
+      std::optional<std::size_t> other;
+      for (std::size_t c = 0; c < n; ++c) {
+        const double k = std::max(s.n_r / ok[c]->n_r, ok[c]->n_r / s.n_r);
+        if (k >= kClearlyDifferent && (!other || d[a][c].tip < d[a][*other].tip)) other = c;
+      }
+      if (!other) continue;
+      const MotionDistance own = d[a][*base], near = d[a][*other];
+      const double scale = std::max(tip_amplitude(*s.motion), tip_amplitude(*ok[*base]->motion));
+      const double relative = scale > 0 ? own.tip / scale : 0.0;
+      const bool closer = own.tip < near.tip, alike = relative < kAlike;
+      const bool collapses = closer && alike;
+      j["routes"].push_back({{"name", s.run.name},
+                             {"group", s.run.group},
+                             {"route", s.run.route},
+                             {"against", ok[*base]->run.name},
+                             {"tip_rms_over_L", own.tip},
+                             {"opening_rms_over_2Z", own.opening},
+                             {"nearest_other", ok[*other]->run.name},
+                             {"nearest_other_tip_rms_over_L", near.tip},
+                             {"nearest_other_n_r_ratio", ok[*other]->n_r / s.n_r},
+                             {"tip_amplitude_over_L", tip_amplitude(*s.motion)},
+                             {"base_tip_amplitude_over_L", tip_amplitude(*ok[*base]->motion)},
+                             {"relative_to_motion", relative},
+                             {"collapses", collapses}});
+      const std::string against = fmt::format(
+          "{:.3g} L / {:.3g} x 2Z from {}, its group's base ({:.2f} x the larger motion, {:.3g} L); the nearest run "
+          "of clearly different N_R, {} at N_R x {:.3g}, is {:.3g} L away",
+          own.tip, own.opening, ok[*base]->run.name, relative, scale, ok[*other]->run.name, ok[*other]->n_r / s.n_r,
+          near.tip);
+      if (collapses)
+        findings.push_back(fmt::format("Route {} ({}) collapses: {}.", s.run.route, s.run.name, against));
+      else
+        findings.push_back(fmt::format("Where it breaks: route {} ({}): {}{}.", s.run.route, s.run.name, against,
+                                       closer ? " -- closer to its base than to it, but not alike (at least half "
+                                                "the motion apart)"
+                                              : " -- it moves more like a run of another N_R"));
+    }
+    // Runs of different groups whose N_R nevertheless nearly agree (within a factor
+    // 1.5) are a test of the law across groups.
+    PairStats near_equal;
+    std::set<std::string> near_names;
+    for (std::size_t a = 0; a < n; ++a)
+      for (std::size_t b = a + 1; b < n; ++b) {
+        if (!law_member(ok[a]) || !law_member(ok[b]) || ok[a]->run.group == ok[b]->run.group) continue;
+        if (std::max(ok[a]->n_r / ok[b]->n_r, ok[b]->n_r / ok[a]->n_r) >= 1.5) continue;
+        near_equal.add(d[a][b].tip);
+        near_names.insert(ok[a]->run.group);
+        near_names.insert(ok[b]->run.group);
+      }
+    if (near_equal.count) {
+      std::string groups;
+      for (const auto& g : near_names) groups += (groups.empty() ? "" : ", ") + g;
+      j["near_equal_n_r_across_groups"] = near_equal.json("over_L");
+      findings.push_back(fmt::format("Groups {} have N_R within a factor 1.5 of each other: their {} pairs are {:.3g} L "
+                                     "apart on average ({:.3g} to {:.3g}), against {:.3g} L within groups.",
+                                     groups, near_equal.count, near_equal.average(), near_equal.min, near_equal.max,
+                                     within_tip.average()));
+    }
   } else {
     findings.push_back("Too few finished runs to compare groups (need two groups, one with two members).");
   }

@@ -61,4 +61,13 @@ MotionDistance motion_distance(const NormalisedMotion& a, const NormalisedMotion
   return {std::sqrt(tip / count), std::sqrt(open / count)};
 }
 
+double tip_amplitude(const NormalisedMotion& a) {
+  double s = 0;
+  const std::size_t n = a.tau.size();
+  for (std::size_t k = 0; k < n; ++k)
+    s += 0.5 * (a.upper_dx[k] * a.upper_dx[k] + a.upper_dy[k] * a.upper_dy[k] + a.lower_dx[k] * a.lower_dx[k] +
+                a.lower_dy[k] * a.lower_dy[k]);
+  return n ? std::sqrt(s / static_cast<double>(n)) : 0.0;
+}
+
 }  // namespace dmhs::similarity

@@ -43,4 +43,9 @@ struct MotionDistance {
 /// Both motions on the same tau grid (same cycles and samples).
 MotionDistance motion_distance(const NormalisedMotion& a, const NormalisedMotion& b);
 
+/// RMS tip displacement from rest over the analysed cycles (both tips) [L]: the
+/// distance of the motion from a leaflet that does not move, the scale against which
+/// a distance between two motions is small or not.
+double tip_amplitude(const NormalisedMotion& a);
+
 }  // namespace dmhs::similarity
