@@ -11,7 +11,10 @@ figures embedded (base64 PNG) and copied beside it:
     region and station (relative L2 and maximum errors), the interpolation error alone
     for both methods on exact fields, the coverage, the reference's uncertainty (GCI)
     and the run costs of both sides;
-  * per particle run: status, simulated time, wall time, particle-steps per second.
+  * per particle run: status, simulated time, wall time, particle-steps per second;
+  * with --similarity DIR (a `dmhs similarity` output folder): the N_R similarity
+    verdict, its findings, the routes table and the distance-against-N_R figure,
+    linking the study's own page (DIR/report/similarity.html).
 
 Example:
   reports/make_report.py --results out/validate --out out/validate/report
@@ -191,11 +194,38 @@ def runs_section(results):
         ["case", "status", "simulated [s]", "wall [s]", "particles", "particle-steps/s", "threads", "note"], rows)
 
 
+def similarity_section(study, out_dir):
+    js = json.loads((study / "similarity.json").read_text())
+    parts = [f"<h2>N_R similarity study (level {html.escape(js['level'])})</h2>",
+             f"<p>Verdict: <b>{html.escape(js['verdict'])}</b>.</p><ul>" +
+             "".join(f"<li>{html.escape(f)}</li>" for f in js["findings"]) + "</ul>"]
+    rows = [[fmt(r["route"]), fmt(r["name"]), fmt(r["against"]), fmt(r["tip_rms_over_L"], ".3f"),
+             fmt(r["relative_to_motion"], ".2f"),
+             fmt(f"{r['nearest_other']} (N_R x {r['nearest_other_n_r_ratio']:.3g})"),
+             fmt(r["nearest_other_tip_rms_over_L"], ".3f"), "collapses" if r["collapses"] else "breaks"]
+            for r in js.get("routes", [])]
+    if rows:
+        parts.append(table(["route", "run", "group base", "tip distance to base [L]", "/ larger motion",
+                            "nearest run of clearly different N_R", "its distance [L]", "outcome"], rows))
+    fig = study / "report" / "distance_vs_nr.png"
+    if fig.exists():
+        parts.append(embed(fig, "tip distance against N_R ratio"))
+    page = study / "report" / "similarity.html"
+    if page.exists():
+        parts.append(f'<p>Collapse plots and the distance matrix: <a href="{html.escape(os.path.relpath(page, out_dir))}">'
+                     f"{html.escape(str(page))}</a></p>")
+    return "\n".join(parts)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--results", required=True, type=pathlib.Path)
     ap.add_argument("--out", type=pathlib.Path, default=None)
+    ap.add_argument("--similarity", type=pathlib.Path, default=None,
+                    help="a `dmhs similarity` output folder to add as a section")
     a = ap.parse_args()
+    if a.similarity and not (a.similarity / "similarity.json").exists():
+        sys.exit(f"make_report: {a.similarity / 'similarity.json'} not found (run `dmhs similarity` first)")
     out = a.out or a.results / "report"
     summary_file = a.results / "summary.json"
     if not summary_file.exists():
@@ -209,6 +239,8 @@ def main():
     for d in comps:
         body.append(comparison_section(d.name, d, out, summary["checks"]))
     body.append(runs_section(a.results))
+    if a.similarity:
+        body.append(similarity_section(a.similarity, out))
     page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>dmhs validation report</title><style>"
             "body{font-family:sans-serif;max-width:1100px;margin:auto} table{border-collapse:collapse;margin:1em 0}"
             "td,th{border:1px solid #999;padding:3px 6px;font-size:90%} .pass{color:#070} .fail{color:#b00}"
