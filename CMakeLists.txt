@@ -8,7 +8,9 @@ endif()
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# -fno-math-errno: std::sqrt need not set errno, so it is one instruction and the
+# pair loops stay free of calls (nothing in dmhs reads errno; bench/NOTES.md).
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -fno-math-errno")
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(DMHS_WERROR "Treat warnings in dmhs code as errors" OFF)

@@ -94,16 +94,18 @@ void NeighborList::build(const ParticleSet& ps) {
   };
 
   // One pass over the candidates: each thread lists a contiguous block of particles
-  // (the same blocks as a static schedule) into its own buffer, then the buffers are
-  // copied into the compressed rows in particle order. The list is the same for any
-  // thread count. (Counting first and filling second visits every candidate twice.)
+  // (the same blocks as a static schedule), the first thread straight into the
+  // compressed rows (its block comes first), the others into their own buffers, which
+  // are then copied behind it in particle order. The list is the same for any thread
+  // count, and one thread needs no buffer. (Counting first and filling second visits
+  // every candidate twice.)
   counts_.resize(n);
 #pragma omp parallel
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num()), nt = static_cast<std::size_t>(omp_get_num_threads());
 #pragma omp single
     thread_lists_.resize(nt);
-    std::vector<std::uint32_t>& buf = thread_lists_[t];
+    std::vector<std::uint32_t>& buf = t == 0 ? nbr_ : thread_lists_[t];
     buf.clear();
     const std::size_t a = n * t / nt, b = n * (t + 1) / nt;
     for (std::size_t i = a; i < b; ++i) {
@@ -117,9 +119,9 @@ void NeighborList::build(const ParticleSet& ps) {
       offsets_.resize(n + 1);
       offsets_[0] = 0;
       for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + counts_[i];
-      nbr_.resize(offsets_[n]);
+      nbr_.resize(offsets_[n]);  // keeps the first thread's rows in front
     }
-    std::copy(buf.begin(), buf.end(), nbr_.begin() + offsets_[a]);
+    if (t > 0) std::copy(buf.begin(), buf.end(), nbr_.begin() + offsets_[a]);
   }
   x0_ = ps.x;
   y0_ = ps.y;

@@ -46,7 +46,7 @@ class NeighborList {
   double search_radius_, skin_;
   std::vector<std::uint32_t> offsets_, nbr_, cell_start_, cell_items_, counts_;
   std::vector<double> x0_, y0_;
-  std::vector<std::vector<std::uint32_t>> thread_lists_;  // per-thread build buffers, kept between builds
+  std::vector<std::vector<std::uint32_t>> thread_lists_;  // build buffers of threads 1.., kept between builds
   std::vector<LeafletFrame> leaflets_;
   bool cut_through_ = false;  // some frame cuts fluid-fluid pairs
   long long builds_ = 0;
