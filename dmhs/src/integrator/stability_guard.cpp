@@ -16,8 +16,42 @@ StabilityGuard::StabilityGuard(const ResolvedScene& rs, DomainShape g)
       limit_(rs.scene.numerics.max_density_deviation),
       c0_(rs.derived.sound_speed),
       mach_design_(rs.derived.u_max / rs.derived.sound_speed),
+      u_max_(rs.derived.u_max),
+      flexible_leaflets_(rs.scene.membrane.model == MembraneModel::mass_spring),
+      leaflet_mass_ratio_(flexible_leaflets_ ? rs.derived.membrane.mass_per_length /
+                                                   (rs.scene.fluid.density * rs.scene.valve.leaflet_length)
+                                             : 0.0),
       penetration_tolerance_(0.25 * rs.derived.dx),
       geom_(std::move(g)) {}
+
+std::optional<Diagnosis> StabilityGuard::check_leaflets(const ParticleSet& ps, const std::string& when) const {
+  if (!flexible_leaflets_) return std::nullopt;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.phase[i] != Phase::wall || ps.face[i] == 0.0) continue;  // leaflet copies only
+    const double speed = std::hypot(ps.vx[i], ps.vy[i]);
+    const bool finite = std::isfinite(ps.x[i]) && std::isfinite(ps.y[i]) && std::isfinite(speed);
+    if (finite && speed <= c0_) continue;
+    const int leaflet = (static_cast<int>(ps.face[i]) - 1) / 4;
+    return Diagnosis{
+        finite ? fmt::format("leaflet blow-up: a leaflet particle moves at {:.3g} m/s, faster than the sound speed "
+                             "c0 = {:.4g} m/s",
+                             speed, c0_)
+               : "leaflet blow-up: non-finite leaflet position or velocity",
+        fmt::format("leaflet {} ({}), particle at (x, y) = ({:.6g}, {:.6g}) m", leaflet, leaflet == 0 ? "upper" : "lower",
+                    ps.x[i], ps.y[i]),
+        when,
+        leaflet_cause()};
+  }
+  return std::nullopt;
+}
+
+std::string StabilityGuard::leaflet_cause() const {
+  return fmt::format("the explicitly coupled leaflet is unstable when it is light against the fluid it moves (added "
+                     "mass): its mass per length rho_s d is {:.3g} x rho_f L here (measured on tests/integration/scenes/"
+                     "valve_mass_spring.toml: 0.018 ran, 0.0059 and lighter failed) -- raise membrane.density, or "
+                     "check the chain's sub-steps and dashpots in `dmhs check`",
+                     leaflet_mass_ratio_);
+}
 
 std::string StabilityGuard::likely_cause(const ParticleSet& ps, const std::string& kind) const {
   double vmax = 0;
@@ -25,6 +59,18 @@ std::string StabilityGuard::likely_cause(const ParticleSet& ps, const std::strin
     if (ps.phase[i] == Phase::fluid && std::isfinite(ps.vx[i]) && std::isfinite(ps.vy[i]))
       vmax = std::max(vmax, std::hypot(ps.vx[i], ps.vy[i]));
   const double mach = vmax / c0_;
+  // A leaflet far faster than the fluid around it is blowing up (below the sound
+  // speed check_leaflets uses); whatever failed first, that is the cause.
+  if (flexible_leaflets_) {
+    double vleaf = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      if (ps.phase[i] == Phase::wall && ps.face[i] != 0.0 && std::isfinite(ps.vx[i]) && std::isfinite(ps.vy[i]))
+        vleaf = std::max(vleaf, std::hypot(ps.vx[i], ps.vy[i]));
+    if (vleaf > std::max(2.0 * vmax, u_max_))
+      return fmt::format("the leaflets move at up to {:.3g} m/s, {:.3g} x the fastest fluid particle and above the "
+                         "scene's velocity scale u_max = {:.3g} m/s: a leaflet blow-up -- {}",
+                         vleaf, vmax > 0 ? vleaf / vmax : 0.0, u_max_, leaflet_cause());
+  }
   if (mach > 0.2 || mach_design_ > 0.2)
     return fmt::format("sound speed too low for the observed velocity: max |v| = {:.4g} m/s gives Mach {:.3g} "
                        "with c0 = {:.4g} m/s (design Mach {:.3g}); weak compressibility needs Mach <= 0.1 -- raise "
@@ -42,6 +88,7 @@ std::string StabilityGuard::likely_cause(const ParticleSet& ps, const std::strin
 
 std::optional<Diagnosis> StabilityGuard::check(const ParticleSet& ps, double t, long long step) const {
   const std::string when = fmt::format("step {}, t = {:.6g} s", step, t);
+  if (auto d = check_leaflets(ps, when)) return d;
   std::size_t worst = ps.size();
   double worst_dev = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {

@@ -1,8 +1,11 @@
 #pragma once
-// Stability guard: every few steps, look for NaN, density deviation above the
-// limit, and fluid particles that left the fluid domain through a wall (more than
-// dx/4 behind the wall surface). On a
-// violation it returns a diagnosis: what, where, when and the likely cause.
+// Stability guard: every few steps, look for a flexible leaflet that blew up (a
+// leaflet particle non-finite or faster than sound), NaN, density deviation above
+// the limit, and fluid particles that left the fluid domain through a wall (more
+// than dx/4 behind the wall surface). On a violation it returns a diagnosis: what,
+// where, when and the likely cause. The leaflet comes first: once it blows up, the
+// fluid it throws about fails every other test, and those diagnoses would blame the
+// sound speed.
 #include <optional>
 #include <string>
 
@@ -27,7 +30,11 @@ class StabilityGuard {
 
  private:
   std::string likely_cause(const ParticleSet& ps, const std::string& kind) const;
-  double rho0_, limit_, c0_, mach_design_;
+  std::optional<Diagnosis> check_leaflets(const ParticleSet& ps, const std::string& when) const;
+  std::string leaflet_cause() const;
+  double rho0_, limit_, c0_, mach_design_, u_max_;
+  bool flexible_leaflets_;
+  double leaflet_mass_ratio_;  // rho_s d / (rho_f L): the leaflet's mass against the fluid it moves
   double penetration_tolerance_;  // [m] behind the wall surface (dx/4)
   DomainShape geom_;
 };
