@@ -9,18 +9,27 @@
 
 using namespace dmhs;
 
+namespace {
+/// n particles uniformly in [0, L) x [y0, y1), every wall_every-th a wall particle.
+ParticleSet random_particles(std::size_t n, std::mt19937_64& rng, double L, double y0, double y1,
+                             std::size_t wall_every) {
+  std::uniform_real_distribution<double> ux(0, L), uy(y0, y1);
+  ParticleSet ps;
+  ps.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    ps.x[i] = ux(rng);
+    ps.y[i] = uy(rng);
+    ps.phase[i] = i % wall_every == 0 ? Phase::wall : Phase::fluid;
+    ps.id[i] = static_cast<int>(i);
+  }
+  return ps;
+}
+}  // namespace
+
 TEST(NeighborList, MatchesBruteForceWithPeriodicX) {
   const double L = 1.0, ylo = -0.5, yhi = 0.5, rc = 0.08, skin = 0.01;
   std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> ux(0, L), uy(ylo + 1e-6, yhi - 1e-6);
-  ParticleSet ps;
-  ps.resize(600);
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    ps.x[i] = ux(rng);
-    ps.y[i] = uy(rng);
-    ps.phase[i] = i % 7 == 0 ? Phase::wall : Phase::fluid;
-    ps.id[i] = static_cast<int>(i);
-  }
+  ParticleSet ps = random_particles(600, rng, L, ylo + 1e-6, yhi - 1e-6, 7);
   NeighborList nl(L, ylo, yhi, rc, skin);
   ps.permute(nl.cell_order(ps));
   nl.build(ps);
@@ -60,15 +69,8 @@ TEST(NeighborList, MatchesBruteForceWithPeriodicX) {
 TEST(NeighborList, KeptListHoldsEveryPairWithinTheSupport) {
   const double L = 1.0, ylo = -0.5, yhi = 0.5, rc = 0.08, skin = 0.02;
   std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> ux(0, L), uy(ylo + 0.1, yhi - 0.1), unit(-1, 1);
-  ParticleSet ps;
-  ps.resize(400);
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    ps.x[i] = ux(rng);
-    ps.y[i] = uy(rng);
-    ps.phase[i] = i % 5 == 0 ? Phase::wall : Phase::fluid;
-    ps.id[i] = static_cast<int>(i);
-  }
+  std::uniform_real_distribution<double> unit(-1, 1);
+  ParticleSet ps = random_particles(400, rng, L, ylo + 0.1, yhi - 0.1, 5);
   NeighborList nl(L, ylo, yhi, rc, skin);
   ps.permute(nl.cell_order(ps));
   nl.build(ps);
