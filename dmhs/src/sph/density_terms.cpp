@@ -41,17 +41,20 @@ class Continuity final : public PhysicsTerm {
   void apply(ParticleSet& ps, const StepContext& ctx) override {
     const double rc2 = k_.rc * k_.rc;
     const std::size_t n = ps.size();
-    next_moment_.resize(n);
-    volume_.resize(n);
     const double* C = ps.moment.data();
     const double* m = ps.m.data();
     const double* rho = ps.rho.data();
     const double* wx = ps.wx.data();
     const double* wy = ps.wy.data();
-    // V_j = m_j / rho_j, and 0 for walls in the diffusion sum (fluid only).
-    double* V = volume_.data();
+    // V_j = m_j / rho_j, once per particle; only the moment and the diffusion use it.
+    double* V = nullptr;
+    if constexpr (Normalize || Diffuse) {
+      volume_.resize(n);
+      V = volume_.data();
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) V[i] = m[i] / rho[i];
+      for (std::size_t i = 0; i < n; ++i) V[i] = m[i] / rho[i];
+    }
+    if constexpr (Normalize) next_moment_.resize(n);
     const Phase* phase = ps.phase.data();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
@@ -72,7 +75,7 @@ class Continuity final : public PhysicsTerm {
         }
       });
       ps.drho[i] += drho + 2.0 * diffusivity_ * laplace_rho;
-      next_moment_[i] = -0.5 * moment;
+      if constexpr (Normalize) next_moment_[i] = -0.5 * moment;
     }
     if constexpr (Normalize) commit_moment(ps);
   }
