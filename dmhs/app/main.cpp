@@ -9,6 +9,7 @@
 //   dmhs groups SCENE.toml [--velocity U | --run DIR] [--json] [--set ...]
 //   dmhs groups --table1 [FILE] [--json]
 //   dmhs similarity DIR --out OUT [--level L] [--only A,B] [--startup-cycles S] [--cycles C] [--threads N]
+//   dmhs stability MANIFEST.toml --out OUT [--only A,B] [--threads N] [--quiet] [--no-report]
 //   dmhs export-lammps SCENE.toml --out DIR [--leaflet K] [--steps N] [--perturb A] [--seed S] [--overwrite]
 // Exit codes: 0 success, 1 bad scene or input, 2 bad command line,
 // 3 simulation stopped by the stability guard (or OpenFOAM run failed), 4 output error.
@@ -35,6 +36,7 @@
 #include "similarity/scene_groups.hpp"
 #include "similarity/similarity_study.hpp"
 #include "similarity/table1_audit.hpp"
+#include "stability/stability_map.hpp"
 
 namespace fs = std::filesystem;
 
@@ -258,6 +260,30 @@ int cmd_similarity(const dmhs::similarity::StudyOptions& o, bool report) {
   return 0;
 }
 
+// Runs the maps, writes stability.json, then the report page (reports/stability_report.py).
+// A point that fails is a result, not an error: exit 0 once every point is classified.
+int cmd_stability(const dmhs::stability::MapOptions& o, bool report) {
+  namespace st = dmhs::stability;
+  const st::MapManifest m = st::read_map_manifest(o.manifest);
+  fs::create_directories(o.out);
+  const auto points = st::run_maps(o, m);
+  const auto j = st::maps_json(points, m);
+  dmhs::write_text_atomic(o.out / "stability.json", j.dump(2) + "\n");
+  for (const auto& map : j["maps"]) {
+    fmt::print("stability: map {} ({}):\n", map["name"].get<std::string>(), map["title"].get<std::string>());
+    for (const auto& r : map["rows"]) fmt::print("  {}\n", r.get<std::string>());
+  }
+  if (report) {
+    std::fflush(stdout);
+    const std::string cmd = fmt::format("/usr/bin/python3 '{}/stability_report.py' '{}'", DMHS_REPORTS_DIR, o.out.string());
+    if (std::system(cmd.c_str()) != 0) {
+      fmt::print(stderr, "dmhs stability: the report script failed: {}\n", cmd);
+      return 4;
+    }
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"dmhs: discrete multi-physics solver for blood flow through flexible valves"};
   app.set_version_flag("--version", std::string("dmhs ") + dmhs::kVersion);
@@ -397,6 +423,23 @@ int main(int argc, char** argv) {
   similarity->add_flag("--quiet", study.quiet, "No progress output");
   similarity->add_flag("--no-report", no_report, "Skip the figures and HTML (JSON and CSV only)");
 
+  dmhs::stability::MapOptions maps;
+  bool maps_no_report = false;
+  auto* stability = app.add_subcommand(
+      "stability", "Run the stability maps of a manifest (e.g. reference_cases/stability/stability.toml): each point "
+                   "classified accurate, inaccurate, failed (with the guard's failure mode) or refused; writes "
+                   "stability.json and report/stability.html into --out");
+  stability->add_option("manifest", maps.manifest, "Stability manifest (TOML, [[map]] entries)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  stability->add_option("--out", maps.out, "Output directory (runs/MAP/POINT for each point; finished runs are "
+                                           "reused)")
+      ->required();
+  stability->add_option("--only", maps.only, "Run only these maps (comma-separated names)")->delimiter(',');
+  stability->add_option("--threads", maps.threads, "OpenMP threads per run")->check(CLI::Range(0, 1024));
+  stability->add_flag("--quiet", maps.quiet, "No progress output");
+  stability->add_flag("--no-report", maps_no_report, "Skip the figures and HTML (JSON only)");
+
   ExportLammpsOptions lmp;
   auto* export_lammps = app.add_subcommand(
       "export-lammps", "Write one leaflet of a mass-spring valve scene as a LAMMPS data file and input script");
@@ -420,6 +463,7 @@ int main(int argc, char** argv) {
     if (*check) return cmd_check(scene, sets);
     if (*geometry) return cmd_geometry(scene, sets, out);
     if (*export_lammps) return cmd_export_lammps(scene, sets, out, lmp);
+    if (*stability) return cmd_stability(maps, !maps_no_report);
     if (*similarity) {
       if (*o_startup) study.startup_cycles = startup_cycles;
       if (*o_cycles) study.cycles = cycles;

@@ -152,6 +152,24 @@ set_tests_properties(cli_groups_table1_missing cli_groups_needs_a_scene PROPERTI
 add_test(NAME cli_similarity_pipeline COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_similarity_pipeline.sh ${DMHS_BIN}
   ${DMHS_SCENES}/similarity ${OUT}/similarity)
 set_tests_properties(cli_similarity_pipeline PROPERTIES LABELS cli TIMEOUT 600)
+add_test(NAME cli_stability_pipeline COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_stability_pipeline.sh ${DMHS_BIN}
+  ${SC}/stability_tiny.toml ${OUT}/stability)
+set_tests_properties(cli_stability_pipeline PROPERTIES LABELS cli TIMEOUT 600)
+add_test(NAME cli_stability_bad_manifest COMMAND ${EXPECT} 1 "map channel.threshold: must be a number > 0"
+  ${OUT}/stability_bad ${DMHS_BIN} stability ${SC}/stability_bad.toml --out ${OUT}/stability_bad)
+set_tests_properties(cli_stability_bad_manifest PROPERTIES LABELS cli)
+# The explicit density diffusion's forward-Euler bound (the derived limit is 0.8 of
+# it): 1.3 x the limit is 1.04 x the bound and must stop with the time step named.
+add_test(NAME failure_time_step_beyond_diffusion_bound COMMAND ${EXPECT} 3
+  "likely cause: the time step is 1.3 x its stability limit"
+  ${OUT}/dt_beyond ${DMHS_BIN} run ${DMHS_SCENES}/poiseuille_valve_reynolds.toml --out ${OUT}/dt_beyond
+  --quiet --set resolution.particles_across=25 --set numerics.beyond_limits=true --set numerics.dt_factor=1.3
+  --set run.end_time=0.1 --set "reference.times=[0.1]")
+set_tests_properties(failure_time_step_beyond_diffusion_bound PROPERTIES LABELS cli)
+add_test(NAME cli_dt_factor_beyond_limit_refused COMMAND ${EXPECT} 1 "numerics.dt_factor: value 1.3 is out of range; allowed \\(0, 1\\]"
+  ${OUT}/dt_refused ${DMHS_BIN} run ${DMHS_SCENES}/poiseuille_valve_reynolds.toml --out ${OUT}/dt_refused
+  --quiet --set numerics.dt_factor=1.3)
+set_tests_properties(cli_dt_factor_beyond_limit_refused PROPERTIES LABELS cli)
 add_test(NAME cli_similarity_unknown_level COMMAND ${EXPECT} 1 "--level ultra is not in similarity.toml; allowed: coarse"
   ${OUT}/similarity_bad ${DMHS_BIN} similarity ${DMHS_SCENES}/similarity --out ${OUT}/similarity_bad --level ultra)
 set_tests_properties(cli_similarity_unknown_level PROPERTIES LABELS cli)

@@ -22,6 +22,7 @@ StabilityGuard::StabilityGuard(const ResolvedScene& rs, DomainShape g)
                                                    (rs.scene.fluid.density * rs.scene.valve.leaflet_length)
                                              : 0.0),
       penetration_tolerance_(0.25 * rs.derived.dx),
+      dt_over_limit_(rs.derived.dt / rs.derived.dt_limit),
       geom_(std::move(g)) {}
 
 std::optional<Diagnosis> StabilityGuard::check_leaflets(const ParticleSet& ps, const std::string& when) const {
@@ -40,7 +41,9 @@ std::optional<Diagnosis> StabilityGuard::check_leaflets(const ParticleSet& ps, c
         fmt::format("leaflet {} ({}), particle at (x, y) = ({:.6g}, {:.6g}) m", leaflet, leaflet == 0 ? "upper" : "lower",
                     ps.x[i], ps.y[i]),
         when,
-        leaflet_cause()};
+        leaflet_cause(),
+        "leaflet blow-up",
+        "added mass"};
   }
   return std::nullopt;
 }
@@ -53,7 +56,7 @@ std::string StabilityGuard::leaflet_cause() const {
                      leaflet_mass_ratio_);
 }
 
-std::string StabilityGuard::likely_cause(const ParticleSet& ps, const std::string& kind) const {
+StabilityGuard::Cause StabilityGuard::likely_cause(const ParticleSet& ps, const std::string& kind) const {
   double vmax = 0;
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.phase[i] == Phase::fluid && std::isfinite(ps.vx[i]) && std::isfinite(ps.vy[i]))
@@ -67,23 +70,29 @@ std::string StabilityGuard::likely_cause(const ParticleSet& ps, const std::strin
       if (ps.phase[i] == Phase::wall && ps.face[i] != 0.0 && std::isfinite(ps.vx[i]) && std::isfinite(ps.vy[i]))
         vleaf = std::max(vleaf, std::hypot(ps.vx[i], ps.vy[i]));
     if (vleaf > std::max(2.0 * vmax, u_max_))
-      return fmt::format("the leaflets move at up to {:.3g} m/s, {:.3g} x the fastest fluid particle and above the "
-                         "scene's velocity scale u_max = {:.3g} m/s: a leaflet blow-up -- {}",
-                         vleaf, vmax > 0 ? vleaf / vmax : 0.0, u_max_, leaflet_cause());
+      return {"added mass",
+              fmt::format("the leaflets move at up to {:.3g} m/s, {:.3g} x the fastest fluid particle and above the "
+                          "scene's velocity scale u_max = {:.3g} m/s: a leaflet blow-up -- {}",
+                          vleaf, vmax > 0 ? vleaf / vmax : 0.0, u_max_, leaflet_cause())};
   }
+  if (dt_over_limit_ > 1.0 + 1e-9)
+    return {"time step", fmt::format("the time step is {:.3g} x its stability limit (numerics.beyond_limits): "
+                                     "lower numerics.dt_factor to 1 or less",
+                                     dt_over_limit_)};
   if (mach > 0.2 || mach_design_ > 0.2)
-    return fmt::format("sound speed too low for the observed velocity: max |v| = {:.4g} m/s gives Mach {:.3g} "
-                       "with c0 = {:.4g} m/s (design Mach {:.3g}); weak compressibility needs Mach <= 0.1 -- raise "
-                       "numerics.sound_speed or leave it to be derived",
-                       vmax, mach, c0_, mach_design_);
+    return {"Mach", fmt::format("sound speed too low for the observed velocity: max |v| = {:.4g} m/s gives Mach "
+                                "{:.3g} with c0 = {:.4g} m/s (design Mach {:.3g}); weak compressibility needs Mach "
+                                "<= 0.1 -- raise numerics.sound_speed or leave it to be derived",
+                                vmax, mach, c0_, mach_design_)};
   if (kind == "wall")
-    return "wall penetration: the wall pressure could not stop the particle -- check the wall thickness "
-           "(numerics.wall_layers) and lower numerics.dt_factor";
+    return {"wall penetration", "wall penetration: the wall pressure could not stop the particle -- check the wall "
+                                "thickness (numerics.wall_layers) and lower numerics.dt_factor"};
   if (kind == "nan")
-    return "numerical blow-up with Mach and time step inside their limits -- lower numerics.dt_factor and check "
-           "the forcing for impulsive changes";
-  return "density drift with Mach and time step inside their limits: tensile instability or under-resolved "
-         "flow -- add numerics.background_pressure, refine the resolution or lower numerics.dt_factor";
+    return {"time step", "numerical blow-up with Mach and time step inside their limits -- lower numerics.dt_factor "
+                         "and check the forcing for impulsive changes"};
+  return {"tensile instability or resolution",
+          "density drift with Mach and time step inside their limits: tensile instability or under-resolved "
+          "flow -- add numerics.background_pressure, refine the resolution or lower numerics.dt_factor"};
 }
 
 std::optional<Diagnosis> StabilityGuard::check(const ParticleSet& ps, double t, long long step) const {
@@ -95,31 +104,37 @@ std::optional<Diagnosis> StabilityGuard::check(const ParticleSet& ps, double t, 
     if (ps.phase[i] != Phase::fluid) continue;
     const bool finite = std::isfinite(ps.x[i]) && std::isfinite(ps.y[i]) && std::isfinite(ps.vx[i]) &&
                         std::isfinite(ps.vy[i]) && std::isfinite(ps.rho[i]) && std::isfinite(ps.p[i]);
-    if (!finite)
+    if (!finite) {
+      const Cause c = likely_cause(ps, "nan");
       return Diagnosis{"non-finite value (NaN or inf) in position, velocity, density or pressure",
-                       fmt::format("fluid particle id {}", ps.id[i]), when, likely_cause(ps, "nan")};
+                       fmt::format("fluid particle id {}", ps.id[i]), when, c.text, "NaN", c.tag};
+    }
     // The SPH wall surface lies half a spacing in front of the first wall layer; a
     // fluid particle may graze it at a sharp corner. It has gone through once it is
     // more than a quarter spacing behind the surface (halfway to the first layer).
-    if (geom_.signed_distance(ps.x[i], ps.y[i]) < -penetration_tolerance_)
+    if (geom_.signed_distance(ps.x[i], ps.y[i]) < -penetration_tolerance_) {
+      const Cause c = likely_cause(ps, "wall");
       return Diagnosis{geom_.valve() ? "fluid particle left the fluid domain through a wall or a leaflet"
                                      : "fluid particle left the fluid domain through a wall",
                        fmt::format("fluid particle id {} at (x, y) = ({:.6g}, {:.6g}) m, {:.3g} m inside the solid",
                                    ps.id[i], ps.x[i], ps.y[i], -geom_.signed_distance(ps.x[i], ps.y[i])),
-                       when, likely_cause(ps, "wall")};
+                       when, c.text, "wall penetration", c.tag};
+    }
     const double dev = std::abs(ps.rho[i] / rho0_ - 1.0);
     if (dev > worst_dev) {
       worst_dev = dev;
       worst = i;
     }
   }
-  if (worst_dev > limit_)
+  if (worst_dev > limit_) {
+    const Cause c = likely_cause(ps, "density");
     return Diagnosis{fmt::format("density deviation {:.3g} % above the {:.3g} % limit "
                                  "(numerics.max_density_deviation)",
                                  100 * worst_dev, 100 * limit_),
                      fmt::format("fluid particle id {} at (x, y) = ({:.6g}, {:.6g}) m", ps.id[worst], ps.x[worst],
                                  ps.y[worst]),
-                     when, likely_cause(ps, "density")};
+                     when, c.text, "density blow-up", c.tag};
+  }
   return std::nullopt;
 }
 

@@ -20,6 +20,12 @@ struct Diagnosis {
   std::string where;  // particle id and position
   std::string when;   // step and simulated time
   std::string cause;  // likely cause and remedy
+  // Short labels for stability maps: the failure mode ("leaflet blow-up", "NaN",
+  // "wall penetration", "density blow-up", "fluid crossing a leaflet") and the kind
+  // of likely cause ("added mass", "Mach", "time step", "tensile instability or
+  // resolution", "leaflet too thin or too fast").
+  std::string mode;
+  std::string cause_tag;
   std::string message() const;
 };
 
@@ -29,13 +35,17 @@ class StabilityGuard {
   std::optional<Diagnosis> check(const ParticleSet& ps, double t, long long step) const;
 
  private:
-  std::string likely_cause(const ParticleSet& ps, const std::string& kind) const;
+  struct Cause {
+    std::string tag, text;
+  };
+  Cause likely_cause(const ParticleSet& ps, const std::string& kind) const;
   std::optional<Diagnosis> check_leaflets(const ParticleSet& ps, const std::string& when) const;
   std::string leaflet_cause() const;
   double rho0_, limit_, c0_, mach_design_, u_max_;
   bool flexible_leaflets_;
   double leaflet_mass_ratio_;  // rho_s d / (rho_f L): the leaflet's mass against the fluid it moves
   double penetration_tolerance_;  // [m] behind the wall surface (dx/4)
+  double dt_over_limit_;          // dt / its stability limit (> 1 only with numerics.beyond_limits)
   DomainShape geom_;
 };
 

@@ -85,7 +85,9 @@ std::optional<Diagnosis> leaflet_crossing_diagnosis(const Simulation& sim) {
                    fmt::format("t = {:.6g} s (step {})", e.time, sim.steps()),
                    "the leaflet's wall pressure could not hold the fluid off it: the leaflet moved or bent faster "
                    "than a spacing per acoustic time, or it is thinner than the kernel support needs -- refine the "
-                   "resolution, lower numerics.dt_factor, or stiffen the membrane"};
+                   "resolution, lower numerics.dt_factor, or stiffen the membrane",
+                   "fluid crossing a leaflet",
+                   "leaflet too thin or too fast"};
 }
 
 std::string fingerprint(const ResolvedScene& rs) {
@@ -332,6 +334,8 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   m["particle_steps_per_second"] = wall > 0 ? particle_steps / wall : 0.0;
   m["simulated_seconds_per_wall_second"] = wall > 0 ? (sim.time() - time_at_start) / wall : 0.0;
   m["dt_s"] = d.dt;
+  m["dt_over_limit"] = d.dt / d.dt_limit;
+  m["beyond_limits"] = s.numerics.beyond_limits;
   m["dt_limited_by"] = d.dt_limited_by;
   m["neighbor_list_builds"] = sim.neighbors().builds();
   m["mean_neighbors_in_list"] = static_cast<double>(sim.neighbors().pairs()) / static_cast<double>(rs.n_particles());
@@ -347,6 +351,8 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
                     {"where", result.failure->where},
                     {"when", result.failure->when},
                     {"likely_cause", result.failure->cause},
+                    {"mode", result.failure->mode},
+                    {"cause_tag", result.failure->cause_tag},
                     {"last_valid_time_s", last_valid_time}};
   }
   if (valve) {

@@ -349,7 +349,7 @@ ResolvedScene resolve(const Scene& scene) {
                     : d.dt_limit == d.dt_force    ? "force"
                                                   : "density diffusion";
   if (num.dt) {
-    if (*num.dt > d.dt_limit * (1.0 + 1e-12))
+    if (*num.dt > d.dt_limit * (1.0 + 1e-12) && !num.beyond_limits)
       throw SceneError(fmt::format("numerics.dt = {:g} s exceeds the stability limit {:g} s set by the {} "
                                    "criterion; allowed (0, {:g}] s",
                                    *num.dt, d.dt_limit, d.dt_limited_by, d.dt_limit));

@@ -109,6 +109,11 @@ struct NumericsSpec {
   std::optional<int> relaxation_steps;   // particle set-up relaxation next to curved walls; derived when absent
   std::optional<int> density_relaxation_steps;  // set-up density equalisation after it; derived when absent
   int guard_interval = 10;               // steps between stability checks
+  // Stability maps only (issue 8): lets dt_factor (up to 8), Mach (up to 1) and an
+  // explicit dt go past the limits the scene check otherwise enforces, so that a map
+  // can find where the method fails. The run is marked as such in `dmhs check` and
+  // metrics.json; the stability guard still stops it with a diagnosis.
+  bool beyond_limits = false;
 };
 
 struct RunSpec {

@@ -191,9 +191,11 @@ void read_numerics(const toml::table& root, Scene& s) {
   n.density_diffusion = sec.optional_number("density_diffusion", Range::closed(0, 2), "(delta-SPH delta)");
   n.sound_speed = sec.optional_number("sound_speed", Range::positive(), "m/s");
   n.max_velocity = sec.optional_number("max_velocity", Range::positive(), "m/s");
-  n.mach = sec.number("mach", Range::open_closed(0, 0.3), "", 0.1);
+  // numerics.beyond_limits (stability maps) widens the ranges of Mach and dt_factor.
+  n.beyond_limits = sec.boolean("beyond_limits", false);
+  n.mach = sec.number("mach", Range::open_closed(0, n.beyond_limits ? 1.0 : 0.3), "", 0.1);
   n.dt = sec.optional_number("dt", Range::positive(), "s");
-  n.dt_factor = sec.number("dt_factor", Range::open_closed(0, 1), "", 1.0);
+  n.dt_factor = sec.number("dt_factor", Range::open_closed(0, n.beyond_limits ? 8.0 : 1.0), "", 1.0);
   n.cfl_acoustic = sec.number("cfl_acoustic", Range::open_closed(0, 0.4), "", 0.25);
   n.cfl_viscous = sec.number("cfl_viscous", Range::open_closed(0, 0.125), "", 0.125);
   n.cfl_force = sec.number("cfl_force", Range::open_closed(0, 0.25), "", 0.25);

@@ -66,7 +66,8 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                       {"wall_layers", d.wall_layers},
                                       {"skin_factor", n.skin_factor},
                                       {"max_density_deviation", n.max_density_deviation},
-                                      {"guard_interval", n.guard_interval}});
+                                      {"guard_interval", n.guard_interval},
+                                      {"beyond_limits", n.beyond_limits}});
   if (valve) {
     root["numerics"].as_table()->insert("relaxation_steps", d.relaxation_steps);
     root["numerics"].as_table()->insert("density_relaxation_steps", d.density_relaxation_steps);
@@ -207,6 +208,10 @@ std::string describe(const ResolvedScene& rs) {
   line(fmt::format("  sound speed     c0 = {:.6g} m/s ({}), Mach = {:.3g}", d.sound_speed, d.sound_speed_source,
                    d.u_max / d.sound_speed));
   line(fmt::format("  time step       dt = {:.6g} s, limited by the {} criterion", d.dt, d.dt_limited_by));
+  if (s.numerics.beyond_limits)
+    line(fmt::format("  BEYOND LIMITS   numerics.beyond_limits = true (stability maps): dt = {:.3g} x the limit, "
+                     "Mach {:.3g}; the run may fail by design",
+                     d.dt / d.dt_limit, d.u_max / d.sound_speed));
   const auto finite = [](double v) { return std::isinf(v) ? std::string("inf") : fmt::format("{:.4g}", v); };
   line(fmt::format("                  acoustic {:.4g} s, viscous {:.4g} s, force {} s, density diffusion {} s",
                    d.dt_acoustic, d.dt_viscous, finite(d.dt_force), finite(d.dt_diffusion)));

@@ -12,6 +12,7 @@
 
 #include "io/probe_table.hpp"
 #include "particles/initial_particles.hpp"
+#include "run/finished_run.hpp"
 #include "run/run_scene.hpp"
 #include "scene/resolved_scene.hpp"
 #include "scene/scene_error.hpp"
@@ -102,24 +103,6 @@ Prepared prepare(const StudyRun& r, const StudyOptions& opt, const StudyManifest
   return p;
 }
 
-std::string read_text(const fs::path& f) {
-  std::ifstream in(f);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-bool finished_same(const fs::path& dir, const ResolvedScene& rs) {
-  if (!fs::exists(dir / "metrics.json") || !fs::exists(dir / "scene.resolved.toml")) return false;
-  if (read_text(dir / "scene.resolved.toml") != resolved_scene_toml(rs)) return false;
-  try {
-    const auto j = nlohmann::json::parse(read_text(dir / "metrics.json"));
-    return j.value("status", "") == "ok";
-  } catch (const std::exception&) {
-    return false;
-  }
-}
-
 }  // namespace
 
 std::vector<StudyMember> run_study(const StudyOptions& opt, const StudyManifest& m) {
@@ -147,7 +130,7 @@ std::vector<StudyMember> run_study(const StudyOptions& opt, const StudyManifest&
     mem.womersley = *g.groups.womersley;
     const fs::path dir = opt.out / "runs" / r.name;
     const auto start = std::chrono::steady_clock::now();
-    if (finished_same(dir, p.rs)) {
+    if (finished_run_metrics(dir, p.rs, {"ok"})) {
       mem.status = "reused";
       if (!opt.quiet) fmt::print("similarity: {}/{} {}: reusing the finished run in {}\n", i + 1, selected.size(), r.name, dir.string());
     } else {
@@ -155,8 +138,7 @@ std::vector<StudyMember> run_study(const StudyOptions& opt, const StudyManifest&
       ro.out_dir = dir;
       ro.quiet = true;
       ro.threads = opt.threads;
-      ro.resume = fs::exists(dir / "checkpoint.bin") && fs::exists(dir / "scene.resolved.toml") &&
-                  read_text(dir / "scene.resolved.toml") == resolved_scene_toml(p.rs);
+      ro.resume = resumable_run(dir, p.rs);
       if (!ro.resume && fs::exists(dir)) fs::remove_all(dir);
       if (!opt.quiet)
         fmt::print("similarity: {}/{} {} ({} group, route {}, N_R = {:.4g}): {} {:.3g} s simulated ...\n", i + 1,
@@ -174,7 +156,7 @@ std::vector<StudyMember> run_study(const StudyOptions& opt, const StudyManifest&
     }
     if (mem.status == "ok" || mem.status == "reused") {
       if (mem.status == "reused") {
-        const auto j = nlohmann::json::parse(read_text(dir / "metrics.json"));
+        const auto j = nlohmann::json::parse(read_text_file(dir / "metrics.json"));
         mem.wall_seconds = j.value("wall_time_s", 0.0);
       }
       mem.motion = normalised_motion(read_probe_csv(dir / "leaflets.csv"), p.scales);

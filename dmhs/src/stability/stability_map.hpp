@@ -1,0 +1,88 @@
+#pragma once
+// Stability maps (issue 8): where the particle method fails, and why.
+//
+// A map takes one scene and varies one or two of its numbers (any `--set` key:
+// numerics.dt_factor, numerics.mach, resolution.particles_across,
+// forcing.mean_velocity, membrane.flexural_rigidity, ...) over a grid. Every grid
+// point is run with numerics.beyond_limits = true, so that the scene check lets the
+// time step and the Mach number past their limits and the run itself shows what
+// happens there. Each point is classified:
+//   accurate    ran through, error <= the map's threshold;
+//   inaccurate  ran through, error above it;
+//   failed      stopped by the stability guard; the failure mode (leaflet blow-up,
+//               density blow-up, wall penetration, NaN, fluid crossing a leaflet)
+//               and the kind of likely cause come from its diagnosis;
+//   refused     the scene check refused the point before anything ran (e.g. too
+//               few particles across a leaflet); the message says which field.
+// The error is
+//   exact       the scene's exact-solution profile error (max relative L2 over the
+//               reference times; channel scenes with [reference] exact = true);
+//   reference   the leaflet tips' RMS distance over the run, over L, from the run at
+//               the same x and the first y value (e.g. y = dt_factor from small to
+//               large: a time-step convergence error); the reference point itself
+//               is accurate by definition only when it ran through.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dmhs::stability {
+
+struct MapAxis {
+  std::string key;    // scene key, e.g. "numerics.dt_factor"
+  std::string label;  // axis label with unit
+  std::vector<double> values;
+  bool integer = false;  // written as integers (resolution.particles_across)
+};
+
+struct MapSpec {
+  std::string name, title, note;
+  std::filesystem::path scene;     // absolute
+  std::vector<std::string> sets;   // applied to every point before the axes
+  MapAxis x;
+  std::optional<MapAxis> y;
+  std::string accuracy;            // "exact" or "reference"
+  double threshold = 0;            // error above this is "inaccurate"
+};
+
+struct MapManifest {
+  std::vector<MapSpec> maps;
+};
+
+/// Reads a stability manifest (e.g. reference_cases/stability/stability.toml); errors
+/// name the map and the key.
+MapManifest read_map_manifest(const std::filesystem::path& file);
+
+struct MapPoint {
+  std::string map, name;
+  double x = 0, y = 0;
+  bool has_y = false;
+  std::string outcome;   // accurate, inaccurate, failed, refused
+  std::string mode;      // failure mode (failed) or ""
+  std::string cause_tag; // kind of likely cause (failed) or ""
+  std::string detail;    // diagnosis or refusal message
+  double error = -1;     // < 0: not measured
+  double failed_at_s = -1;
+  double simulated_s = 0, wall_s = 0, dt_over_limit = 0, mach = 0;
+  long long particles = 0;
+  int chain_substeps = 0;
+  bool reused = false;
+};
+
+struct MapOptions {
+  std::filesystem::path manifest, out;
+  std::vector<std::string> only;  // map names; empty = all
+  int threads = 0;
+  bool quiet = false;
+};
+
+/// Runs (or reuses: same resolved scene, finished or failed) every point of the
+/// selected maps into out/runs/MAP/POINT and classifies it.
+std::vector<MapPoint> run_maps(const MapOptions& opt, const MapManifest& m);
+
+/// All points and, per map, the counts per outcome and failure mode and a summary
+/// in words (where the method fails, and the diagnoses' causes).
+nlohmann::json maps_json(const std::vector<MapPoint>& points, const MapManifest& m);
+
+}  // namespace dmhs::stability
