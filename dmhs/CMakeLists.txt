@@ -7,7 +7,7 @@ target_link_libraries(dmhs_core
   PUBLIC OpenMP::OpenMP_CXX fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
   PRIVATE dmhs_warnings Eigen3::Eigen ${VTK_LIBRARIES})
 
-add_executable(dmhs app/main.cpp)
+add_executable(dmhs app/main.cpp app/foam_map_point.cpp)
 target_link_libraries(dmhs PRIVATE dmhs_core dmhs_foam dmhs_compare dmhs_warnings CLI11::CLI11)
 target_compile_definitions(dmhs PRIVATE DMHS_REFERENCE_CASES="${PROJECT_SOURCE_DIR}/reference_cases"
   DMHS_REPORTS_DIR="${PROJECT_SOURCE_DIR}/reports")

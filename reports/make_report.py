@@ -14,7 +14,10 @@ figures embedded (base64 PNG) and copied beside it:
   * per particle run: status, simulated time, wall time, particle-steps per second;
   * with --similarity DIR (a `dmhs similarity` output folder): the N_R similarity
     verdict, its findings, the routes table and the distance-against-N_R figure,
-    linking the study's own page (DIR/report/similarity.html).
+    linking the study's own page (DIR/report/similarity.html);
+  * with --stability DIR (a `dmhs stability` output folder): the stability maps of
+    both methods, each chart with its outcomes, failure modes and rows in words
+    (reports/stability_report.py), linking the maps' own page.
 
 Example:
   reports/make_report.py --results out/validate --out out/validate/report
@@ -217,13 +220,34 @@ def similarity_section(study, out_dir):
     return "\n".join(parts)
 
 
+def stability_section(maps_dir, out_dir):
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+    import stability_report
+    js = json.loads((maps_dir / "stability.json").read_text())
+    figs = out_dir / "stability"
+    figs.mkdir(parents=True, exist_ok=True)
+    parts = ["<h2>Stability maps: where each method fails</h2>",
+             "<p>Particle points ran with numerics.beyond_limits = true; OpenFOAM points with a fixed time step. "
+             "Outcomes: " + "; ".join(f"<b>{html.escape(k)}</b>: {html.escape(v)}" for k, v in js["outcomes"].items())
+             + ".</p>", stability_report.section(js, figs)]
+    page = maps_dir / "report" / "stability.html"
+    if page.exists():
+        parts.append(f'<p>The maps\' own page: <a href="{html.escape(os.path.relpath(page, out_dir))}">'
+                     f"{html.escape(str(page))}</a></p>")
+    return "\n".join(parts)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--results", required=True, type=pathlib.Path)
     ap.add_argument("--out", type=pathlib.Path, default=None)
     ap.add_argument("--similarity", type=pathlib.Path, default=None,
                     help="a `dmhs similarity` output folder to add as a section")
+    ap.add_argument("--stability", type=pathlib.Path, default=None,
+                    help="a `dmhs stability` output folder to add as a section")
     a = ap.parse_args()
+    if a.stability and not (a.stability / "stability.json").exists():
+        sys.exit(f"make_report: {a.stability / 'stability.json'} not found (run `dmhs stability` first)")
     if a.similarity and not (a.similarity / "similarity.json").exists():
         sys.exit(f"make_report: {a.similarity / 'similarity.json'} not found (run `dmhs similarity` first)")
     out = a.out or a.results / "report"
@@ -241,6 +265,8 @@ def main():
     body.append(runs_section(a.results))
     if a.similarity:
         body.append(similarity_section(a.similarity, out))
+    if a.stability:
+        body.append(stability_section(a.stability, out))
     page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>dmhs validation report</title><style>"
             "body{font-family:sans-serif;max-width:1100px;margin:auto} table{border-collapse:collapse;margin:1em 0}"
             "td,th{border:1px solid #999;padding:3px 6px;font-size:90%} .pass{color:#070} .fail{color:#b00}"

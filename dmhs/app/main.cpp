@@ -37,6 +37,7 @@
 #include "similarity/similarity_study.hpp"
 #include "similarity/table1_audit.hpp"
 #include "stability/stability_map.hpp"
+#include "foam_map_point.hpp"
 
 namespace fs = std::filesystem;
 
@@ -463,7 +464,10 @@ int main(int argc, char** argv) {
     if (*check) return cmd_check(scene, sets);
     if (*geometry) return cmd_geometry(scene, sets, out);
     if (*export_lammps) return cmd_export_lammps(scene, sets, out, lmp);
-    if (*stability) return cmd_stability(maps, !maps_no_report);
+    if (*stability) {
+      maps.foam = dmhs::app::run_foam_map_point;
+      return cmd_stability(maps, !maps_no_report);
+    }
     if (*similarity) {
       if (*o_startup) study.startup_cycles = startup_cycles;
       if (*o_cycles) study.cycles = cycles;

@@ -155,6 +155,9 @@ set_tests_properties(cli_similarity_pipeline PROPERTIES LABELS cli TIMEOUT 600)
 add_test(NAME cli_stability_pipeline COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_stability_pipeline.sh ${DMHS_BIN}
   ${SC}/stability_tiny.toml ${OUT}/stability)
 set_tests_properties(cli_stability_pipeline PROPERTIES LABELS cli TIMEOUT 600)
+add_test(NAME foam_stability_map COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_stability_foam.sh ${DMHS_BIN}
+  ${SC}/stability_foam_tiny.toml ${OUT}/stability_foam)
+set_tests_properties(foam_stability_map PROPERTIES LABELS foam TIMEOUT 600)
 add_test(NAME cli_stability_bad_manifest COMMAND ${EXPECT} 1 "map channel.threshold: must be a number > 0"
   ${OUT}/stability_bad ${DMHS_BIN} stability ${SC}/stability_bad.toml --out ${OUT}/stability_bad)
 set_tests_properties(cli_stability_bad_manifest PROPERTIES LABELS cli)

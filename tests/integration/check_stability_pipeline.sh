@@ -4,7 +4,7 @@
 # outcome (from theory: the density-diffusion bound at 25 across, the added-mass
 # blow-up of a 1 kg/m^3 leaflet, the scene check's lower limit of 10 across), the
 # failure modes named by the guard, no NaN in any probe table, the report page with
-# both charts embedded; a second call reuses every finished or failed run.
+# both charts embedded, the section of the validation report; a second call reuses every finished or failed run.
 set -euo pipefail
 dmhs=$1 manifest=$2 out=$3
 rm -rf "$out"
@@ -37,6 +37,11 @@ assert j["maps"][0]["failure_modes"] == {"density blow-up (time step)": 1}, j["m
 html = open(f"{out}/report/stability.html").read()
 assert html.count("data:image/png;base64,") == 2 and "density blow-up" in html
 PY
+mkdir -p "$out/validate"
+echo '{"checks": [], "failed": 0, "level": "ci"}' > "$out/validate/summary.json"
+/usr/bin/python3 "$(dirname "$0")/../../reports/make_report.py" --results "$out/validate" --stability "$out"
+grep -q "Stability maps: where each method fails" "$out/validate/report/index.html" || { echo "no stability section"; exit 1; }
+[[ $(grep -o "data:image/png;base64," "$out/validate/report/index.html" | wc -l) -eq 2 ]] || { echo "charts missing"; exit 1; }
 again=$("$dmhs" "${args[@]}" --no-report 2>&1)
 [[ $(grep -c ", reused" <<<"$again") -eq 6 ]] || { echo "$again"; echo "finished runs not reused"; exit 1; }
 echo ok

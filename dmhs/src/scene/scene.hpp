@@ -141,6 +141,10 @@ struct FoamSpec {
   double outlet_length = 0;          // paper: straight channel downstream of the junction [m] (0: derived 12 Z)
   std::string inlet_profile = "developed";  // paper: "uniform" or "developed" (plane Poiseuille) inlet velocity
   double max_courant = 0.5;          // pimpleFoam's Courant limit for the adjustable time step
+  // Stability maps: a fixed time step dt = max_courant h_core / u_peak (u_peak the
+  // larger of 1.5 x the mean velocity and u_max) instead of the adjustable one; a
+  // Courant number above 1 is then recorded, not a failure by itself.
+  bool fixed_time_step = false;
   int level = 1;                     // mesh level (0..3, each halves the cell size)
   double end_time = 0;               // [s] simulated time of the case (0: run.end_time)
 };

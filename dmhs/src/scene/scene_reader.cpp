@@ -251,6 +251,7 @@ void read_foam(const toml::table& root, Scene& s) {
   f.outlet_length = sec.number("outlet_length", Range::non_negative(), "m", 0.0);
   f.inlet_profile = sec.choice("inlet_profile", {"uniform", "developed"}, "developed");
   f.max_courant = sec.number("max_courant", Range::open_closed(0, 100), "", 0.5);
+  f.fixed_time_step = sec.boolean("fixed_time_step", false);
   f.level = static_cast<int>(sec.integer("level", 0, 3, 1));
   f.end_time = sec.number("end_time", Range::non_negative(), "s", 0.0);
   sec.finish();

@@ -107,6 +107,7 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                   {"outlet_length", s.foam.outlet_length},
                                   {"inlet_profile", s.foam.inlet_profile},
                                   {"max_courant", s.foam.max_courant},
+                                  {"fixed_time_step", s.foam.fixed_time_step},
                                   {"level", s.foam.level},
                                   {"end_time", s.foam.end_time}});
   root.insert("derived", toml::table{{"dx", d.dx},

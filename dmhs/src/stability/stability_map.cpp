@@ -155,6 +155,13 @@ MapManifest read_map_manifest(const fs::path& file) {
     const auto th = (*t)["threshold"].value<double>();
     if (!th || !(*th > 0)) throw SceneError(fmt::format("{}.threshold: must be a number > 0 (the error limit)", where));
     s.threshold = *th;
+    s.solver = (*t)["solver"].value<std::string>().value_or("dmhs");
+    if (s.solver != "dmhs" && s.solver != "openfoam")
+      throw SceneError(fmt::format("{}.solver = \"{}\"; allowed \"dmhs\" or \"openfoam\"", where, s.solver));
+    if (s.solver == "openfoam" && s.accuracy != "exact")
+      throw SceneError(fmt::format("{}.accuracy: an OpenFOAM map is measured against the exact solution; allowed "
+                                   "\"exact\"",
+                                   where));
     m.maps.push_back(std::move(s));
   }
   return m;
@@ -168,6 +175,9 @@ std::vector<MapPoint> run_maps(const MapOptions& opt, const MapManifest& m) {
   for (const MapSpec& s : m.maps)
     if (opt.only.empty() || std::find(opt.only.begin(), opt.only.end(), s.name) != opt.only.end())
       selected.push_back(&s);
+  for (const MapSpec* s : selected)
+    if (s->solver == "openfoam" && !opt.foam)
+      throw SceneError(fmt::format("stability: map {} needs the OpenFOAM runner (run it with `dmhs stability`)", s->name));
   std::size_t total = 0;
   for (const MapSpec* s : selected) total += s->x.values.size() * (s->y ? s->y->values.size() : 1);
 
@@ -182,7 +192,7 @@ std::vector<MapPoint> run_maps(const MapOptions& opt, const MapManifest& m) {
         p.map = s->name;
         p.x = xv;
         std::vector<std::string> sets = s->sets;
-        sets.push_back("numerics.beyond_limits=true");
+        if (s->solver == "dmhs") sets.push_back("numerics.beyond_limits=true");
         sets.push_back(s->x.key + "=" + value_text(s->x, xv));
         p.name = short_key(s->x.key) + "-" + value_text(s->x, xv);
         if (s->y) {
@@ -200,7 +210,13 @@ std::vector<MapPoint> run_maps(const MapOptions& opt, const MapManifest& m) {
           p.outcome = "refused";
           p.detail = e.what();
         }
-        if (rs) {
+        if (rs && s->solver == "openfoam") {
+          if (!opt.quiet) {
+            fmt::print("stability: {}/{} {} {} (OpenFOAM) ...", count, total, s->name, p.name);
+            std::fflush(stdout);
+          }
+          opt.foam(*rs, dir, p);
+        } else if (rs) {
           p.dt_over_limit = rs->derived.dt / rs->derived.dt_limit;
           p.mach = rs->derived.u_max / rs->derived.sound_speed;
           if (auto done = finished_run_metrics(dir, *rs, {"ok", "failed"})) {
@@ -232,7 +248,7 @@ std::vector<MapPoint> run_maps(const MapOptions& opt, const MapManifest& m) {
         if (!opt.quiet) {
           const std::string what = (p.outcome == "ran" ? std::string("ran through") : p.outcome) +
                                    (p.mode.empty() ? "" : " (" + p.mode + ")") + (p.reused ? ", reused" : "");
-          if (p.reused || !rs) fmt::print("stability: {}/{} {} {}: {}\n", count, total, s->name, p.name, what);
+          if ((p.reused && s->solver == "dmhs") || !rs) fmt::print("stability: {}/{} {} {}: {}\n", count, total, s->name, p.name, what);
           else fmt::print(" {} ({:.0f} s)\n", what, p.wall_s);
         }
         points.push_back(std::move(p));
@@ -296,6 +312,7 @@ json maps_json(const std::vector<MapPoint>& points, const MapManifest& m) {
       if (!p.mode.empty()) j["mode"] = p.mode;
       if (!p.cause_tag.empty()) j["cause"] = p.cause_tag;
       if (p.failed_at_s >= 0) j["failed_at_s"] = p.failed_at_s;
+      if (p.courant_max >= 0) j["courant_max"] = p.courant_max;
       if (!p.detail.empty()) j["detail"] = p.detail;
       ++counts[p.outcome];
       if (!p.mode.empty()) ++modes[p.mode + " (" + p.cause_tag + ")"];
@@ -313,7 +330,10 @@ json maps_json(const std::vector<MapPoint>& points, const MapManifest& m) {
       std::vector<std::string> parts;
       for (const MapPoint* p : row) {
         std::string o = p->outcome;
-        if (p->outcome == "failed") o += fmt::format(": {}, {}, at {:.3g} s", p->mode, p->cause_tag, p->failed_at_s);
+        if (p->outcome == "failed")
+          o += fmt::format(": {}, {}{}", p->mode, p->cause_tag,
+                           p->failed_at_s >= 0 ? fmt::format(", at {:.3g} s", p->failed_at_s) : std::string());
+        if (p->courant_max >= 0) o += fmt::format(" (max Co {:.3g})", p->courant_max);
         if (p->error >= 0) o += fmt::format(", error {:.3g}", p->error);
         parts.push_back(fmt::format("{} {}", value_text(s.x, p->x), o));
       }
@@ -330,6 +350,7 @@ json maps_json(const std::vector<MapPoint>& points, const MapManifest& m) {
                     {"x", {{"key", s.x.key}, {"label", s.x.label}, {"values", s.x.values}}},
                     {"y", s.y ? json{{"key", s.y->key}, {"label", s.y->label}, {"values", s.y->values}} : json()},
                     {"accuracy", s.accuracy},
+                    {"solver", s.solver},
                     {"threshold", s.threshold},
                     {"counts", counts},
                     {"failure_modes", modes},

@@ -21,11 +21,19 @@
 //               the same x and the first y value (e.g. y = dt_factor from small to
 //               large: a time-step convergence error); the reference point itself
 //               is accurate by definition only when it ran through.
+//
+// A map with solver = "openfoam" runs the scene's OpenFOAM case instead (e.g. over
+// foam.max_courant with foam.fixed_time_step, foam.level and the velocity): the
+// runner comes from the caller (the command line links the OpenFOAM side, this
+// library does not); failed means diverged there, with the log's cause.
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "scene/resolved_scene.hpp"
 
 namespace dmhs::stability {
 
@@ -44,6 +52,7 @@ struct MapSpec {
   std::optional<MapAxis> y;
   std::string accuracy;            // "exact" or "reference"
   double threshold = 0;            // error above this is "inaccurate"
+  std::string solver = "dmhs";     // "dmhs" or "openfoam"
 };
 
 struct MapManifest {
@@ -65,16 +74,25 @@ struct MapPoint {
   double error = -1;     // < 0: not measured
   double failed_at_s = -1;
   double simulated_s = 0, wall_s = 0, dt_over_limit = 0, mach = 0;
+  double courant_max = -1;  // OpenFOAM: the largest Courant number in the log
   long long particles = 0;
   int chain_substeps = 0;
   bool reused = false;
 };
+
+
+
+/// Runs one OpenFOAM point of a map into dir (or reuses it) and fills the point's
+/// outcome ("ran" or "failed" with mode and cause), error (accuracy "exact"),
+/// courant_max, wall_s, particles (cells), reused.
+using FoamPointRunner = std::function<void(const ResolvedScene&, const std::filesystem::path& dir, MapPoint&)>;
 
 struct MapOptions {
   std::filesystem::path manifest, out;
   std::vector<std::string> only;  // map names; empty = all
   int threads = 0;
   bool quiet = false;
+  FoamPointRunner foam;  // needed by maps with solver = "openfoam"
 };
 
 /// Runs (or reuses: same resolved scene, finished or failed) every point of the

@@ -222,6 +222,13 @@ nlohmann::json write_case(const ResolvedScene& rs, const GenerateOptions& opt, c
   // T/400 steps, 0.056 % at 1.3).
   if (c.jump_frequency > 0)
     c.max_dt = std::min({c.max_dt, 1.0 / (400 * c.jump_frequency), sizes.wall * sizes.wall / c.nu});
+  // Fixed step (stability maps): the nominal Courant number u_peak dt / h_core is
+  // foam.max_courant (in a channel the fastest flow crosses the core cells), none of
+  // the caps above applies; the log's largest Courant number is reported beside it.
+  if (s.foam.fixed_time_step) {
+    c.fixed_dt = true;
+    c.initial_dt = s.foam.max_courant * sizes.core / std::max({1e-12, 1.5 * c.mean_velocity, rs.derived.u_max});
+  }
   c.probes = probes;
   c.has_leaflets = shape.valve() != nullptr;
 
@@ -319,6 +326,7 @@ nlohmann::json write_case(const ResolvedScene& rs, const GenerateOptions& opt, c
                       {"end_time_s", c.end_time},
                       {"average_start_s", c.average_start},
                       {"max_courant", c.max_courant},
+                      {"fixed_time_step_s", c.fixed_dt ? c.initial_dt : 0.0},
                       {"steady_window_s", s.averaging.enabled ? rs.derived.steady_window : 0.0},
                       {"steady_tolerance", s.averaging.steady_tolerance},
                       {"probes_m", probes},
@@ -384,7 +392,7 @@ std::string check_log(const fs::path& dir, const nlohmann::json& info, int rc, n
   // PISO mode (one outer corrector) is stable and time-accurate for Co <= 1. The
   // adjustable time step lags a flow that speeds up (0.59 measured against a 0.5
   // target in a start from rest), so only the PISO limit itself fails the run.
-  if (max_co > 1.0)
+  if (max_co > 1.0 && !(info.value("fixed_time_step_s", 0.0) > 0))
     return fmt::format("Courant number {:.3g} above the limit (foam.max_courant = {:.3g}; pimpleFoam in PISO "
                        "mode needs <= 1)",
                        max_co, limit);

@@ -51,7 +51,7 @@ writeCompression off;
 timeFormat      general;
 timePrecision   10;
 runTimeModifiable false;
-adjustTimeStep  yes;
+adjustTimeStep  {adjust};
 maxCo           {co:.6g};
 maxDeltaT       {maxdt:.6g};
 
@@ -129,7 +129,7 @@ functions
 }}
 )foam",
                      fmt::arg("end", c.end_time), fmt::arg("dt", c.initial_dt), fmt::arg("wi", c.write_interval),
-                     fmt::arg("co", c.max_courant), fmt::arg("maxdt", c.max_dt > 0 ? c.max_dt : c.write_interval), fmt::arg("probes", probes),
+                     fmt::arg("co", c.max_courant), fmt::arg("adjust", c.fixed_dt ? "no" : "yes"), fmt::arg("maxdt", c.max_dt > 0 ? c.max_dt : c.write_interval), fmt::arg("probes", probes),
                      fmt::arg("avg", c.average_start), fmt::arg("patches", c.has_leaflets ? "walls leaflets" : "walls"),
                      fmt::arg("sections", c.periodic ? std::string() : section_pressures()));
 }

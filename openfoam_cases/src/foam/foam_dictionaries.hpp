@@ -21,6 +21,7 @@ struct CaseSetup {
   double max_courant = 0.5;
   double initial_dt = 0;       // [s]
   double max_dt = 0;           // [s] cap on the adjustable time step
+  bool fixed_dt = false;       // adjustTimeStep no: initial_dt throughout
   std::vector<Vec3> probes;    // probe points [m]
   bool has_leaflets = false;
   // matched with a prescribed body force g(t) (constant or sinusoidal scenes): in

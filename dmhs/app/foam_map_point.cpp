@@ -1,0 +1,100 @@
+#include "foam_map_point.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "compare/readers.hpp"
+#include "foam/foam_case.hpp"
+#include "io/atomic_file.hpp"
+#include "run/finished_run.hpp"
+#include "scene/scene_error.hpp"
+
+namespace dmhs::app {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+/// Kind of a failed run's cause, from run_case's message (foam_case.cpp check_log).
+std::string cause_tag(const std::string& cause) {
+  if (cause.find("NaN") != std::string::npos) return "NaN";
+  if (cause.find("floating-point") != std::string::npos) return "floating-point exception";
+  if (cause.find("residual") != std::string::npos) return "diverging residuals";
+  if (cause.find("crashed") != std::string::npos) return "crash";
+  return "other";
+}
+
+/// Relative L2 error of u_x against the plane-Poiseuille profile of the mean velocity
+/// U, u = 1.5 U (1 - y^2/Z^2), area-weighted over the cells:
+///   sqrt(sum A (u - u_exact)^2 / sum A u_exact^2).
+double poiseuille_error(const compare::Samples& cells, double U, double Z) {
+  const compare::Field& u = cells.field("velocity");
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const double eta = cells.y[i] / Z, exact = 1.5 * U * (1 - eta * eta);
+    num += cells.weight[i] * (u.at(i, 0) - exact) * (u.at(i, 0) - exact);
+    den += cells.weight[i] * exact * exact;
+  }
+  return std::sqrt(num / den);
+}
+
+void fill(stability::MapPoint& p, const json& j) {
+  p.outcome = j.value("outcome", "");
+  p.mode = j.value("mode", "");
+  p.cause_tag = j.value("cause", "");
+  p.detail = j.value("detail", "");
+  p.error = j.value("error", -1.0);
+  p.courant_max = j.value("courant_max", -1.0);
+  p.wall_s = j.value("wall_time_s", 0.0);
+  p.simulated_s = j.value("simulated_time_s", 0.0);
+  p.particles = j.value("cells", 0LL);
+}
+
+}  // namespace
+
+void run_foam_map_point(const ResolvedScene& rs, const fs::path& dir, stability::MapPoint& p) {
+  const auto& s = rs.scene;
+  if (s.geometry != GeometryKind::channel || s.forcing.kind != ForcingKind::flux_controlled ||
+      s.initial.velocity != InitialVelocity::developed)
+    throw SceneError(fmt::format("stability: OpenFOAM map point {}: measured against plane Poiseuille flow, so the "
+                                 "scene must be a flux-controlled channel started developed",
+                                 p.name));
+  const std::string resolved = resolved_scene_toml(rs);
+  if (fs::exists(dir / "point.json") && read_text_file(dir / "scene.resolved.toml") == resolved) {
+    fill(p, json::parse(read_text_file(dir / "point.json")));
+    p.reused = true;
+    return;
+  }
+  if (fs::exists(dir)) fs::remove_all(dir);
+  const auto start = std::chrono::steady_clock::now();
+  foam::GenerateOptions g;
+  g.out = dir;
+  const json info = foam::generate_case(rs, g);
+  const json status = foam::run_case({dir, 1, false, 0.0});
+  json j;
+  j["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  j["courant_max"] = status.value("max_courant", -1.0);
+  j["cells"] = info.value("cells", 0LL);
+  j["simulated_time_s"] = info.value("end_time_s", 0.0);
+  if (status.value("status", "") != "ok") {
+    const std::string cause = status.value("cause", "unknown");
+    j["outcome"] = "failed";
+    j["mode"] = "diverged";
+    j["cause"] = cause_tag(cause);
+    j["detail"] = cause;
+  } else {
+    const auto series = compare::read_foam_series(dir);
+    const auto cells = compare::read_foam_cells(series.back().file, s.fluid.density);
+    j["outcome"] = "ran";
+    j["error"] = poiseuille_error(cells, s.forcing.mean_velocity, s.channel.half_width);
+    j["detail"] = fmt::format("u_x against 1.5 U (1 - y^2/Z^2) at t = {:g} s", series.back().time);
+  }
+  write_text_atomic(dir / "scene.resolved.toml", resolved);
+  write_text_atomic(dir / "point.json", j.dump(2) + "\n");
+  fill(p, j);
+}
+
+}  // namespace dmhs::app
