@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "analysis/channel_reference.hpp"
 #include "compare/readers.hpp"
 #include "foam/foam_case.hpp"
 #include "io/atomic_file.hpp"
@@ -27,18 +28,18 @@ std::string cause_tag(const std::string& cause) {
   return "other";
 }
 
-/// Relative L2 error of u_x against the plane-Poiseuille profile of the mean velocity
-/// U, u = 1.5 U (1 - y^2/Z^2), area-weighted over the cells:
+/// Relative L2 error of u_x against the scene's exact channel solution at time t,
+/// area-weighted over the cells (the particle side's definition, run_scene.cpp):
 ///   sqrt(sum A (u - u_exact)^2 / sum A u_exact^2).
-double poiseuille_error(const compare::Samples& cells, double U, double Z) {
+double profile_error(const compare::Samples& cells, const ChannelReference& ref, double t) {
   const compare::Field& u = cells.field("velocity");
   double num = 0, den = 0;
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    const double eta = cells.y[i] / Z, exact = 1.5 * U * (1 - eta * eta);
+    const double exact = ref.velocity(cells.y[i], t);
     num += cells.weight[i] * (u.at(i, 0) - exact) * (u.at(i, 0) - exact);
     den += cells.weight[i] * exact * exact;
   }
-  return std::sqrt(num / den);
+  return den > 0 ? std::sqrt(num / den) : 0.0;
 }
 
 void fill(stability::MapPoint& p, const json& j) {
@@ -51,16 +52,18 @@ void fill(stability::MapPoint& p, const json& j) {
   p.wall_s = j.value("wall_time_s", 0.0);
   p.simulated_s = j.value("simulated_time_s", 0.0);
   p.particles = j.value("cells", 0LL);
+  p.h = j.value("h_m", 0.0);
+  p.cost = j.value("cost", 0.0);
 }
 
 }  // namespace
 
 void run_foam_map_point(const ResolvedScene& rs, const fs::path& dir, stability::MapPoint& p) {
   const auto& s = rs.scene;
-  if (s.geometry != GeometryKind::channel || s.forcing.kind != ForcingKind::flux_controlled ||
-      s.initial.velocity != InitialVelocity::developed)
-    throw SceneError(fmt::format("stability: OpenFOAM map point {}: measured against plane Poiseuille flow, so the "
-                                 "scene must be a flux-controlled channel started developed",
+  const auto ref = channel_reference(rs);
+  if (s.geometry != GeometryKind::channel || !ref || s.reference.times.empty())
+    throw SceneError(fmt::format("stability: OpenFOAM map point {}: measured against the exact channel solution at "
+                                 "reference.times, so the scene must be a channel with one (see `dmhs check`)",
                                  p.name));
   const std::string resolved = resolved_scene_toml(rs);
   if (fs::exists(dir / "point.json") && read_text_file(dir / "scene.resolved.toml") == resolved) {
@@ -79,6 +82,8 @@ void run_foam_map_point(const ResolvedScene& rs, const fs::path& dir, stability:
   j["courant_max"] = status.value("max_courant", -1.0);
   j["cells"] = info.value("cells", 0LL);
   j["simulated_time_s"] = info.value("end_time_s", 0.0);
+  j["h_m"] = info["cell_size_m"].value("core", 0.0);
+  j["cost"] = static_cast<double>(status.value("time_steps", 0LL)) * info.value("cells", 0.0);  // cell-steps
   if (status.value("status", "") != "ok") {
     const std::string cause = status.value("cause", "unknown");
     j["outcome"] = "failed";
@@ -86,11 +91,22 @@ void run_foam_map_point(const ResolvedScene& rs, const fs::path& dir, stability:
     j["cause"] = cause_tag(cause);
     j["detail"] = cause;
   } else {
+    // The largest error over the scene's reference times, each at the written time
+    // nearest to it (the scene's snapshots should fall on them).
     const auto series = compare::read_foam_series(dir);
-    const auto cells = compare::read_foam_cells(series.back().file, s.fluid.density);
+    double worst = 0, worst_gap = 0;
+    for (double tr : s.reference.times) {
+      const auto near = std::min_element(series.begin(), series.end(), [&](const auto& a, const auto& b) {
+        return std::abs(a.time - tr) < std::abs(b.time - tr);
+      });
+      worst = std::max(worst, profile_error(compare::read_foam_cells(near->file, s.fluid.density), *ref, near->time));
+      worst_gap = std::max(worst_gap, std::abs(near->time - tr));
+    }
     j["outcome"] = "ran";
-    j["error"] = poiseuille_error(cells, s.forcing.mean_velocity, s.channel.half_width);
-    j["detail"] = fmt::format("u_x against 1.5 U (1 - y^2/Z^2) at t = {:g} s", series.back().time);
+    j["error"] = worst;
+    j["detail"] = fmt::format("u_x against {} at the written times nearest to reference.times (at most {:.3g} s "
+                              "apart)",
+                              ref->name, worst_gap);
   }
   write_text_atomic(dir / "scene.resolved.toml", resolved);
   write_text_atomic(dir / "point.json", j.dump(2) + "\n");

@@ -1,6 +1,6 @@
 // dmhs command line: run and check scenes.
 //   dmhs run SCENE.toml --out DIR [--set section.key=value ...]
-//   dmhs check SCENE.toml [--set ...]
+//   dmhs check SCENE.toml [--set ...] [--target-error E --sweep DIR [--family F]]
 //   dmhs geometry SCENE.toml --out DIR [--set ...]
 //   dmhs foam generate SCENE.toml --out CASE [--level N] [--end-time T] [--initial-from CASE] [--set ...]
 //   dmhs foam run CASE [--np K]
@@ -10,6 +10,7 @@
 //   dmhs groups --table1 [FILE] [--json]
 //   dmhs similarity DIR --out OUT [--level L] [--only A,B] [--startup-cycles S] [--cycles C] [--threads N]
 //   dmhs stability MANIFEST.toml --out OUT [--only A,B] [--threads N] [--quiet] [--no-report]
+//   dmhs sweep MANIFEST.toml --out OUT [--only A,B] [--threads N] [--quiet] [--no-report]
 //   dmhs export-lammps SCENE.toml --out DIR [--leaflet K] [--steps N] [--perturb A] [--seed S] [--overwrite]
 // Exit codes: 0 success, 1 bad scene or input, 2 bad command line,
 // 3 simulation stopped by the stability guard (or OpenFOAM run failed), 4 output error.
@@ -28,6 +29,7 @@
 #include "membrane/leaflet_chain.hpp"
 #include "particles/initial_particles.hpp"
 #include "physics/physics_term.hpp"
+#include "run/finished_run.hpp"
 #include "run/run_scene.hpp"
 #include "scene/resolved_scene.hpp"
 #include "scene/scene_error.hpp"
@@ -37,16 +39,69 @@
 #include "similarity/similarity_study.hpp"
 #include "similarity/table1_audit.hpp"
 #include "stability/stability_map.hpp"
+#include "stability/sweep_fit.hpp"
 #include "foam_map_point.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-int cmd_check(const std::string& scene, const std::vector<std::string>& sets) {
+struct TargetOptions {
+  double error = 0;  // 0: no target
+  fs::path sweep;
+  std::string family;
+};
+
+// `dmhs check --target-error E --sweep DIR`: from the sweep's fits of the scene's
+// family, the resolution each method needs for E and what it is expected to cost.
+void print_target(const dmhs::ResolvedScene& rs, const std::string& scene, const TargetOptions& t) {
+  namespace st = dmhs::stability;
+  if (!(t.error > 0)) throw dmhs::SceneError("--target-error: must be > 0 (a relative error, e.g. 0.01)");
+  if (!fs::exists(t.sweep / "sweep.json"))
+    throw dmhs::SceneError(fmt::format("--sweep: {} has no sweep.json (run `dmhs sweep` first)", t.sweep.string()));
+  const auto sweep = nlohmann::json::parse(dmhs::read_text_file(t.sweep / "sweep.json"));
+  std::string family = t.family;
+  std::vector<std::string> known;
+  for (const auto& m : sweep.at("maps")) {
+    known.push_back(m.at("family").get<std::string>() + " (" + m.at("scene").get<std::string>() + ")");
+    if (family.empty() && m.at("scene").get<std::string>() == fs::path(scene).filename().string())
+      family = m.at("family").get<std::string>();
+  }
+  const auto fits = st::fits_from_json(sweep);
+  const auto choices = st::target_resolution(fits, family, t.error);
+  if (choices.empty())
+    throw dmhs::SceneError(fmt::format("--target-error: no fitted family {} in {} for this scene; give --family, "
+                                       "known: {}",
+                                       family.empty() ? "matches" : "'" + family + "'", t.sweep.string(),
+                                       fmt::join(known, ", ")));
+  const double Z = rs.scene.channel.half_width;
+  fmt::print("  target error    {:g} (family {}, fits of {}):\n", t.error, family, (t.sweep / "sweep.json").string());
+  for (const auto& c : choices) {
+    const auto fit = std::find_if(fits.begin(), fits.end(), [&](const auto& f) { return f.map == c.map; });
+    std::string res;
+    if (c.solver == "openfoam") {
+      const int level = std::max(0, static_cast<int>(std::ceil(std::log2(Z / (6 * c.h)) - 1e-9)));
+      res = fmt::format("mesh level {} (core cells <= {:.3g} m{})", level, c.h,
+                        level > 3 ? "; beyond the generator's levels 0-3" : "");
+    } else {
+      res = fmt::format("resolution.particles_across = {} (dx <= {:.3g} m)", static_cast<long long>(std::ceil(2 * Z / c.h - 1e-9)), c.h);
+    }
+    fmt::print("    {:9} {}: expected {:.3g} s wall{} -- observed order {:.2f}, wall ~ h^{:.2f}{}\n", c.solver, res,
+               c.expected_wall_s,
+               c.expected_cost > 0 ? fmt::format(", {:.3g} {}", c.expected_cost,
+                                                 c.solver == "openfoam" ? "cell-steps" : "particle-steps")
+                                   : std::string(),
+               fit->error.exponent, fit->wall.exponent,
+               c.extrapolated ? " (extrapolated beyond the swept resolutions)" : "");
+  }
+  fmt::print("    cheapest: {} ({})\n", choices.front().solver, choices.front().map);
+}
+
+int cmd_check(const std::string& scene, const std::vector<std::string>& sets, const TargetOptions& t) {
   const dmhs::ResolvedScene rs = dmhs::with_counted_particles(dmhs::resolve(dmhs::read_scene_file(scene, sets)));
   fmt::print("{}", dmhs::describe(rs));
   fmt::print("  physics terms   {}\n", fmt::join(dmhs::terms_for(rs), ", "));
+  if (t.error != 0 || !t.sweep.empty()) print_target(rs, scene, t);
   return 0;
 }
 
@@ -285,6 +340,30 @@ int cmd_stability(const dmhs::stability::MapOptions& o, bool report) {
   return 0;
 }
 
+// Runs the sweep's maps, writes sweep.json (points, fits, Pareto fronts), then the
+// chart page (reports/sweep_report.py).
+int cmd_sweep(const dmhs::stability::MapOptions& o, bool report) {
+  namespace st = dmhs::stability;
+  const st::MapManifest m = st::read_map_manifest(o.manifest);
+  fs::create_directories(o.out);
+  const auto points = st::run_maps(o, m);
+  const auto j = st::sweep_json(points, m);
+  dmhs::write_text_atomic(o.out / "sweep.json", j.dump(2) + "\n");
+  for (const auto& f : j["fits"])
+    fmt::print("sweep: {} ({}, {}): observed order {:.2f}, wall time ~ h^{:.2f}\n", f["map"].get<std::string>(),
+               f["family"].get<std::string>(), f["solver"].get<std::string>(), f["observed_order"].get<double>(),
+               f["wall_s_vs_h"]["exponent"].get<double>());
+  if (report) {
+    std::fflush(stdout);
+    const std::string cmd = fmt::format("/usr/bin/python3 '{}/sweep_report.py' '{}'", DMHS_REPORTS_DIR, o.out.string());
+    if (std::system(cmd.c_str()) != 0) {
+      fmt::print(stderr, "dmhs sweep: the report script failed: {}\n", cmd);
+      return 4;
+    }
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"dmhs: discrete multi-physics solver for blood flow through flexible valves"};
   app.set_version_flag("--version", std::string("dmhs ") + dmhs::kVersion);
@@ -308,6 +387,13 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "Validate a scene and print its derived numerical parameters");
   check->add_option("scene", scene, "Scene file (TOML)")->required();
   check->add_option("--set", sets, "Override a scene value: section.key=value (repeatable)");
+  TargetOptions target;
+  auto* o_target = check->add_option("--target-error", target.error,
+                                     "Relative error wanted: the resolution each method needs for it and its expected "
+                                     "cost, from the fits of --sweep");
+  check->add_option("--sweep", target.sweep, "A `dmhs sweep` output folder (sweep.json)")->needs(o_target);
+  check->add_option("--family", target.family, "Scene family of the sweep (default: the one with this scene)");
+  o_target->needs(check->get_option("--sweep"));
 
   auto* geometry = app.add_subcommand(
       "geometry", "Export the boundary curves (JSON, VTK) and a picture of the particle set-up into --out");
@@ -441,6 +527,21 @@ int main(int argc, char** argv) {
   stability->add_flag("--quiet", maps.quiet, "No progress output");
   stability->add_flag("--no-report", maps_no_report, "Skip the figures and HTML (JSON only)");
 
+  dmhs::stability::MapOptions sweep_opt;
+  bool sweep_no_report = false;
+  auto* sweep = app.add_subcommand(
+      "sweep", "Speed against accuracy: run a sweep manifest (one-axis maps over resolution, e.g. "
+               "reference_cases/sweep/sweep.toml) with both methods; writes sweep.json (errors, wall times, costs, "
+               "observed orders, Pareto fronts) and report/sweep.html into --out");
+  sweep->add_option("manifest", sweep_opt.manifest, "Sweep manifest (TOML, [[map]] entries with a family)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sweep->add_option("--out", sweep_opt.out, "Output directory (finished runs are reused)")->required();
+  sweep->add_option("--only", sweep_opt.only, "Run only these maps (comma-separated names)")->delimiter(',');
+  sweep->add_option("--threads", sweep_opt.threads, "OpenMP threads per particle run")->check(CLI::Range(0, 1024));
+  sweep->add_flag("--quiet", sweep_opt.quiet, "No progress output");
+  sweep->add_flag("--no-report", sweep_no_report, "Skip the chart and HTML (JSON only)");
+
   ExportLammpsOptions lmp;
   auto* export_lammps = app.add_subcommand(
       "export-lammps", "Write one leaflet of a mass-spring valve scene as a LAMMPS data file and input script");
@@ -461,9 +562,13 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    if (*check) return cmd_check(scene, sets);
+    if (*check) return cmd_check(scene, sets, target);
     if (*geometry) return cmd_geometry(scene, sets, out);
     if (*export_lammps) return cmd_export_lammps(scene, sets, out, lmp);
+    if (*sweep) {
+      sweep_opt.foam = dmhs::app::run_foam_map_point;
+      return cmd_sweep(sweep_opt, !sweep_no_report);
+    }
     if (*stability) {
       maps.foam = dmhs::app::run_foam_map_point;
       return cmd_stability(maps, !maps_no_report);

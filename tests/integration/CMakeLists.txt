@@ -158,6 +158,12 @@ set_tests_properties(cli_stability_pipeline PROPERTIES LABELS cli TIMEOUT 600)
 add_test(NAME foam_stability_map COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_stability_foam.sh ${DMHS_BIN}
   ${SC}/stability_foam_tiny.toml ${OUT}/stability_foam)
 set_tests_properties(foam_stability_map PROPERTIES LABELS foam TIMEOUT 600)
+add_test(NAME foam_sweep_pipeline COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_sweep_pipeline.sh ${DMHS_BIN}
+  ${SC}/sweep_tiny.toml ${DMHS_SCENES}/poiseuille_valve_reynolds.toml ${OUT}/sweep)
+set_tests_properties(foam_sweep_pipeline PROPERTIES LABELS foam TIMEOUT 600)
+add_test(NAME cli_target_error_needs_a_sweep COMMAND ${EXPECT} 1 "--sweep: .*/no_sweep has no sweep.json"
+  ${OUT}/no_sweep ${DMHS_BIN} check ${DMHS_SCENES}/poiseuille_valve_reynolds.toml --target-error 0.01 --sweep ${OUT}/no_sweep)
+set_tests_properties(cli_target_error_needs_a_sweep PROPERTIES LABELS cli)
 add_test(NAME cli_stability_bad_manifest COMMAND ${EXPECT} 1 "map channel.threshold: must be a number > 0"
   ${OUT}/stability_bad ${DMHS_BIN} stability ${SC}/stability_bad.toml --out ${OUT}/stability_bad)
 set_tests_properties(cli_stability_bad_manifest PROPERTIES LABELS cli)

@@ -99,6 +99,7 @@ void take_metrics(MapPoint& p, const json& m) {
   p.simulated_s = m.value("simulated_time_s", 0.0);
   p.wall_s = m.value("wall_time_s", 0.0);
   p.particles = m.contains("particles") ? m["particles"].value("total", 0LL) : 0;
+  p.cost = m.value("particle_steps", 0.0);
   if (m.contains("leaflets")) p.chain_substeps = m["leaflets"].value("chain_substeps", 0);
   if (m.value("status", "") == "failed" && m.contains("failure")) {
     const json& f = m["failure"];
@@ -156,6 +157,8 @@ MapManifest read_map_manifest(const fs::path& file) {
     if (!th || !(*th > 0)) throw SceneError(fmt::format("{}.threshold: must be a number > 0 (the error limit)", where));
     s.threshold = *th;
     s.solver = (*t)["solver"].value<std::string>().value_or("dmhs");
+    s.family = (*t)["family"].value<std::string>().value_or(s.name);
+    s.beyond_limits = (*t)["beyond_limits"].value<bool>().value_or(true);
     if (s.solver != "dmhs" && s.solver != "openfoam")
       throw SceneError(fmt::format("{}.solver = \"{}\"; allowed \"dmhs\" or \"openfoam\"", where, s.solver));
     if (s.solver == "openfoam" && s.accuracy != "exact")
@@ -192,7 +195,7 @@ std::vector<MapPoint> run_maps(const MapOptions& opt, const MapManifest& m) {
         p.map = s->name;
         p.x = xv;
         std::vector<std::string> sets = s->sets;
-        if (s->solver == "dmhs") sets.push_back("numerics.beyond_limits=true");
+        if (s->solver == "dmhs" && s->beyond_limits) sets.push_back("numerics.beyond_limits=true");
         sets.push_back(s->x.key + "=" + value_text(s->x, xv));
         p.name = short_key(s->x.key) + "-" + value_text(s->x, xv);
         if (s->y) {
@@ -218,6 +221,7 @@ std::vector<MapPoint> run_maps(const MapOptions& opt, const MapManifest& m) {
           opt.foam(*rs, dir, p);
         } else if (rs) {
           p.dt_over_limit = rs->derived.dt / rs->derived.dt_limit;
+          p.h = rs->derived.dx;
           p.mach = rs->derived.u_max / rs->derived.sound_speed;
           if (auto done = finished_run_metrics(dir, *rs, {"ok", "failed"})) {
             p.reused = true;
@@ -313,6 +317,8 @@ json maps_json(const std::vector<MapPoint>& points, const MapManifest& m) {
       if (!p.cause_tag.empty()) j["cause"] = p.cause_tag;
       if (p.failed_at_s >= 0) j["failed_at_s"] = p.failed_at_s;
       if (p.courant_max >= 0) j["courant_max"] = p.courant_max;
+      if (p.h > 0) j["h_m"] = p.h;
+      if (p.cost > 0) j["cost"] = p.cost;
       if (!p.detail.empty()) j["detail"] = p.detail;
       ++counts[p.outcome];
       if (!p.mode.empty()) ++modes[p.mode + " (" + p.cause_tag + ")"];
@@ -351,6 +357,7 @@ json maps_json(const std::vector<MapPoint>& points, const MapManifest& m) {
                     {"y", s.y ? json{{"key", s.y->key}, {"label", s.y->label}, {"values", s.y->values}} : json()},
                     {"accuracy", s.accuracy},
                     {"solver", s.solver},
+                    {"family", s.family},
                     {"threshold", s.threshold},
                     {"counts", counts},
                     {"failure_modes", modes},

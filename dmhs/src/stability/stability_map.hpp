@@ -53,6 +53,8 @@ struct MapSpec {
   std::string accuracy;            // "exact" or "reference"
   double threshold = 0;            // error above this is "inaccurate"
   std::string solver = "dmhs";     // "dmhs" or "openfoam"
+  std::string family;              // maps of one scene family (sweeps: both methods); default the name
+  bool beyond_limits = true;       // particle points run with numerics.beyond_limits (sweeps: false)
 };
 
 struct MapManifest {
@@ -75,6 +77,8 @@ struct MapPoint {
   double failed_at_s = -1;
   double simulated_s = 0, wall_s = 0, dt_over_limit = 0, mach = 0;
   double courant_max = -1;  // OpenFOAM: the largest Courant number in the log
+  double h = 0;             // resolution: particle spacing dx, or OpenFOAM core cell size [m]
+  double cost = 0;          // particle-steps, or OpenFOAM cell-steps
   long long particles = 0;
   int chain_substeps = 0;
   bool reused = false;

@@ -1,0 +1,134 @@
+#!/usr/bin/python3
+"""Report page of `dmhs sweep`: speed against accuracy, both methods on the same axes.
+
+Reads DIR/sweep.json (written by `dmhs sweep`) and writes DIR/report/:
+  sweep_FAMILY.png  per scene family, log-log: error against wall time (left) and
+                    against cost (particle-steps for dmhs, cell-steps for OpenFOAM;
+                    right), one series per method labelled with its observed order
+                    of convergence (fit of error against spacing / cell size), each
+                    point labelled with its resolution, the family's Pareto front
+                    (no other point is both faster and more accurate) drawn as a
+                    grey step line, the map's error threshold dashed;
+  sweep.html        the charts (embedded), the fits and a table of every point.
+
+Example:
+  reports/sweep_report.py out/sweep
+"""
+import argparse
+import base64
+import html
+import json
+import os
+import pathlib
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+COLOURS = {"dmhs": "#d62728", "openfoam": "#1f77b4"}
+MARKERS = {"dmhs": "o", "openfoam": "s"}
+
+
+def embed(png):
+    return "data:image/png;base64," + base64.b64encode(png.read_bytes()).decode()
+
+
+def ran(p):
+    return p["outcome"] in ("accurate", "inaccurate") and p.get("error", 0) > 0
+
+
+def draw(family, maps, fits, front, path):
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
+    for ax, key, label in ((axes[0], "wall_time_s", "wall time [s]"),
+                           (axes[1], "cost", "cost [particle-steps or cell-steps]")):
+        for m in maps:
+            pts = [p for p in m["points"] if ran(p) and p.get(key, 0) > 0]
+            if not pts:
+                continue
+            fit = fits.get(m["name"])
+            lab = f"{m['solver']} ({m['x']['key'].split('.')[-1]})"
+            if fit:
+                lab += f", observed order {fit['observed_order']:.2f}"
+            xs, ys = [p[key] for p in pts], [p["error"] for p in pts]
+            ax.plot(xs, ys, marker=MARKERS.get(m["solver"], "^"), color=COLOURS.get(m["solver"], "k"), label=lab)
+            for p in pts:
+                ax.annotate(f"{p['x']:g}", (p[key], p["error"]), textcoords="offset points", xytext=(4, 4),
+                            fontsize=7)
+        if key == "wall_time_s" and front:
+            fp = sorted(front, key=lambda p: p[key])
+            ax.step([p[key] for p in fp], [p["error"] for p in fp], where="post", color="#888", lw=3, alpha=0.4,
+                    label="Pareto front")
+        th = min(m["threshold"] for m in maps)
+        ax.axhline(th, ls="--", color="#555", lw=0.8, label=f"threshold {th:g}")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(label)
+        ax.set_ylabel("relative L2 error of u(y)")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"Speed against accuracy: {family}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def table(head, rows):
+    h = "".join(f"<th>{html.escape(c)}</th>" for c in head)
+    body = "".join("<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>" for r in rows)
+    return f"<table><tr>{h}</tr>{body}</table>"
+
+
+def fmt(v, spec="g"):
+    if v is None:
+        return ""
+    return html.escape(format(v, spec) if isinstance(v, (int, float)) else str(v))
+
+
+def section(js, figdir):
+    fits = {f["map"]: f for f in js["fits"]}
+    families = sorted({m["family"] for m in js["maps"]})
+    parts = []
+    for fam in families:
+        maps = [m for m in js["maps"] if m["family"] == fam]
+        names = set(js["pareto_front"].get(fam, []))
+        front = [p for m in maps for p in m["points"] if f"{m['name']}/{p['name']}" in names]
+        png = figdir / f"sweep_{fam}.png"
+        draw(fam, maps, fits, front, png)
+        parts.append(f"<h3>{html.escape(fam)}</h3><img src='{embed(png)}' alt='{html.escape(fam)}' "
+                     "style='max-width:100%'>")
+        rows = []
+        for m in maps:
+            f = fits.get(m["name"])
+            rows.append([fmt(m["name"]), fmt(m["solver"]), fmt(f and f["observed_order"], ".2f"),
+                         fmt(f and f["wall_s_vs_h"]["exponent"], ".2f"),
+                         fmt(f and f["cost_vs_h"] and f["cost_vs_h"]["exponent"], ".2f"), fmt(f and f["error_vs_h"]["points"])])
+        parts.append(table(["map", "method", "observed order (e ~ h^p)", "wall ~ h^q", "cost ~ h^q", "points"], rows))
+        prow = [[fmt(m["solver"]), fmt(p["x"]), fmt(p.get("h_m"), ".3g"), fmt(p["outcome"]), fmt(p.get("error"), ".3g"),
+                 fmt(p["wall_time_s"], ".3g"), fmt(p.get("cost"), ".3g"), fmt(p["particles"]),
+                 "yes" if f"{m['name']}/{p['name']}" in names else ""] for m in maps for p in m["points"]]
+        parts.append(table(["method", "resolution", "h [m]", "outcome", "error", "wall [s]", "cost",
+                            "particles / cells", "Pareto"], prow))
+    return "\n".join(parts)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("dir", type=pathlib.Path)
+    a = ap.parse_args()
+    js = json.loads((a.dir / "sweep.json").read_text())
+    out = a.dir / "report"
+    out.mkdir(parents=True, exist_ok=True)
+    body = "<h2>Speed against accuracy</h2>" + section(js, out)
+    page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>dmhs sweep</title><style>"
+            "body{font-family:sans-serif;max-width:1100px;margin:auto} table{border-collapse:collapse;margin:1em 0}"
+            "td,th{border:1px solid #999;padding:3px 6px;font-size:80%}</style></head><body>" + body +
+            "</body></html>\n")
+    tmp = out / ".sweep.html.tmp"
+    tmp.write_text(page)
+    os.replace(tmp, out / "sweep.html")
+    print(f"sweep_report: {out / 'sweep.html'}")
+
+
+if __name__ == "__main__":
+    main()
