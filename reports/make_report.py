@@ -17,7 +17,10 @@ figures embedded (base64 PNG) and copied beside it:
     linking the study's own page (DIR/report/similarity.html);
   * with --stability DIR (a `dmhs stability` output folder): the stability maps of
     both methods, each chart with its outcomes, failure modes and rows in words
-    (reports/stability_report.py), linking the maps' own page.
+    (reports/stability_report.py), linking the maps' own page;
+  * with --sweep DIR (a `dmhs sweep` output folder): speed against accuracy, error
+    against wall time and cost for both methods with the Pareto front and observed
+    orders (reports/sweep_report.py).
 
 Example:
   reports/make_report.py --results out/validate --out out/validate/report
@@ -237,6 +240,15 @@ def stability_section(maps_dir, out_dir):
     return "\n".join(parts)
 
 
+def sweep_section(sweep_dir, out_dir):
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+    import sweep_report
+    js = json.loads((sweep_dir / "sweep.json").read_text())
+    figs = out_dir / "sweep"
+    figs.mkdir(parents=True, exist_ok=True)
+    return "<h2>Speed against accuracy: both methods</h2>" + sweep_report.section(js, figs)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--results", required=True, type=pathlib.Path)
@@ -245,7 +257,10 @@ def main():
                     help="a `dmhs similarity` output folder to add as a section")
     ap.add_argument("--stability", type=pathlib.Path, default=None,
                     help="a `dmhs stability` output folder to add as a section")
+    ap.add_argument("--sweep", type=pathlib.Path, default=None, help="a `dmhs sweep` output folder to add as a section")
     a = ap.parse_args()
+    if a.sweep and not (a.sweep / "sweep.json").exists():
+        sys.exit(f"make_report: {a.sweep / 'sweep.json'} not found (run `dmhs sweep` first)")
     if a.stability and not (a.stability / "stability.json").exists():
         sys.exit(f"make_report: {a.stability / 'stability.json'} not found (run `dmhs stability` first)")
     if a.similarity and not (a.similarity / "similarity.json").exists():
@@ -265,6 +280,8 @@ def main():
     body.append(runs_section(a.results))
     if a.similarity:
         body.append(similarity_section(a.similarity, out))
+    if a.sweep:
+        body.append(sweep_section(a.sweep, out))
     if a.stability:
         body.append(stability_section(a.stability, out))
     page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>dmhs validation report</title><style>"

@@ -25,6 +25,10 @@ for m in j["maps"]:
     for p in m["points"]:
         assert p["outcome"] in ("accurate", "inaccurate") and p["wall_time_s"] > 0 and p["cost"] > 0, p
 PY
+mkdir -p "$out/validate"
+echo '{"checks": [], "failed": 0, "level": "ci"}' > "$out/validate/summary.json"
+/usr/bin/python3 "$(dirname "$0")/../../reports/make_report.py" --results "$out/validate" --sweep "$out"
+grep -q "Speed against accuracy: both methods" "$out/validate/report/index.html" || { echo "no sweep section"; exit 1; }
 check=$("$dmhs" check "$scene" --target-error 1e-4 --sweep "$out")
 echo "$check" | tail -4
 grep -Eq "openfoam +mesh level [0-9]+" <<<"$check" || { echo "no OpenFOAM choice"; exit 1; }
