@@ -182,7 +182,7 @@ set_tests_properties(failure_time_step_beyond_diffusion_bound PROPERTIES LABELS 
 set(CHANNEL_BEYOND ${DMHS_SCENES}/poiseuille_valve_reynolds.toml --quiet --set resolution.particles_across=25
   --set numerics.beyond_limits=true --set numerics.dt_factor=2 --set run.end_time=0.05 --set "reference.times=[0.05]"
   --set output.snapshots=1)
-add_test(NAME failure_nan_diagnosed COMMAND ${EXPECT} 3 "non-finite value \\(NaN or inf\\)|likely cause: the time step is 2 x"
+add_test(NAME failure_nan_diagnosed COMMAND ${EXPECT} 3 "non-finite value .NaN or inf. in position"
   ${OUT}/dt_nan ${DMHS_BIN} run ${CHANNEL_BEYOND} --out ${OUT}/dt_nan --set numerics.mach=0.02)
 add_test(NAME failure_wall_penetration_diagnosed COMMAND ${EXPECT} 3 "left the fluid domain through a wall"
   ${OUT}/dt_wall ${DMHS_BIN} run ${CHANNEL_BEYOND} --out ${OUT}/dt_wall --set numerics.mach=0.3)
