@@ -325,26 +325,31 @@ json maps_json(const std::vector<MapPoint>& points, const MapManifest& m) {
       pts.push_back(std::move(j));
     }
     if (pts.empty()) continue;
-    // In words, row by row: how far along x each y value ran accurately, and where
-    // and how it failed first.
+    // In words, row by row: runs of consecutive x values with the same outcome (and,
+    // for failures, the same mode and cause), e.g. "accurate for dt_factor 0.25-1.25
+    // (error <= 0.00081); failed for 1.5-2 (density blow-up: time step)".
     std::vector<std::string> rows;
     const std::vector<double> ys = s.y ? s.y->values : std::vector<double>{0.0};
     for (double yv : ys) {
       std::vector<const MapPoint*> row;
       for (const MapPoint& p : points)
         if (p.map == s.name && (!s.y || p.y == yv)) row.push_back(&p);
+      const auto label = [](const MapPoint& p) {
+        return p.outcome == "failed" ? fmt::format("failed ({}: {})", p.mode, p.cause_tag) : p.outcome;
+      };
       std::vector<std::string> parts;
-      for (const MapPoint* p : row) {
-        std::string o = p->outcome;
-        if (p->outcome == "failed")
-          o += fmt::format(": {}, {}{}", p->mode, p->cause_tag,
-                           p->failed_at_s >= 0 ? fmt::format(", at {:.3g} s", p->failed_at_s) : std::string());
-        if (p->courant_max >= 0) o += fmt::format(" (max Co {:.3g})", p->courant_max);
-        if (p->error >= 0) o += fmt::format(", error {:.3g}", p->error);
-        parts.push_back(fmt::format("{} {}", value_text(s.x, p->x), o));
+      for (std::size_t a = 0; a < row.size();) {
+        std::size_t b = a;
+        double worst = -1;
+        while (b < row.size() && label(*row[b]) == label(*row[a])) worst = std::max(worst, row[b++]->error);
+        const std::string range = b - a == 1 ? value_text(s.x, row[a]->x)
+                                              : value_text(s.x, row[a]->x) + "-" + value_text(s.x, row[b - 1]->x);
+        parts.push_back(fmt::format("{} for {}{}", label(*row[a]), range,
+                                    worst >= 0 ? fmt::format(" (error <= {:.2g})", worst) : std::string()));
+        a = b;
       }
       std::string line = s.y ? fmt::format("{} = {}: ", short_key(s.y->key), value_text(*s.y, yv)) : "";
-      line += short_key(s.x.key) + " ";
+      line += short_key(s.x.key) + ": ";
       for (std::size_t k = 0; k < parts.size(); ++k) line += (k ? "; " : "") + parts[k];
       rows.push_back(line);
     }
