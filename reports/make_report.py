@@ -26,13 +26,15 @@ Example:
   reports/make_report.py --results out/validate --out out/validate/report
 """
 import argparse
-import base64
 import html
 import json
 import os
 import pathlib
 import subprocess
 import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from html_parts import embed, table, write_page  # noqa: E402
 
 HERE = pathlib.Path(__file__).resolve().parent
 
@@ -45,18 +47,6 @@ def fmt(v, spec=".4g"):
     if isinstance(v, list) and all(isinstance(x, (int, float)) for x in v):
         return "(" + ", ".join(format(x, ".4g") for x in v) + ")"
     return html.escape(str(v))
-
-
-def table(header, rows):
-    out = ["<table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header) + "</tr>"]
-    for r in rows:
-        out.append("<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>")
-    return "\n".join(out + ["</table>"])
-
-
-def embed(png, alt):
-    data = base64.b64encode(png.read_bytes()).decode()
-    return f'<img alt="{html.escape(alt)}" src="data:image/png;base64,{data}" style="max-width:100%">'
 
 
 def checks_section(summary):
@@ -224,7 +214,6 @@ def similarity_section(study, out_dir):
 
 
 def stability_section(maps_dir, out_dir):
-    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
     import stability_report
     js = json.loads((maps_dir / "stability.json").read_text())
     figs = out_dir / "stability"
@@ -241,7 +230,6 @@ def stability_section(maps_dir, out_dir):
 
 
 def sweep_section(sweep_dir, out_dir):
-    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
     import sweep_report
     js = json.loads((sweep_dir / "sweep.json").read_text())
     figs = out_dir / "sweep"
@@ -284,13 +272,8 @@ def main():
         body.append(sweep_section(a.sweep, out))
     if a.stability:
         body.append(stability_section(a.stability, out))
-    page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>dmhs validation report</title><style>"
-            "body{font-family:sans-serif;max-width:1100px;margin:auto} table{border-collapse:collapse;margin:1em 0}"
-            "td,th{border:1px solid #999;padding:3px 6px;font-size:90%} .pass{color:#070} .fail{color:#b00}"
-            "</style></head><body>" + "\n".join(body) + "</body></html>\n")
-    tmp = out / ".index.html.tmp"
-    tmp.write_text(page)
-    os.replace(tmp, out / "index.html")
+    write_page(out / "index.html", "dmhs validation report", "\n".join(body),
+               extra_css=" .pass{color:#070} .fail{color:#b00}")
     print(f"make_report: {out / 'index.html'}")
 
 

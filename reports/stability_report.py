@@ -15,13 +15,15 @@ Example:
   reports/stability_report.py out/stability
 """
 import argparse
-import base64
 import html
 import json
-import os
 import pathlib
+import sys
 
 import matplotlib
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from html_parts import cell, embed, table, write_page  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -35,10 +37,6 @@ STYLE = {
 }
 SHORT = {"density blow-up": "density", "leaflet blow-up": "leaflet", "wall penetration": "wall",
          "fluid crossing a leaflet": "crossing", "NaN": "NaN", "set-up": "set-up"}
-
-
-def embed(png):
-    return "data:image/png;base64," + base64.b64encode(png.read_bytes()).decode()
 
 
 def log_axis(values):
@@ -86,18 +84,6 @@ def draw(m, path):
     plt.close(fig)
 
 
-def table(head, rows):
-    h = "".join(f"<th>{html.escape(c)}</th>" for c in head)
-    body = "".join("<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>" for r in rows)
-    return f"<table><tr>{h}</tr>{body}</table>"
-
-
-def fmt(v, spec="g"):
-    if v is None:
-        return ""
-    return html.escape(format(v, spec) if isinstance(v, (int, float)) else str(v))
-
-
 def section(js, figdir, link_base=None):
     """HTML for every map; figures are written into figdir and embedded."""
     parts = []
@@ -109,12 +95,12 @@ def section(js, figdir, link_base=None):
         parts.append(f"<h3>{html.escape(m['title'])}</h3><p>{html.escape(m.get('note', ''))}</p>"
                      f"<p>Scene {html.escape(m['scene'])} with {html.escape(', '.join(m['set']))}. Points: "
                      f"{html.escape(counts)}. Failure modes (kind of cause): {html.escape(modes)}.</p>"
-                     f"<img src='{embed(png)}' alt='{html.escape(m['name'])}' style='max-width:100%'>"
+                     + embed(png, m['name']) +
                      "<ul>" + "".join(f"<li>{html.escape(r)}</li>" for r in m["rows"]) + "</ul>")
-        rows = [[fmt(p["x"]), fmt(p.get("y")), fmt(p["outcome"]), fmt(p.get("error"), ".3g"),
-                 fmt(p.get("mode")), fmt(p.get("cause")), fmt(p.get("failed_at_s"), ".3g"),
-                 fmt(p["dt_over_limit"], ".3g"), fmt(p["mach_design"], ".3g"), fmt(p["chain_substeps"]),
-                 fmt(p["wall_time_s"], ".0f"), fmt(p.get("detail", "")[:300])] for p in m["points"]]
+        rows = [[cell(p["x"]), cell(p.get("y")), cell(p["outcome"]), cell(p.get("error"), ".3g"),
+                 cell(p.get("mode")), cell(p.get("cause")), cell(p.get("failed_at_s"), ".3g"),
+                 cell(p["dt_over_limit"], ".3g"), cell(p["mach_design"], ".3g"), cell(p["chain_substeps"]),
+                 cell(p["wall_time_s"], ".0f"), cell(p.get("detail", "")[:300])] for p in m["points"]]
         parts.append(table([m["x"]["key"], m["y"]["key"] if m.get("y") else "", "outcome", "error", "mode",
                             "cause", "failed at [s]", "dt / limit", "Mach", "chain sub-steps", "wall [s]",
                             "diagnosis"], rows))
@@ -131,13 +117,7 @@ def main():
     body = ("<h2>Stability maps of the particle method</h2><p>Each point ran with numerics.beyond_limits = true; "
             "outcomes: " + "; ".join(f"<b>{html.escape(k)}</b>: {html.escape(v)}" for k, v in js["outcomes"].items())
             + ".</p>" + section(js, out))
-    page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>dmhs stability maps</title><style>"
-            "body{font-family:sans-serif;max-width:1100px;margin:auto} table{border-collapse:collapse;margin:1em 0}"
-            "td,th{border:1px solid #999;padding:3px 6px;font-size:80%}</style></head><body>" + body +
-            "</body></html>\n")
-    tmp = out / ".stability.html.tmp"
-    tmp.write_text(page)
-    os.replace(tmp, out / "stability.html")
+    write_page(out / "stability.html", "dmhs stability maps", body, cell_font="80%")
     print(f"stability_report: {out / 'stability.html'}")
 
 

@@ -15,23 +15,21 @@ Example:
   reports/sweep_report.py out/sweep
 """
 import argparse
-import base64
 import html
 import json
-import os
 import pathlib
+import sys
 
 import matplotlib
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from html_parts import cell, embed, table, write_page  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 COLOURS = {"dmhs": "#d62728", "openfoam": "#1f77b4"}
 MARKERS = {"dmhs": "o", "openfoam": "s"}
-
-
-def embed(png):
-    return "data:image/png;base64," + base64.b64encode(png.read_bytes()).decode()
 
 
 def ran(p):
@@ -73,18 +71,6 @@ def draw(family, maps, fits, front, path):
     plt.close(fig)
 
 
-def table(head, rows):
-    h = "".join(f"<th>{html.escape(c)}</th>" for c in head)
-    body = "".join("<tr>" + "".join(f"<td>{c}</td>" for c in r) + "</tr>" for r in rows)
-    return f"<table><tr>{h}</tr>{body}</table>"
-
-
-def fmt(v, spec="g"):
-    if v is None:
-        return ""
-    return html.escape(format(v, spec) if isinstance(v, (int, float)) else str(v))
-
-
 def section(js, figdir):
     fits = {f["map"]: f for f in js["fits"]}
     families = sorted({m["family"] for m in js["maps"]})
@@ -95,17 +81,16 @@ def section(js, figdir):
         front = [p for m in maps for p in m["points"] if f"{m['name']}/{p['name']}" in names]
         png = figdir / f"sweep_{fam}.png"
         draw(fam, maps, fits, front, png)
-        parts.append(f"<h3>{html.escape(fam)}</h3><img src='{embed(png)}' alt='{html.escape(fam)}' "
-                     "style='max-width:100%'>")
+        parts.append(f"<h3>{html.escape(fam)}</h3>{embed(png, fam)}")
         rows = []
         for m in maps:
             f = fits.get(m["name"])
-            rows.append([fmt(m["name"]), fmt(m["solver"]), fmt(f and f["observed_order"], ".2f"),
-                         fmt(f and f["wall_s_vs_h"]["exponent"], ".2f"),
-                         fmt(f and f["cost_vs_h"] and f["cost_vs_h"]["exponent"], ".2f"), fmt(f and f["error_vs_h"]["points"])])
+            rows.append([cell(m["name"]), cell(m["solver"]), cell(f and f["observed_order"], ".2f"),
+                         cell(f and f["wall_s_vs_h"]["exponent"], ".2f"),
+                         cell(f and f["cost_vs_h"] and f["cost_vs_h"]["exponent"], ".2f"), cell(f and f["error_vs_h"]["points"])])
         parts.append(table(["map", "method", "observed order (e ~ h^p)", "wall ~ h^q", "cost ~ h^q", "points"], rows))
-        prow = [[fmt(m["solver"]), fmt(p["x"]), fmt(p.get("h_m"), ".3g"), fmt(p["outcome"]), fmt(p.get("error"), ".3g"),
-                 fmt(p["wall_time_s"], ".3g"), fmt(p.get("cost"), ".3g"), fmt(p["particles"]),
+        prow = [[cell(m["solver"]), cell(p["x"]), cell(p.get("h_m"), ".3g"), cell(p["outcome"]), cell(p.get("error"), ".3g"),
+                 cell(p["wall_time_s"], ".3g"), cell(p.get("cost"), ".3g"), cell(p["particles"]),
                  "yes" if f"{m['name']}/{p['name']}" in names else ""] for m in maps for p in m["points"]]
         parts.append(table(["method", "resolution", "h [m]", "outcome", "error", "wall [s]", "cost",
                             "particles / cells", "Pareto"], prow))
@@ -120,13 +105,7 @@ def main():
     out = a.dir / "report"
     out.mkdir(parents=True, exist_ok=True)
     body = "<h2>Speed against accuracy</h2>" + section(js, out)
-    page = ("<!DOCTYPE html><html><head><meta charset='utf-8'><title>dmhs sweep</title><style>"
-            "body{font-family:sans-serif;max-width:1100px;margin:auto} table{border-collapse:collapse;margin:1em 0}"
-            "td,th{border:1px solid #999;padding:3px 6px;font-size:80%}</style></head><body>" + body +
-            "</body></html>\n")
-    tmp = out / ".sweep.html.tmp"
-    tmp.write_text(page)
-    os.replace(tmp, out / "sweep.html")
+    write_page(out / "sweep.html", "dmhs sweep", body, cell_font="80%")
     print(f"sweep_report: {out / 'sweep.html'}")
 
 

@@ -15,6 +15,7 @@
 // Exit codes: 0 success, 1 bad scene or input, 2 bad command line,
 // 3 simulation stopped by the stability guard (or OpenFOAM run failed), 4 output error.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -289,6 +290,16 @@ int cmd_groups(std::string scene, const std::vector<std::string>& sets, const Gr
   return 0;
 }
 
+// Runs reports/SCRIPT on an output folder (the figures and HTML of a study); false
+// when the script failed (the caller exits 4, the JSON is already written).
+bool run_report_script(const char* script, const fs::path& dir, const char* command) {
+  std::fflush(stdout);
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}/{}' '{}'", DMHS_REPORTS_DIR, script, dir.string());
+  if (std::system(cmd.c_str()) == 0) return true;
+  fmt::print(stderr, "dmhs {}: the report script failed: {}\n", command, cmd);
+  return false;
+}
+
 // Runs the set, writes similarity.json and motion.csv, then the report section
 // (reports/similarity_report.py). Exit 3 when a run was stopped by the guard.
 int cmd_similarity(const dmhs::similarity::StudyOptions& o, bool report) {
@@ -303,14 +314,7 @@ int cmd_similarity(const dmhs::similarity::StudyOptions& o, bool report) {
   dmhs::write_text_atomic(o.out / "motion.csv", sim::motion_csv(members));
   fmt::print("similarity: verdict: {}\n", j["verdict"].get<std::string>());
   for (const auto& f : j["findings"]) fmt::print("  - {}\n", f.get<std::string>());
-  if (report) {
-    std::fflush(stdout);
-    const std::string cmd = fmt::format("/usr/bin/python3 '{}/similarity_report.py' '{}'", DMHS_REPORTS_DIR, o.out.string());
-    if (std::system(cmd.c_str()) != 0) {
-      fmt::print(stderr, "dmhs similarity: the report script failed: {}\n", cmd);
-      return 4;
-    }
-  }
+  if (report && !run_report_script("similarity_report.py", o.out, "similarity")) return 4;
   for (const auto& s : members)
     if (!s.motion) return 3;
   return 0;
@@ -320,23 +324,15 @@ int cmd_similarity(const dmhs::similarity::StudyOptions& o, bool report) {
 // A point that fails is a result, not an error: exit 0 once every point is classified.
 int cmd_stability(const dmhs::stability::MapOptions& o, bool report) {
   namespace st = dmhs::stability;
-  const st::MapManifest m = st::read_map_manifest(o.manifest);
+  const st::MapManifest m = st::read_map_manifest(o.manifest);  // bad input stops here, before any output
   fs::create_directories(o.out);
-  const auto points = st::run_maps(o, m);
-  const auto j = st::maps_json(points, m);
+  const auto j = st::maps_json(st::run_maps(o, m), m);
   dmhs::write_text_atomic(o.out / "stability.json", j.dump(2) + "\n");
   for (const auto& map : j["maps"]) {
     fmt::print("stability: map {} ({}):\n", map["name"].get<std::string>(), map["title"].get<std::string>());
     for (const auto& r : map["rows"]) fmt::print("  {}\n", r.get<std::string>());
   }
-  if (report) {
-    std::fflush(stdout);
-    const std::string cmd = fmt::format("/usr/bin/python3 '{}/stability_report.py' '{}'", DMHS_REPORTS_DIR, o.out.string());
-    if (std::system(cmd.c_str()) != 0) {
-      fmt::print(stderr, "dmhs stability: the report script failed: {}\n", cmd);
-      return 4;
-    }
-  }
+  if (report && !run_report_script("stability_report.py", o.out, "stability")) return 4;
   return 0;
 }
 
@@ -346,21 +342,13 @@ int cmd_sweep(const dmhs::stability::MapOptions& o, bool report) {
   namespace st = dmhs::stability;
   const st::MapManifest m = st::read_map_manifest(o.manifest);
   fs::create_directories(o.out);
-  const auto points = st::run_maps(o, m);
-  const auto j = st::sweep_json(points, m);
+  const auto j = st::sweep_json(st::run_maps(o, m), m);
   dmhs::write_text_atomic(o.out / "sweep.json", j.dump(2) + "\n");
   for (const auto& f : j["fits"])
     fmt::print("sweep: {} ({}, {}): observed order {:.2f}, wall time ~ h^{:.2f}\n", f["map"].get<std::string>(),
                f["family"].get<std::string>(), f["solver"].get<std::string>(), f["observed_order"].get<double>(),
                f["wall_s_vs_h"]["exponent"].get<double>());
-  if (report) {
-    std::fflush(stdout);
-    const std::string cmd = fmt::format("/usr/bin/python3 '{}/sweep_report.py' '{}'", DMHS_REPORTS_DIR, o.out.string());
-    if (std::system(cmd.c_str()) != 0) {
-      fmt::print(stderr, "dmhs sweep: the report script failed: {}\n", cmd);
-      return 4;
-    }
-  }
+  if (report && !run_report_script("sweep_report.py", o.out, "sweep")) return 4;
   return 0;
 }
 

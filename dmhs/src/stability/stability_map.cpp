@@ -218,7 +218,16 @@ std::vector<MapPoint> run_maps(const MapOptions& opt, const MapManifest& m) {
             fmt::print("stability: {}/{} {} {} (OpenFOAM) ...", count, total, s->name, p.name);
             std::fflush(stdout);
           }
-          opt.foam(*rs, dir, p);
+          try {
+            opt.foam(*rs, dir, p);
+          } catch (const SceneError&) {
+            throw;  // the scene does not suit the map: bad input, stop
+          } catch (const std::exception& e) {  // e.g. gmsh or checkMesh failed for this point
+            p.outcome = "failed";
+            p.mode = "set-up";
+            p.cause_tag = "set-up";
+            p.detail = e.what();
+          }
         } else if (rs) {
           p.dt_over_limit = rs->derived.dt / rs->derived.dt_limit;
           p.h = rs->derived.dx;
