@@ -218,10 +218,8 @@ def stability_section(maps_dir, out_dir):
     js = json.loads((maps_dir / "stability.json").read_text())
     figs = out_dir / "stability"
     figs.mkdir(parents=True, exist_ok=True)
-    parts = ["<h2>Stability maps: where each method fails</h2>",
-             "<p>Particle points ran with numerics.beyond_limits = true; OpenFOAM points with a fixed time step. "
-             "Outcomes: " + "; ".join(f"<b>{html.escape(k)}</b>: {html.escape(v)}" for k, v in js["outcomes"].items())
-             + ".</p>", stability_report.section(js, figs)]
+    parts = ["<h2>Stability maps: where each method fails</h2>", stability_report.outcomes_html(js),
+             stability_report.section(js, figs)]
     page = maps_dir / "report" / "stability.html"
     if page.exists():
         parts.append(f'<p>The maps\' own page: <a href="{html.escape(os.path.relpath(page, out_dir))}">'

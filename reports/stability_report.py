@@ -84,7 +84,14 @@ def draw(m, path):
     plt.close(fig)
 
 
-def section(js, figdir, link_base=None):
+def outcomes_html(js):
+    """What the outcomes mean, and how the points were run."""
+    return ("<p>Particle points ran with numerics.beyond_limits = true, OpenFOAM points with a fixed time step. "
+            "Outcomes: " + "; ".join(f"<b>{html.escape(k)}</b>: {html.escape(v)}" for k, v in js["outcomes"].items())
+            + ".</p>")
+
+
+def section(js, figdir):
     """HTML for every map; figures are written into figdir and embedded."""
     parts = []
     for m in js["maps"]:
@@ -114,9 +121,7 @@ def main():
     js = json.loads((a.dir / "stability.json").read_text())
     out = a.dir / "report"
     out.mkdir(parents=True, exist_ok=True)
-    body = ("<h2>Stability maps of the particle method</h2><p>Each point ran with numerics.beyond_limits = true; "
-            "outcomes: " + "; ".join(f"<b>{html.escape(k)}</b>: {html.escape(v)}" for k, v in js["outcomes"].items())
-            + ".</p>" + section(js, out))
+    body = "<h2>Stability maps</h2>" + outcomes_html(js) + section(js, out)
     write_page(out / "stability.html", "dmhs stability maps", body, cell_font="80%")
     print(f"stability_report: {out / 'stability.html'}")
 

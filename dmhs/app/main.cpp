@@ -498,37 +498,31 @@ int main(int argc, char** argv) {
   similarity->add_flag("--quiet", study.quiet, "No progress output");
   similarity->add_flag("--no-report", no_report, "Skip the figures and HTML (JSON and CSV only)");
 
-  dmhs::stability::MapOptions maps;
-  bool maps_no_report = false;
-  auto* stability = app.add_subcommand(
+  // `dmhs stability` and `dmhs sweep` read the same manifest format and take the same options.
+  const auto map_command = [&app](const char* name, const char* help, dmhs::stability::MapOptions& o,
+                                  bool& no_report_flag) {
+    auto* sub = app.add_subcommand(name, help);
+    sub->add_option("manifest", o.manifest, "Manifest (TOML, [[map]] entries)")->required()->check(CLI::ExistingFile);
+    sub->add_option("--out", o.out, "Output directory (runs/MAP/POINT for each point; finished runs are reused)")
+        ->required();
+    sub->add_option("--only", o.only, "Run only these maps (comma-separated names)")->delimiter(',');
+    sub->add_option("--threads", o.threads, "OpenMP threads per particle run")->check(CLI::Range(0, 1024));
+    sub->add_flag("--quiet", o.quiet, "No progress output");
+    sub->add_flag("--no-report", no_report_flag, "Skip the charts and HTML (JSON only)");
+    return sub;
+  };
+  dmhs::stability::MapOptions maps, sweep_opt;
+  bool maps_no_report = false, sweep_no_report = false;
+  auto* stability = map_command(
       "stability", "Run the stability maps of a manifest (e.g. reference_cases/stability/stability.toml): each point "
                    "classified accurate, inaccurate, failed (with the guard's failure mode) or refused; writes "
-                   "stability.json and report/stability.html into --out");
-  stability->add_option("manifest", maps.manifest, "Stability manifest (TOML, [[map]] entries)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  stability->add_option("--out", maps.out, "Output directory (runs/MAP/POINT for each point; finished runs are "
-                                           "reused)")
-      ->required();
-  stability->add_option("--only", maps.only, "Run only these maps (comma-separated names)")->delimiter(',');
-  stability->add_option("--threads", maps.threads, "OpenMP threads per run")->check(CLI::Range(0, 1024));
-  stability->add_flag("--quiet", maps.quiet, "No progress output");
-  stability->add_flag("--no-report", maps_no_report, "Skip the figures and HTML (JSON only)");
-
-  dmhs::stability::MapOptions sweep_opt;
-  bool sweep_no_report = false;
-  auto* sweep = app.add_subcommand(
+                   "stability.json and report/stability.html into --out",
+      maps, maps_no_report);
+  auto* sweep = map_command(
       "sweep", "Speed against accuracy: run a sweep manifest (one-axis maps over resolution, e.g. "
                "reference_cases/sweep/sweep.toml) with both methods; writes sweep.json (errors, wall times, costs, "
-               "observed orders, Pareto fronts) and report/sweep.html into --out");
-  sweep->add_option("manifest", sweep_opt.manifest, "Sweep manifest (TOML, [[map]] entries with a family)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  sweep->add_option("--out", sweep_opt.out, "Output directory (finished runs are reused)")->required();
-  sweep->add_option("--only", sweep_opt.only, "Run only these maps (comma-separated names)")->delimiter(',');
-  sweep->add_option("--threads", sweep_opt.threads, "OpenMP threads per particle run")->check(CLI::Range(0, 1024));
-  sweep->add_flag("--quiet", sweep_opt.quiet, "No progress output");
-  sweep->add_flag("--no-report", sweep_no_report, "Skip the chart and HTML (JSON only)");
+               "observed orders, Pareto fronts) and report/sweep.html into --out",
+      sweep_opt, sweep_no_report);
 
   ExportLammpsOptions lmp;
   auto* export_lammps = app.add_subcommand(
