@@ -15,6 +15,7 @@ dmhs_gtest(dmhs_unit_tests
   unit/test_scene_reader.cpp
   unit/test_exact_solutions.cpp
   unit/test_kernels.cpp
+  unit/test_moment_tensor.cpp
   unit/test_neighbor_list.cpp
   unit/test_harmonic_fit.cpp
   unit/test_sph_terms.cpp

@@ -109,3 +109,19 @@ TEST(Poiseuille, ProfileHoldsAtTheValveCellReynoldsNumber) {
   ASSERT_TRUE(bad.ok);
   EXPECT_GT(bad.metrics["reference"]["profiles"].back()["rel_l2"].get<double>(), 0.005);
 }
+
+TEST(Poiseuille, SlidingRowsKeepTheViscosityAcrossThem) {
+  // Rows of particles sliding past each other (Re 10, 24 dx of relative offset next to
+  // the walls over the run) see every row offset s dx; averaged over s, the kernel
+  // moment across the rows is 0.47 % below the isotropic moment, so that a scalar
+  // normalisation leaves the profile ~0.5 % above Poiseuille's (sph/moment_tensor.hpp;
+  // measured in the 50-across benchmark channel: +0.45 % at the centreline after 100 s).
+  // With the tensor normalisation the remaining error is the O(dx^2) start-up and noise
+  // error of the developed state. Asserted: below a quarter of that bias at one and at
+  // three viscous times.
+  const RunResult r = run(load_scene("poiseuille_sliding_rows.toml"));
+  ASSERT_TRUE(r.ok);
+  const auto& profiles = r.metrics["reference"]["profiles"];
+  ASSERT_EQ(profiles.size(), 2u);
+  for (const auto& p : profiles) EXPECT_LE(p["rel_l2"].get<double>(), 0.0012) << "t = " << p["time_s"];
+}

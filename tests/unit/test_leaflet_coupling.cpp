@@ -62,7 +62,7 @@ ParticleSet box_with_plate(double dx, double Lx, double H, double a0, double Lp,
     ps.y[k] = y;
     ps.m[k] = rho0 * dx * dx;
     ps.rho[k] = rho0;
-    ps.moment[k] = 1.0;
+    ps.set_isotropic_norm(k, 1.0);
     ps.phase[k] = ph;
     ps.face[k] = face;
     ps.wall_nx[k] = nx;

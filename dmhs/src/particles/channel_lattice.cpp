@@ -19,7 +19,7 @@ ParticleSet make_channel_lattice(const ResolvedScene& rs, const std::function<do
     ps.rho[k] = rho0;
     ps.m[k] = d.particle_mass;
     ps.p[k] = rs.derived.background_pressure;
-    ps.moment[k] = rs.scene.numerics.gradient_normalization ? d.lattice_moment : 1.0;
+    ps.set_isotropic_norm(k, rs.scene.numerics.gradient_normalization ? d.lattice_moment : 1.0);
     ps.phase[k] = ph;
     ps.id[k] = static_cast<std::int32_t>(k);
     ++k;

@@ -56,7 +56,7 @@ ParticleSet make_initial_particles(const ResolvedScene& rs, const DomainShape& s
   const double C = rs.scene.numerics.gradient_normalization ? d.lattice_moment : 1.0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     ps.p[i] = rs.derived.background_pressure;
-    ps.moment[i] = C;
+    ps.set_isotropic_norm(i, C);
     if (ps.phase[i] != Phase::fluid) continue;
     const double u = std::abs(ps.y[i]) < Z ? initial_u(ps.y[i]) : 0.0;
     ps.vx[i] = ps.ux[i] = ps.wx[i] = u;

@@ -21,9 +21,10 @@ struct ParticleSet {
   std::vector<double> rho, drho, p, m;
   // Shear stress magnitude tau = mu sqrt(2 S:S) [Pa] (filled at output times)
   std::vector<double> tau;
-  // Isotropic second moment of the kernel gradient, C_i = -(1/2) sum_j V_j r_ij^2 F_ij
-  // (1 for a complete, continuous support); normalises the SPH operators.
-  std::vector<double> moment;
+  // Normalisation tensor A_i of the SPH operators (sph/moment_tensor.hpp): a pair's
+  // kernel gradient is weighted by e . (A_i + A_j)/2 . e; I / C0 on the square lattice,
+  // I for a complete continuous support [dimensionless].
+  std::vector<double> norm_xx, norm_xy, norm_yy;
   // Transport-velocity formulation (Adami, Hu & Adams 2013): background-pressure
   // acceleration b [m/s^2] measured in the force stage; the particle drifts with
   // v + dt/2 b during the next step.
@@ -38,10 +39,15 @@ struct ParticleSet {
   std::vector<std::int32_t> id;  // stable identity across re-sorting
 
   std::size_t size() const { return x.size(); }
+  /// The isotropic normalisation A_k = I / C (C = lattice moment C0, or 1 for none).
+  void set_isotropic_norm(std::size_t k, double C) {
+    norm_xx[k] = norm_yy[k] = 1.0 / C;
+    norm_xy[k] = 0.0;
+  }
   /// Visit every per-particle real array (one list for resize, permute and checkpoints).
   template <class F>
   void for_each_real_array(F&& f) {
-    for (auto* v : {&x, &y, &vx, &vy, &ax, &ay, &ux, &uy, &wx, &wy, &rho, &drho, &p, &m, &tau, &moment, &bx, &by,
+    for (auto* v : {&x, &y, &vx, &vy, &ax, &ay, &ux, &uy, &wx, &wy, &rho, &drho, &p, &m, &tau, &norm_xx, &norm_xy, &norm_yy, &bx, &by,
                     &wall_nx, &wall_ny, &wall_depth, &face})
       f(*v);
   }

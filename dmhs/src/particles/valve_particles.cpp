@@ -23,7 +23,7 @@ struct Builder {
     ps.y[k] = y;
     ps.rho[k] = rho0;
     ps.m[k] = rho0 * (area > 0 ? area : dx * dx);
-    ps.moment[k] = 1.0;
+    ps.set_isotropic_norm(k, 1.0);
     ps.phase[k] = ph;
     ps.id[k] = static_cast<std::int32_t>(k);
     ps.wall_depth[k] = depth;

@@ -16,11 +16,12 @@
 //                 which is not zero when particle rows slide past each other) and replaced by
 //                 numerics.background_pressure (0 by default: a positive level acts through
 //                 the same zero-order error as an extra viscosity, see scene/resolve.cpp).
-// Both density terms also measure the kernel second moment
-//   C_i = -(1/2) sum_j V_j r_ij^2 F_ij,
-// which the momentum terms use to normalise their operators.
+// With gradient normalisation both density terms also measure the fourth moment of the
+// kernel gradient and from it the normalisation tensor A_i (sph/moment_tensor.hpp)
+// that the continuity and momentum pair terms are weighted with.
 #include "core/deterministic_reduce.hpp"
 #include "neighbors/pair_visitor.hpp"
+#include "sph/moment_tensor.hpp"
 #include "sph/tait_eos.hpp"
 #include "sph/terms.hpp"
 #include "sph/with_kernel.hpp"
@@ -31,7 +32,19 @@ namespace {
 
 // Normalize / Diffuse are the scene's gradient normalisation and density diffusion
 // (delta > 0), fixed at set-up: without them the pair loop is the plain continuity
-// equation. The kernel moment C_i is measured only where the operators use it.
+// equation. The normalisation tensor is measured only where the operators use it.
+/// Stores the fluid particles' new normalisation tensors (walls keep theirs).
+void commit_norm(ParticleSet& ps, const std::vector<NormTensor>& next) {
+  const std::size_t n = ps.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    if (ps.phase[i] == Phase::fluid) {
+      ps.norm_xx[i] = next[i].xx;
+      ps.norm_xy[i] = next[i].xy;
+      ps.norm_yy[i] = next[i].yy;
+    }
+}
+
 template <class Kernel, bool Normalize, bool Diffuse>
 class Continuity final : public PhysicsTerm {
  public:
@@ -41,12 +54,13 @@ class Continuity final : public PhysicsTerm {
   void apply(ParticleSet& ps, const StepContext& ctx) override {
     const double rc2 = k_.rc * k_.rc;
     const std::size_t n = ps.size();
-    const double* C = ps.moment.data();
+    const double* Axx = ps.norm_xx.data();
+    const double* Ayy = ps.norm_yy.data();
     const double* m = ps.m.data();
     const double* rho = ps.rho.data();
     const double* wx = ps.wx.data();
     const double* wy = ps.wy.data();
-    // V_j = m_j / rho_j, once per particle; only the moment and the diffusion use it.
+    // V_j = m_j / rho_j, once per particle; only the moments and the diffusion use it.
     double* V = nullptr;
     if constexpr (Normalize || Diffuse) {
       volume_.resize(n);
@@ -54,19 +68,20 @@ class Continuity final : public PhysicsTerm {
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) V[i] = m[i] / rho[i];
     }
-    if constexpr (Normalize) next_moment_.resize(n);
+    if constexpr (Normalize) next_norm_.resize(n);
     const Phase* phase = ps.phase.data();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       if (phase[i] != Phase::fluid) continue;
-      double drho = 0, moment = 0, laplace_rho = 0;
-      const double wxi = wx[i], wyi = wy[i], rhoi = rho[i], Ci = C[i];
+      double drho = 0, laplace_rho = 0;
+      FourthMoment moment;
+      const double wxi = wx[i], wyi = wy[i], rhoi = rho[i], Axxi = Axx[i], Ayyi = Ayy[i];
       for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
         const double F0 = k_.F(std::sqrt(r2));
         double F = F0;
         if constexpr (Normalize) {
-          moment += V[j] * r2 * F0;
-          F = 2.0 * F0 / (Ci + C[j]);
+          moment.add(V[j] * F0, dx, dy, r2);
+          F = F0 * pair_scalar_normalisation(Axxi + Axx[j], Ayyi + Ayy[j]);
         }
         drho += m[j] * F * ((wxi - wx[j]) * dx + (wyi - wy[j]) * dy);
         if constexpr (Diffuse) {
@@ -75,21 +90,15 @@ class Continuity final : public PhysicsTerm {
         }
       });
       ps.drho[i] += drho + 2.0 * diffusivity_ * laplace_rho;
-      if constexpr (Normalize) next_moment_[i] = -0.5 * moment;
+      if constexpr (Normalize) next_norm_[i] = normalisation_tensor(moment);
     }
-    if constexpr (Normalize) commit_moment(ps);
+    if constexpr (Normalize) commit_norm(ps, next_norm_);
   }
 
  private:
-  void commit_moment(ParticleSet& ps) const {
-    const std::size_t n = ps.size();
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-      if (ps.phase[i] == Phase::fluid) ps.moment[i] = next_moment_[i];
-  }
   Kernel k_;
   double diffusivity_;               // delta h c0 [m^2/s]
-  std::vector<double> next_moment_;  // double buffer: no read-after-write across threads
+  std::vector<NormTensor> next_norm_;  // double buffer: no read-after-write across threads
   std::vector<double> volume_;       // V = m / rho per particle [m^2 per depth]
 };
 
@@ -103,31 +112,31 @@ class SummationDensity final : public PhysicsTerm {
     const double rc2 = k_.rc * k_.rc, w0 = k_.W(0.0);
     const std::size_t n = ps.size();
     next_rho_.resize(n);
-    next_moment_.resize(n);
+    next_norm_.resize(n);
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       if (ps.phase[i] != Phase::fluid) continue;
-      double s = ps.m[i] * w0, moment = 0;
-      for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double, double, double r2) {
+      double s = ps.m[i] * w0;
+      FourthMoment moment;
+      for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
         const double r = std::sqrt(r2);
         s += ps.m[j] * k_.W(r);
-        moment += ps.m[j] / ps.rho[j] * r2 * k_.F(r);
+        moment.add(ps.m[j] / ps.rho[j] * k_.F(r), dx, dy, r2);
       });
       next_rho_[i] = s;
-      next_moment_[i] = -0.5 * moment;
+      next_norm_[i] = normalisation_tensor(moment);
     }
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i)
-      if (ps.phase[i] == Phase::fluid) {
-        ps.rho[i] = next_rho_[i];
-        if (normalize_) ps.moment[i] = next_moment_[i];
-      }
+      if (ps.phase[i] == Phase::fluid) ps.rho[i] = next_rho_[i];
+    if (normalize_) commit_norm(ps, next_norm_);
   }
 
  private:
   Kernel k_;
   bool normalize_;
-  std::vector<double> next_rho_, next_moment_;
+  std::vector<double> next_rho_;
+  std::vector<NormTensor> next_norm_;
 };
 
 class TaitEosTerm final : public PhysicsTerm {

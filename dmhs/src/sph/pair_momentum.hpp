@@ -15,10 +15,12 @@ struct PairMomentum {
   double ax, ay;
 };
 
-inline PairMomentum pair_momentum(double F, double dx, double dy, double p_rho2_i, double p_rho2_j, double mj,
-                                  double two_mu_over_rho_i, double Vj, double dux, double duy) {
-  const double fp = -mj * (p_rho2_i + p_rho2_j) * F;
-  const double fv = two_mu_over_rho_i * Vj * F;
+/// Fp and Fv are F as normalised for the pressure gradient and for the Laplacian
+/// (sph/moment_tensor.hpp; both F without normalisation).
+inline PairMomentum pair_momentum(double Fp, double Fv, double dx, double dy, double p_rho2_i, double p_rho2_j,
+                                  double mj, double two_mu_over_rho_i, double Vj, double dux, double duy) {
+  const double fp = -mj * (p_rho2_i + p_rho2_j) * Fp;
+  const double fv = two_mu_over_rho_i * Vj * Fv;
   return {fp * dx + fv * dux, fp * dy + fv * duy};
 }
 

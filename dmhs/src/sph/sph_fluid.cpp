@@ -1,10 +1,12 @@
 // Momentum exchange of weakly compressible SPH between fluid particles and with
 // wall particles: symmetric pressure gradient and Morris viscosity (pair_momentum).
-// With gradient normalisation every pair term is divided by the pair's mean kernel
-// second moment (C_i + C_j)/2 (see density_terms.cpp): this makes the Laplacian and
-// the gradient exact for quadratic / linear fields on a full lattice (the plain
-// operators are off by C0 - 1, -2.6 % for Wendland C2 at 2.6 dx) and, being
-// symmetric in i and j, keeps momentum exactly conserved.
+// With gradient normalisation every pair term is weighted by the pair's tensor
+// normalisation phi_ij = e . (A_i + A_j)/2 . e (sph/moment_tensor.hpp, A measured in
+// density_terms.cpp): this makes the Laplacian and the gradient exact for quadratic /
+// linear fields on any complete support, the lattice and the sheared arrangements of
+// sliding particle rows included (the plain operators are off by C0 - 1, -2.6 % for
+// Wendland C2 at 2.6 dx on the lattice) and, being symmetric in i and j, keeps
+// momentum exactly conserved.
 //
 // With flexible leaflets the term also gives every leaflet copy the fluid's force on
 // it, evaluated from the copy's side with the same pair term and the same operands
@@ -12,6 +14,7 @@
 //   a_w = -(1/m_w) sum_f m_f a_{f<-w}
 // in the copy's ax, ay (membrane/leaflet_coupling.hpp sums m_w a_w onto the beads).
 #include "neighbors/pair_visitor.hpp"
+#include "sph/moment_tensor.hpp"
 #include "sph/pair_momentum.hpp"
 #include "sph/terms.hpp"
 #include "sph/with_kernel.hpp"
@@ -36,7 +39,9 @@ class SphFluid final : public PhysicsTerm {
     const double* rho = ps.rho.data();
     const double* p = ps.p.data();
     const double* m = ps.m.data();
-    const double* C = ps.moment.data();
+    const double* Axx = ps.norm_xx.data();
+    const double* Axy = ps.norm_xy.data();
+    const double* Ayy = ps.norm_yy.data();
     // p / rho^2 and V = m / rho of every particle, once per step instead of once per pair.
     p_rho2_.resize(n);
     volume_.resize(n);
@@ -50,14 +55,18 @@ class SphFluid final : public PhysicsTerm {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       if (ps.phase[i] != Phase::fluid) continue;
-      const double Ci = C[i], uxi = ux[i], uyi = uy[i];
+      const double Axxi = Axx[i], Axyi = Axy[i], Ayyi = Ayy[i], uxi = ux[i], uyi = uy[i];
       const double p_rho2_i = P[i], visc_i = 2.0 * mu_ / rho[i];
       double ax = 0, ay = 0;
       for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
         const double F0 = k_.F(std::sqrt(r2));
-        double F = F0;
-        if constexpr (Normalize) F = 2.0 * F0 / (Ci + C[j]);
-        const auto a = pair_momentum(F, dx, dy, p_rho2_i, P[j], m[j], visc_i, V[j], uxi - ux[j], uyi - uy[j]);
+        double Fp = F0, Fv = F0;
+        if constexpr (Normalize) {
+          const double sxx = Axxi + Axx[j], syy = Ayyi + Ayy[j];
+          Fp = F0 * pair_scalar_normalisation(sxx, syy);
+          Fv = F0 * pair_normalisation(sxx, Axyi + Axy[j], syy, dx, dy, r2);
+        }
+        const auto a = pair_momentum(Fp, Fv, dx, dy, p_rho2_i, P[j], m[j], visc_i, V[j], uxi - ux[j], uyi - uy[j]);
         ax += a.ax;
         ay += a.ay;
       });
@@ -74,9 +83,13 @@ class SphFluid final : public PhysicsTerm {
         // The fluid particle's pair term with the copy, as the fluid loop computes it
         // (r_f - r_w = -(dx, dy)).
         const double F0 = k_.F(std::sqrt(r2));
-        double F = F0;
-        if constexpr (Normalize) F = 2.0 * F0 / (C[f] + C[w]);
-        const auto a = pair_momentum(F, -dx, -dy, P[f], p_rho2_w, m[w], 2.0 * mu_ / rho[f], V[w], ux[f] - ux[w],
+        double Fp = F0, Fv = F0;
+        if constexpr (Normalize) {
+          const double sxx = Axx[f] + Axx[w], syy = Ayy[f] + Ayy[w];
+          Fp = F0 * pair_scalar_normalisation(sxx, syy);
+          Fv = F0 * pair_normalisation(sxx, Axy[f] + Axy[w], syy, -dx, -dy, r2);
+        }
+        const auto a = pair_momentum(Fp, Fv, -dx, -dy, P[f], p_rho2_w, m[w], 2.0 * mu_ / rho[f], V[w], ux[f] - ux[w],
                                      uy[f] - uy[w]);
         fx -= m[f] * a.ax;
         fy -= m[f] * a.ay;
