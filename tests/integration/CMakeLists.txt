@@ -175,18 +175,18 @@ add_test(NAME failure_time_step_beyond_diffusion_bound COMMAND ${EXPECT} 3
   --quiet --set resolution.particles_across=25 --set numerics.beyond_limits=true --set numerics.dt_factor=1.3
   --set run.end_time=0.1 --set "reference.times=[0.1]")
 set_tests_properties(failure_time_step_beyond_diffusion_bound PROPERTIES LABELS cli)
-# Two more failure modes of the time-step map (reference_cases/stability, map
-# timestep_mach at 25 across): twice the limit at Mach 0.02 goes non-finite within
-# 40 steps, at Mach 0.3 a particle is pushed through the wall by step 30; both name
-# the time step.
+# Another failure mode of the time-step map (reference_cases/stability, map
+# timestep_mach at 25 across): at twice the limit and Mach 0.3 a particle is pushed
+# through the wall by step 30, named as the time step's doing. (Mach 0.02 went
+# non-finite within 40 steps until the viscous term was tensor-normalised; it now
+# fails by wall penetration too, and the NaN diagnosis is tested directly:
+# StabilityGuard.NonFiniteStateIsNamedAsNaN.)
 set(CHANNEL_BEYOND ${DMHS_SCENES}/poiseuille_valve_reynolds.toml --quiet --set resolution.particles_across=25
   --set numerics.beyond_limits=true --set numerics.dt_factor=2 --set run.end_time=0.05 --set "reference.times=[0.05]"
   --set output.snapshots=1)
-add_test(NAME failure_nan_diagnosed COMMAND ${EXPECT} 3 "non-finite value .NaN or inf. in position"
-  ${OUT}/dt_nan ${DMHS_BIN} run ${CHANNEL_BEYOND} --out ${OUT}/dt_nan --set numerics.mach=0.02)
 add_test(NAME failure_wall_penetration_diagnosed COMMAND ${EXPECT} 3 "left the fluid domain through a wall"
   ${OUT}/dt_wall ${DMHS_BIN} run ${CHANNEL_BEYOND} --out ${OUT}/dt_wall --set numerics.mach=0.3)
-set_tests_properties(failure_nan_diagnosed failure_wall_penetration_diagnosed PROPERTIES LABELS cli)
+set_tests_properties(failure_wall_penetration_diagnosed PROPERTIES LABELS cli)
 add_test(NAME cli_dt_factor_beyond_limit_refused COMMAND ${EXPECT} 1 "numerics.dt_factor: value 1.3 is out of range; allowed \\(0, 1\\]"
   ${OUT}/dt_refused ${DMHS_BIN} run ${DMHS_SCENES}/poiseuille_valve_reynolds.toml --out ${OUT}/dt_refused
   --quiet --set numerics.dt_factor=1.3)

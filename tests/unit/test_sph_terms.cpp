@@ -1,10 +1,13 @@
 // Unit checks of individual SPH terms against what their equations promise:
 // the quadratic no-slip wall extension is exact for a parabolic profile, the mean
 // pressure gauge removes only the uniform level, and the transport-velocity
-// background force vanishes on a uniform lattice and repels a displaced particle.
+// background force vanishes on a uniform lattice and repels a displaced particle
+// (and gives the same forces fused into the momentum sweep).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "integrator/simulation.hpp"
 #include "physics/physics_term.hpp"
@@ -107,4 +110,52 @@ TEST(TransportVelocity, BackgroundForceVanishesOnTheLatticeAndRepelsADisplacedPa
   builtin_terms().create("transport_velocity", rs)->apply(ps, ctx);
   EXPECT_LT(ps.bx[k], -1e-3 * scale);                // pushed back towards its lattice site
   EXPECT_NEAR(ps.by[k], 0.0, 1e-9 * std::abs(ps.bx[k]));  // by symmetry
+}
+
+TEST(TransportVelocity, FusedIntoTheMomentumSweepGivesTheSameForcesBitForBit) {
+  // sph_fluid_transport = sph_fluid + transport_velocity in one neighbour sweep: on a
+  // disordered arrangement (every fluid particle displaced) the accelerations a and b
+  // must equal those of the two separate terms exactly.
+  const ResolvedScene rs = scene({"numerics.transport_velocity=1"});
+  Simulation sim(rs, [](double y) { return 1e-3 * (1 - y * y / 1e-6); });
+  ParticleSet ps = sim.particles();
+  const double dx = rs.derived.dx;
+  std::uint64_t s = 99;
+  auto uniform = [&]() {
+    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(s >> 11) * 0x1.0p-53 - 0.5;
+  };
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.phase[i] == Phase::fluid) {
+      ps.x[i] += 0.2 * dx * uniform();
+      ps.y[i] += 0.2 * dx * uniform();
+      ps.p[i] = 10.0 * uniform();
+    }
+  const double ymax = rs.scene.channel.half_width + (rs.derived.wall_layers + 1) * dx;
+  NeighborList nl(rs.derived.length, -ymax, ymax, rs.derived.support, rs.derived.skin);
+  nl.build(ps);
+  const StepContext ctx{0, rs.derived.dt, 0, 0, nl};
+  auto zero = [](ParticleSet& q) {
+    std::fill(q.ax.begin(), q.ax.end(), 0.0);
+    std::fill(q.ay.begin(), q.ay.end(), 0.0);
+    std::fill(q.bx.begin(), q.bx.end(), 0.0);
+    std::fill(q.by.begin(), q.by.end(), 0.0);
+  };
+  ParticleSet separate = ps, fused = ps;
+  zero(separate);
+  zero(fused);
+  const TermRegistry terms = builtin_terms();
+  terms.create("sph_fluid", rs)->apply(separate, ctx);
+  terms.create("transport_velocity", rs)->apply(separate, ctx);
+  terms.create("sph_fluid_transport", rs)->apply(fused, ctx);
+  double largest_b = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    EXPECT_EQ(fused.ax[i], separate.ax[i]);
+    EXPECT_EQ(fused.ay[i], separate.ay[i]);
+    EXPECT_EQ(fused.bx[i], separate.bx[i]);
+    EXPECT_EQ(fused.by[i], separate.by[i]);
+    largest_b = std::max(largest_b, std::abs(separate.bx[i]));
+  }
+  EXPECT_GT(largest_b, 0.0);  // the comparison is not between zeros
+  EXPECT_EQ(terms_for(rs)[3], "sph_fluid_transport");
 }

@@ -11,12 +11,16 @@ PointSampler::PointSampler(std::vector<double> x, std::vector<double> y, double 
     : x_(std::move(x)), y_(std::move(y)), length_(length), support_(support) {}
 
 SampledFields PointSampler::sample(const ParticleSet& ps) const {
-  // Bin the fluid particles into square cells of one support (x periodic).
+  // Bin the fluid particles into square cells of one support (x periodic). Only the
+  // band of the sample points widened by one support can contribute: the grid spans
+  // that band, not the particles' extent (which a blowing-up run can make absurd
+  // before the stability guard stops it).
   const double h = support_;
   double ylo = 0, yhi = 0;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    ylo = std::min(ylo, ps.y[i]);
-    yhi = std::max(yhi, ps.y[i]);
+  if (!y_.empty()) {
+    const auto [lo, hi] = std::minmax_element(y_.begin(), y_.end());
+    ylo = *lo - h;
+    yhi = *hi + h;
   }
   const int ncx = std::max(1, static_cast<int>(std::floor(length_ / h)));
   const int ncy = std::max(1, static_cast<int>(std::floor((yhi - ylo) / h)) + 1);
@@ -25,7 +29,7 @@ SampledFields PointSampler::sample(const ParticleSet& ps) const {
   auto cy = [&](double y) { return std::clamp(static_cast<int>((y - ylo) / h), 0, ncy - 1); };
   std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(ncx) * ncy);
   for (std::size_t i = 0; i < ps.size(); ++i)
-    if (ps.phase[i] == Phase::fluid)
+    if (ps.phase[i] == Phase::fluid && ps.y[i] >= ylo && ps.y[i] <= yhi)
       cells[static_cast<std::size_t>(cy(ps.y[i])) * ncx + cx(ps.x[i])].push_back(static_cast<std::uint32_t>(i));
 
   const WendlandC2 k(support_);

@@ -29,14 +29,16 @@ TermRegistry builtin_terms() {
   r.add("sph_fluid", make_sph_fluid);
   r.add("body_force", make_body_force);
   r.add("transport_velocity", make_transport_velocity);
+  r.add("sph_fluid_transport", make_sph_fluid_transport);
   return r;
 }
 
 std::vector<std::string> terms_for(const ResolvedScene& rs) {
   std::vector<std::string> t;
   t.push_back(rs.scene.numerics.density == DensityMethod::summation ? "summation_density" : "continuity");
-  t.insert(t.end(), {"tait_eos", "generalized_wall", "sph_fluid", "body_force"});
-  if (rs.derived.transport_factor > 0) t.push_back("transport_velocity");
+  // With the transport velocity on, its pair sum runs in the momentum sweep.
+  t.insert(t.end(), {"tait_eos", "generalized_wall", rs.derived.transport_factor > 0 ? "sph_fluid_transport" : "sph_fluid",
+                     "body_force"});
   return t;
 }
 

@@ -85,7 +85,7 @@ enum class PressureGauge { absolute, mean };
 struct NumericsSpec {
   KernelKind kernel = KernelKind::wendland_c2;
   double support_factor = 2.6;           // kernel support radius / dx
-  bool gradient_normalization = true;    // normalise operators by the local kernel second moment
+  bool gradient_normalization = true;    // normalise operators by the local kernel moments (sph/moment_tensor.hpp)
   DensityMethod density = DensityMethod::continuity;
   std::optional<double> density_diffusion;  // delta-SPH coefficient delta (0 = off); derived when absent
   std::optional<double> sound_speed;     // c0 [m/s]; derived when absent

@@ -186,8 +186,9 @@ std::string describe(const ResolvedScene& rs) {
   line(fmt::format("  kernel          {}, support r_c = {:.4g} m ({:g} dx), h = r_c/2 = {:.4g} m, skin {:.3g} m",
                    to_string(s.numerics.kernel), d.support, s.numerics.support_factor, d.h, d.skin));
   line(fmt::format("  operators       {}", s.numerics.gradient_normalization
-                                           ? fmt::format("normalised by the local kernel second moment C_i "
-                                                         "(lattice value C0 = {:.5f})", d.lattice_moment)
+                                           ? fmt::format("normalised per particle: viscosity by the kernel-moment "
+                                                         "tensor A_i, continuity and pressure by tr(A_i)/2 "
+                                                         "(lattice value 1/C0, C0 = {:.5f})", d.lattice_moment)
                                            : fmt::format("plain (LAMMPS-style); lattice moment C0 = {:.5f}",
                                                          d.lattice_moment)));
   line(fmt::format("  density         {}{}; Tait gamma = {:g}, B = {:.6g} Pa, background p = {:g} Pa",

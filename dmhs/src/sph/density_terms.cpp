@@ -30,9 +30,6 @@ namespace dmhs {
 
 namespace {
 
-// Normalize / Diffuse are the scene's gradient normalisation and density diffusion
-// (delta > 0), fixed at set-up: without them the pair loop is the plain continuity
-// equation. The normalisation tensor is measured only where the operators use it.
 /// Stores the fluid particles' new normalisation tensors (walls keep theirs).
 void commit_norm(ParticleSet& ps, const std::vector<NormTensor>& next) {
   const std::size_t n = ps.size();
@@ -45,6 +42,9 @@ void commit_norm(ParticleSet& ps, const std::vector<NormTensor>& next) {
     }
 }
 
+// Normalize / Diffuse are the scene's gradient normalisation and density diffusion
+// (delta > 0), fixed at set-up: without them the pair loop is the plain continuity
+// equation. The normalisation tensor is measured only where the operators use it.
 template <class Kernel, bool Normalize, bool Diffuse>
 class Continuity final : public PhysicsTerm {
  public:
@@ -97,9 +97,9 @@ class Continuity final : public PhysicsTerm {
 
  private:
   Kernel k_;
-  double diffusivity_;               // delta h c0 [m^2/s]
+  double diffusivity_;                 // delta h c0 [m^2/s]
   std::vector<NormTensor> next_norm_;  // double buffer: no read-after-write across threads
-  std::vector<double> volume_;       // V = m / rho per particle [m^2 per depth]
+  std::vector<double> volume_;         // V = m / rho per particle [m^2 per depth]
 };
 
 template <class Kernel>

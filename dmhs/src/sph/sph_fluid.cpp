@@ -24,12 +24,19 @@ namespace dmhs {
 namespace {
 
 // Normalize (the scene's gradient normalisation) is fixed at set-up, so the plain
-// operator's pair loop has no branch and no division by the moments.
-template <class Kernel, bool Normalize>
+// operator's pair loop has no branch and no division by the moments. Transport fuses
+// the transport-velocity term (transport_velocity.cpp) into the same pass: its
+// background-pressure acceleration
+//   b_i = -(p_b / m_i) sum_j (V_i^2 + V_j^2) F_ij r_ij
+// runs over the same pairs with the same un-normalised F_ij, so one neighbour sweep
+// (sqrt and kernel per pair) serves both; b comes out bit for bit as the separate
+// term computes it (unit test), at the cost of one sweep fewer per step.
+template <class Kernel, bool Normalize, bool Transport>
 class SphFluid final : public PhysicsTerm {
  public:
-  SphFluid(Kernel k, double mu, bool moving_leaflets) : k_(k), mu_(mu), moving_leaflets_(moving_leaflets) {}
-  std::string name() const override { return "sph_fluid"; }
+  SphFluid(Kernel k, double mu, bool moving_leaflets, double p_background)
+      : k_(k), mu_(mu), moving_leaflets_(moving_leaflets), pb_(p_background) {}
+  std::string name() const override { return Transport ? "sph_fluid_transport" : "sph_fluid"; }
 
   void apply(ParticleSet& ps, const StepContext& ctx) override {
     const double rc2 = k_.rc * k_.rc;
@@ -56,10 +63,15 @@ class SphFluid final : public PhysicsTerm {
     for (std::size_t i = 0; i < n; ++i) {
       if (ps.phase[i] != Phase::fluid) continue;
       const double Axxi = Axx[i], Axyi = Axy[i], Ayyi = Ayy[i], uxi = ux[i], uyi = uy[i];
-      const double p_rho2_i = P[i], visc_i = 2.0 * mu_ / rho[i];
-      double ax = 0, ay = 0;
+      const double p_rho2_i = P[i], visc_i = 2.0 * mu_ / rho[i], Vi2 = V[i] * V[i];
+      double ax = 0, ay = 0, bx = 0, by = 0;
       for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
         const double F0 = k_.F(std::sqrt(r2));
+        if constexpr (Transport) {
+          const double wF = (Vi2 + V[j] * V[j]) * F0;  // (V_i^2 + V_j^2) grad_i W_ij = wF r_ij
+          bx -= wF * dx;
+          by -= wF * dy;
+        }
         double Fp = F0, Fv = F0;
         if constexpr (Normalize) {
           const double sxx = Axxi + Axx[j], syy = Ayyi + Ayy[j];
@@ -72,6 +84,10 @@ class SphFluid final : public PhysicsTerm {
       });
       ps.ax[i] += ax;
       ps.ay[i] += ay;
+      if constexpr (Transport) {
+        ps.bx[i] = pb_ / m[i] * bx;
+        ps.by[i] = pb_ / m[i] * by;
+      }
     }
     if (!moving_leaflets_) return;
 #pragma omp parallel for schedule(static)
@@ -103,19 +119,28 @@ class SphFluid final : public PhysicsTerm {
   Kernel k_;
   double mu_;
   bool moving_leaflets_;
+  double pb_;                   // transport-velocity background pressure p_b [Pa] (Transport only)
   std::vector<double> p_rho2_;  // p / rho^2 per particle [m^5 kg^-1 s^-2]
   std::vector<double> volume_;  // V = m / rho per particle [m^2 per depth]
 };
 
 }  // namespace
 
-std::unique_ptr<PhysicsTerm> make_sph_fluid(const ResolvedScene& rs) {
+namespace {
+std::unique_ptr<PhysicsTerm> sph_fluid(const ResolvedScene& rs, bool transport) {
   return with_kernel(rs.scene.numerics.kernel, rs.derived.support, [&](auto k) -> std::unique_ptr<PhysicsTerm> {
     return with_flag(rs.scene.numerics.gradient_normalization, [&](auto normalize) -> std::unique_ptr<PhysicsTerm> {
-      return std::make_unique<SphFluid<decltype(k), decltype(normalize)::value>>(
-          k, rs.scene.fluid.viscosity, rs.scene.membrane.model == MembraneModel::mass_spring);
+      return with_flag(transport, [&](auto fused) -> std::unique_ptr<PhysicsTerm> {
+        return std::make_unique<SphFluid<decltype(k), decltype(normalize)::value, decltype(fused)::value>>(
+            k, rs.scene.fluid.viscosity, rs.scene.membrane.model == MembraneModel::mass_spring,
+            rs.derived.transport_pressure);
+      });
     });
   });
 }
+}  // namespace
+
+std::unique_ptr<PhysicsTerm> make_sph_fluid(const ResolvedScene& rs) { return sph_fluid(rs, false); }
+std::unique_ptr<PhysicsTerm> make_sph_fluid_transport(const ResolvedScene& rs) { return sph_fluid(rs, true); }
 
 }  // namespace dmhs

@@ -17,5 +17,7 @@ std::unique_ptr<PhysicsTerm> make_generalized_wall(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_sph_fluid(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_body_force(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_transport_velocity(const ResolvedScene& rs);
+/// sph_fluid and transport_velocity in one neighbour sweep (same pairs, same results).
+std::unique_ptr<PhysicsTerm> make_sph_fluid_transport(const ResolvedScene& rs);
 
 }  // namespace dmhs

@@ -28,6 +28,9 @@
 // the velocity itself and turned the lattice-scale oscillation of b in sliding rows
 // into 7 % velocity noise within 0.05 s of Womersley flow.
 // p_b = factor rho0 c0^2 (Adami et al. use p_b = p0, PySPH rho0 c0^2).
+// A run computes the same sum inside the momentum sweep (the fused term
+// sph_fluid_transport of sph_fluid.cpp, one neighbour sweep fewer per step); this
+// standalone term is the reference the fused one is tested against, bit for bit.
 #include "neighbors/pair_visitor.hpp"
 #include "sph/terms.hpp"
 #include "sph/with_kernel.hpp"
