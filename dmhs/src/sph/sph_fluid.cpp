@@ -1,12 +1,13 @@
 // Momentum exchange of weakly compressible SPH between fluid particles and with
 // wall particles: symmetric pressure gradient and Morris viscosity (pair_momentum).
-// With gradient normalisation every pair term is weighted by the pair's tensor
+// With gradient normalisation the viscous pair term is weighted by the pair's tensor
 // normalisation phi_ij = e . (A_i + A_j)/2 . e (sph/moment_tensor.hpp, A measured in
-// density_terms.cpp): this makes the Laplacian and the gradient exact for quadratic /
-// linear fields on any complete support, the lattice and the sheared arrangements of
-// sliding particle rows included (the plain operators are off by C0 - 1, -2.6 % for
-// Wendland C2 at 2.6 dx on the lattice) and, being symmetric in i and j, keeps
-// momentum exactly conserved.
+// density_terms.cpp), which makes the Laplacian exact for quadratic fields on any
+// complete support, the sheared arrangements of sliding particle rows included; the
+// pressure gradient keeps the scalar normalisation (s_i + s_j)/2, s = tr(A)/2, of its
+// conjugate, the continuity equation (exact for linear fields on the lattice; the
+// plain operators are off by C0 - 1 there, -2.6 % for Wendland C2 at 2.6 dx). Both
+// weights are symmetric in i and j, so momentum stays exactly conserved.
 //
 // With flexible leaflets the term also gives every leaflet copy the fluid's force on
 // it, evaluated from the copy's side with the same pair term and the same operands
