@@ -31,7 +31,7 @@ namespace {
 //   b_i = -(p_b / m_i) sum_j (V_i^2 + V_j^2) F_ij r_ij
 // runs over the same pairs with the same un-normalised F_ij, so one neighbour sweep
 // (sqrt and kernel per pair) serves both; b comes out bit for bit as the separate
-// term computes it (unit test), at the cost of one sweep fewer per step.
+// term computes it (unit test), and a step needs one sweep fewer.
 template <class Kernel, bool Normalize, bool Transport>
 class SphFluid final : public PhysicsTerm {
  public:
@@ -125,9 +125,6 @@ class SphFluid final : public PhysicsTerm {
   std::vector<double> volume_;  // V = m / rho per particle [m^2 per depth]
 };
 
-}  // namespace
-
-namespace {
 std::unique_ptr<PhysicsTerm> sph_fluid(const ResolvedScene& rs, bool transport) {
   return with_kernel(rs.scene.numerics.kernel, rs.derived.support, [&](auto k) -> std::unique_ptr<PhysicsTerm> {
     return with_flag(rs.scene.numerics.gradient_normalization, [&](auto normalize) -> std::unique_ptr<PhysicsTerm> {
@@ -139,6 +136,7 @@ std::unique_ptr<PhysicsTerm> sph_fluid(const ResolvedScene& rs, bool transport) 
     });
   });
 }
+
 }  // namespace
 
 std::unique_ptr<PhysicsTerm> make_sph_fluid(const ResolvedScene& rs) { return sph_fluid(rs, false); }
