@@ -22,10 +22,10 @@ WallTraction wall_traction(const ResolvedScene& rs, const ParticleSet& ps, const
         const double dx = -dx_wf, dy = -dy_wf;  // r_f - r_w
         // Acceleration of fluid particle f due to wall particle w; the wall feels -m_f times it.
         const double F0 = k.F(std::sqrt(r2));
-        const double sxx = ps.norm_xx[f] + ps.norm_xx[w], syy = ps.norm_yy[f] + ps.norm_yy[w];
-        const double Fp = normalize ? F0 * pair_scalar_normalisation(sxx, syy) : F0;
-        const double Fv = normalize ? F0 * pair_normalisation(sxx, ps.norm_xy[f] + ps.norm_xy[w], syy, dx, dy, r2) : F0;
-        const auto a = pair_momentum(Fp, Fv, dx, dy, ps.p[f] / (ps.rho[f] * ps.rho[f]),
+        const NormalisedPair F =
+            normalize ? normalised_pair(F0, ps.norm_xx.data(), ps.norm_xy.data(), ps.norm_yy.data(), f, w, dx, dy, r2)
+                      : NormalisedPair{F0, F0};
+        const auto a = pair_momentum(F.Fp, F.Fv, dx, dy, ps.p[f] / (ps.rho[f] * ps.rho[f]),
                                      ps.p[w] / (ps.rho[w] * ps.rho[w]), ps.m[w], 2.0 * mu / ps.rho[f],
                                      ps.m[w] / ps.rho[w], ps.ux[f] - ps.ux[w], ps.uy[f] - ps.uy[w]);
         fx -= ps.m[f] * a.ax;

@@ -32,6 +32,7 @@
 // A would not be positive definite (a pair weight phi <= 0 would make viscosity
 // anti-dissipative), the isotropic A = I / C_i with C_i = tr(M_i) / 2 is used.
 #include <cmath>
+#include <cstddef>
 
 namespace dmhs {
 
@@ -86,6 +87,17 @@ inline double pair_scalar_normalisation(double sxx, double syy) { return 0.25 * 
 /// sums S = A_i + A_j of the two tensors' components.
 inline double pair_normalisation(double sxx, double sxy, double syy, double dx, double dy, double r2) {
   return 0.5 * (sxx * dx * dx + 2.0 * sxy * dx * dy + syy * dy * dy) / r2;
+}
+
+/// F_ij = W'(r)/r of pair (i, j) as normalised for the pressure gradient / continuity
+/// (Fp, scalar) and for the Laplacian (Fv, tensor), from the particles' tensors A.
+struct NormalisedPair {
+  double Fp, Fv;
+};
+inline NormalisedPair normalised_pair(double F0, const double* Axx, const double* Axy, const double* Ayy,
+                                      std::size_t i, std::size_t j, double dx, double dy, double r2) {
+  const double sxx = Axx[i] + Axx[j], syy = Ayy[i] + Ayy[j];
+  return {F0 * pair_scalar_normalisation(sxx, syy), F0 * pair_normalisation(sxx, Axy[i] + Axy[j], syy, dx, dy, r2)};
 }
 
 }  // namespace dmhs

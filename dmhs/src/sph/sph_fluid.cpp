@@ -63,7 +63,7 @@ class SphFluid final : public PhysicsTerm {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       if (ps.phase[i] != Phase::fluid) continue;
-      const double Axxi = Axx[i], Axyi = Axy[i], Ayyi = Ayy[i], uxi = ux[i], uyi = uy[i];
+      const double uxi = ux[i], uyi = uy[i];
       const double p_rho2_i = P[i], visc_i = 2.0 * mu_ / rho[i], Vi2 = V[i] * V[i];
       double ax = 0, ay = 0, bx = 0, by = 0;
       for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
@@ -73,13 +73,9 @@ class SphFluid final : public PhysicsTerm {
           bx -= wF * dx;
           by -= wF * dy;
         }
-        double Fp = F0, Fv = F0;
-        if constexpr (Normalize) {
-          const double sxx = Axxi + Axx[j], syy = Ayyi + Ayy[j];
-          Fp = F0 * pair_scalar_normalisation(sxx, syy);
-          Fv = F0 * pair_normalisation(sxx, Axyi + Axy[j], syy, dx, dy, r2);
-        }
-        const auto a = pair_momentum(Fp, Fv, dx, dy, p_rho2_i, P[j], m[j], visc_i, V[j], uxi - ux[j], uyi - uy[j]);
+        NormalisedPair F{F0, F0};
+        if constexpr (Normalize) F = normalised_pair(F0, Axx, Axy, Ayy, i, j, dx, dy, r2);
+        const auto a = pair_momentum(F.Fp, F.Fv, dx, dy, p_rho2_i, P[j], m[j], visc_i, V[j], uxi - ux[j], uyi - uy[j]);
         ax += a.ax;
         ay += a.ay;
       });
@@ -100,13 +96,9 @@ class SphFluid final : public PhysicsTerm {
         // The fluid particle's pair term with the copy, as the fluid loop computes it
         // (r_f - r_w = -(dx, dy)).
         const double F0 = k_.F(std::sqrt(r2));
-        double Fp = F0, Fv = F0;
-        if constexpr (Normalize) {
-          const double sxx = Axx[f] + Axx[w], syy = Ayy[f] + Ayy[w];
-          Fp = F0 * pair_scalar_normalisation(sxx, syy);
-          Fv = F0 * pair_normalisation(sxx, Axy[f] + Axy[w], syy, -dx, -dy, r2);
-        }
-        const auto a = pair_momentum(Fp, Fv, -dx, -dy, P[f], p_rho2_w, m[w], 2.0 * mu_ / rho[f], V[w], ux[f] - ux[w],
+        NormalisedPair F{F0, F0};
+        if constexpr (Normalize) F = normalised_pair(F0, Axx, Axy, Ayy, f, w, -dx, -dy, r2);
+        const auto a = pair_momentum(F.Fp, F.Fv, -dx, -dy, P[f], p_rho2_w, m[w], 2.0 * mu_ / rho[f], V[w], ux[f] - ux[w],
                                      uy[f] - uy[w]);
         fx -= m[f] * a.ax;
         fy -= m[f] * a.ay;
