@@ -8,6 +8,11 @@ Reads DIR/comparison.vtu and DIR/comparison.json and writes, into DIR (or --out)
   profiles.png      u(y) from both at the profile stations (the cells whose centroid
                     lies within half a cell width, sqrt(area)/2, of the station line,
                     the comparator's rule);
+  wall_shear.png    the wall shear stress along the upper leaflet's axis-side face and
+                    along the upper wall against x (DIR/wall_shear.vtp): the mesh's, raw
+                    and averaged over the comparator's filter width, and the particles'
+                    (MLS-extrapolated field averaged the same way, and the traction of the
+                    walls' viscous force where the snapshots carry it);
 each panel with labelled units. The cells are drawn as their x-y polygons.
 
 Example:
@@ -127,7 +132,48 @@ def main():
         fig.tight_layout()
         fig.savefig(os.path.join(out, "profiles.png"), dpi=110)
         plt.close(fig)
-    print(f"comparison_figures: velocity.png, shear_stress.png{', profiles.png' if stations else ''} in {out}")
+    wrote = ["velocity.png", "shear_stress.png"] + (["profiles.png"] if stations else [])
+    if wall_shear_figure(a.dir, os.path.join(out, "wall_shear.png"), label):
+        wrote.append("wall_shear.png")
+    print(f"comparison_figures: {', '.join(wrote)} in {out}")
+
+
+def wall_shear_figure(comp_dir, path, label):
+    """Wall shear stress along the upper leaflet (axis-side face) and the upper wall."""
+    vtp = os.path.join(comp_dir, "wall_shear.vtp")
+    if not os.path.exists(vtp):
+        return False
+    r = vtk.vtkXMLPolyDataReader()
+    r.SetFileName(vtp)
+    r.Update()
+    pd = r.GetOutput()
+    xy = vtk_to_numpy(pd.GetPoints().GetData())[:, :2]
+    arr = {pd.GetPointData().GetArrayName(i): vtk_to_numpy(pd.GetPointData().GetArray(i))
+           for i in range(pd.GetPointData().GetNumberOfArrays())}
+    n = arr["normal"]
+    panels = [("upper leaflet, axis-side face", (arr["patch"] == 1) & (xy[:, 1] > 0) & (n[:, 1] < -0.9)),
+              ("upper wall", (arr["patch"] == 0) & (xy[:, 1] > 0))]
+    panels = [(t, k) for t, k in panels if k.any()]
+    if not panels:
+        return False
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.2 * len(panels), 3.8))
+    for ax, (title, k) in zip(np.atleast_1d(axes), panels):
+        order = np.argsort(xy[k, 0])
+        x = xy[k, 0][order]
+        ax.plot(x, arr["mesh"][k][order], "-", color="0.6", lw=1, label="mesh (OpenFOAM), per face")
+        ax.plot(x, arr["mesh_filtered"][k][order], "k-", lw=1.5, label="mesh, averaged")
+        ax.plot(x, arr["particle_mls_filtered"][k][order], "--", color="C0", label="particles: MLS field, averaged")
+        if "particle_traction" in arr:
+            ax.plot(x, arr["particle_traction"][k][order], "-", color="C1", label="particles: traction, averaged")
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("wall shear stress [Pa]")
+    np.atleast_1d(axes)[0].legend(fontsize=7)
+    fig.suptitle(f"wall shear stress ({label})", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
 
 
 if __name__ == "__main__":

@@ -87,7 +87,8 @@ def comparison_section(case, comp_dir, out_dir, checks):
               f"&le; {c['max']:g}" if c.get("max") is not None else f"&ge; {c['min']:g}",
               '<b class="pass">pass</b>' if c["passed"] else '<b class="fail">FAIL</b>'] for c in mine]))
     for png, alt in [("velocity.png", "velocity magnitude and vectors"), ("shear_stress.png", "shear stress"),
-                     ("profiles.png", "velocity profiles at the stations")]:
+                     ("profiles.png", "velocity profiles at the stations"),
+                     ("wall_shear.png", "wall shear stress along the upper leaflet and wall")]:
         if (fig_dir / png).exists():
             parts.append(f"<h3>{alt}</h3>" + embed(fig_dir / png, alt))
     rows = []
@@ -103,19 +104,26 @@ def comparison_section(case, comp_dir, out_dir, checks):
     for patch, w in ws.items():
         if "errors" not in w:
             continue
+        l2 = {"raw": (w.get("errors") or {}).get("rel_l2"), "traction": (w.get("traction_errors") or {}).get("rel_l2")}
         for side in ("upper", "lower"):
-            for kind in ("raw", "filtered"):
-                q = w[side][kind]
+            for kind in ("raw", "filtered", "traction"):
+                q = w[side].get(kind)
+                if q is None:
+                    continue
                 pp, mp = q.get("particle_peak") or {}, q.get("mesh_peak") or {}
                 rows.append([fmt(patch), side, kind, fmt(pp.get("value_pa")), fmt(pp.get("at_m")),
                              fmt(mp.get("value_pa")), fmt(mp.get("at_m")), fmt(q.get("peak_rel_difference")),
-                             fmt(q.get("peak_distance_m")), fmt(w["errors"]["rel_l2"])])
+                             fmt(q.get("peak_distance_m")), fmt(l2.get(kind))])
     if rows:
         width = next((w.get("filter_width_m") for w in ws.values() if "filter_width_m" in w), None)
-        parts.append("<h3>Wall shear stress on the walls and leaflets</h3><p>Particles: their shear stress "
-                     "extrapolated to each boundary face by first-order MLS from the fluid on the face's side; "
-                     "mesh: |wallShearStress|. Raw peaks sit on corners where the wall shear stress is singular "
-                     f"(resolution-dependent); 'filtered' averages over {fmt(width)} m along the boundary.</p>" +
+        parts.append("<h3>Wall shear stress on the walls and leaflets</h3><p>Mesh: |wallShearStress| of each "
+                     "boundary face. Particles, 'raw' and 'filtered': their shear stress mu sqrt(2 S:S) "
+                     "extrapolated to each face by first-order MLS from the fluid on the face's side; "
+                     "'traction': the walls' viscous force on the fluid (the solver's own pair operator) summed "
+                     "onto the nearest faces, i.e. the momentum the fluid gives the wall, with no kernel "
+                     "smoothing of the stress. Raw peaks sit on corners where the wall shear stress is singular "
+                     f"(resolution-dependent); 'filtered' and 'traction' average over {fmt(width)} m along the "
+                     "boundary and are compared with the mesh's average over the same length.</p>" +
                      table(["patch", "side", "peak", "particle peak [Pa]", "at [m]", "mesh peak [Pa]", "at [m]",
                             "peak rel. diff.", "peak distance [m]", "rel L2 along patch"], rows))
     vc = j.get("vortex_centres") or {}
@@ -160,8 +168,10 @@ def overview_section(comparisons):
     for case, j in comparisons:
         e = j["errors"]
         lf = ((j.get("wall_shear_stress") or {}).get("leaflets") or {})
-        peaks = [lf.get(s, {}).get("filtered", {}).get("peak_rel_difference") for s in ("upper", "lower")]
-        dist = [lf.get(s, {}).get("filtered", {}).get("peak_distance_m") for s in ("upper", "lower")]
+        # the traction route where the snapshots carry the wall forces, else the filtered MLS field
+        kind = "traction" if "traction" in lf.get("upper", {}) else "filtered"
+        peaks = [lf.get(s, {}).get(kind, {}).get("peak_rel_difference") for s in ("upper", "lower")]
+        dist = [lf.get(s, {}).get(kind, {}).get("peak_distance_m") for s in ("upper", "lower")]
         pk = [p for p in peaks if p is not None]
         dk = [d for d in dist if d is not None]
         rows.append([fmt(case), fmt(j["mode"]), fmt(j["mesh_info"]["boundary"]), fmt(j["mesh_info"]["level"]),
@@ -169,13 +179,15 @@ def overview_section(comparisons):
                      fmt(e["fluid"]["velocity_magnitude"]["rel_l2"]),
                      fmt((e.get("channel") or e["fluid"])["velocity_magnitude"]["rel_l2"]),
                      fmt(e["fluid"]["shear_stress"]["rel_l2"]),
-                     fmt(max(pk, key=abs) if pk else None), fmt(max(dk) if dk else None),
+                     fmt(max(pk, key=abs) if pk else None), fmt(max(dk) if dk else None), kind,
                      fmt(j["coverage"]["fraction"])])
     return "<h2>All comparisons</h2><p>Relative errors of the particle fields against the mesh; leaflet wall " \
-        "shear stress peak averaged over one leaflet thickness (worse side).</p>" + table(
+        "shear stress peak averaged over one leaflet thickness (worse side; route: 'traction' = the walls' " \
+        "viscous force on the fluid summed along the boundary, 'filtered' = the MLS-extrapolated shear " \
+        "stress field).</p>" + table(
             ["comparison", "mode", "mesh boundary", "mesh level", "particle dx [m]", "interpolation",
              "|u| L2 fluid", "|u| L2 channel", "tau L2 fluid", "leaflet WSS peak diff.", "peak distance [m]",
-             "coverage"], rows)
+             "WSS route", "coverage"], rows)
 
 
 def runs_section(results):

@@ -19,6 +19,7 @@ dmhs_gtest(dmhs_unit_tests
   unit/test_neighbor_list.cpp
   unit/test_harmonic_fit.cpp
   unit/test_sph_terms.cpp
+  unit/test_wall_viscous_force.cpp
   unit/test_valve_geometry.cpp
   unit/test_boundary_loop.cpp
   unit/test_valve_particles.cpp
@@ -49,7 +50,7 @@ add_subdirectory(integration)
 
 # The comparator library alone (it links neither solver).
 add_executable(dmhs_compare_tests compare/test_interpolation.cpp compare/test_metrics.cpp compare/test_readers.cpp
-  compare/test_vortex_centres.cpp)
+  compare/test_vortex_centres.cpp compare/test_wall_shear.cpp)
 target_link_libraries(dmhs_compare_tests PRIVATE dmhs_compare dmhs_warnings GTest::gtest_main ${VTK_LIBRARIES})
 gtest_discover_tests(dmhs_compare_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

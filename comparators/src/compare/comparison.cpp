@@ -4,6 +4,10 @@
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
 #include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataWriter.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
@@ -191,6 +195,37 @@ vtkNew<vtkDoubleArray> cell_array(const char* name, const std::vector<double>& v
   return a;
 }
 
+// Write a VTK XML file (binary) under a temporary name, then rename it into place.
+template <class Writer, class Data>
+void write_vtk_atomic(const fs::path& target, Data* data) {
+  const fs::path tmp = target.parent_path() / fmt::format(".{}.tmp", target.filename().string());
+  vtkNew<Writer> writer;
+  writer->SetFileName(tmp.c_str());
+  writer->SetInputData(data);
+  writer->SetDataModeToBinary();
+  if (writer->Write() != 1) throw std::runtime_error("cannot write " + tmp.string());
+  fs::rename(tmp, target);
+}
+
+// wall_shear.vtp: the boundary faces' centres with both methods' wall shear stress
+// (ParaView: plot over the points, or colour the boundary).
+void write_boundary_vtp(const fs::path& target, const Samples& b) {
+  vtkNew<vtkPoints> pts;
+  for (std::size_t i = 0; i < b.size(); ++i) pts->InsertNextPoint(b.x[i], b.y[i], 0.0);
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(pts);
+  poly->GetPointData()->AddArray(cell_array("face_length_m", b.weight));
+  for (const auto& [name, f] : b.fields) {
+    std::vector<double> v = f.values;
+    if (f.components == 2) {  // as 3-vectors
+      v.clear();
+      for (std::size_t i = 0; i < b.size(); ++i) v.insert(v.end(), {f.at(i, 0), f.at(i, 1), 0.0});
+    }
+    poly->GetPointData()->AddArray(cell_array(name.c_str(), v, f.components == 2 ? 3 : 1));
+  }
+  write_vtk_atomic<vtkXMLPolyDataWriter>(target, poly.GetPointer());
+}
+
 void write_atomic_text(const fs::path& target, const std::string& text) {
   const fs::path tmp = target.parent_path() / fmt::format(".{}.tmp", target.filename().string());
   {
@@ -334,8 +369,9 @@ json run_comparison(const CompareOptions& opt) {
   } else {
     for (const auto& f : mesh_files) wall_vtus.push_back(f.file);
   }
+  Samples boundary;
   const json wall_shear = wall_shear_comparison(wall_vtus, foam.density, cells, particle_samples, io,
-                                                info.valve ? info.leaflet_thickness : 2 * info.dx);
+                                                info.valve ? info.leaflet_thickness : 2 * info.dx, info.dx, &boundary);
   json times_p = json::array(), times_m = json::array();
   for (const auto& f : particle_files) times_p.push_back(f.time);
   for (const auto& f : mesh_files) times_m.push_back(f.time);
@@ -418,17 +454,14 @@ json run_comparison(const CompareOptions& opt) {
   cd->AddArray(cell_array("region", region));  // 0 other, then vtu.region_codes_from_1
 
   fs::create_directories(opt.out);
-  const fs::path vtu = opt.out / "comparison.vtu", tmp = opt.out / ".comparison.vtu.tmp";
-  vtkNew<vtkXMLUnstructuredGridWriter> writer;
-  writer->SetFileName(tmp.c_str());
-  writer->SetInputData(grid);
-  writer->SetDataModeToBinary();
-  if (writer->Write() != 1) throw std::runtime_error("cannot write " + tmp.string());
-  fs::rename(tmp, vtu);
+  const fs::path vtu = opt.out / "comparison.vtu";
+  write_vtk_atomic<vtkXMLUnstructuredGridWriter>(vtu, grid.GetPointer());
+  if (boundary.size() > 0) write_boundary_vtp(opt.out / "wall_shear.vtp", boundary);
   json regions_legend = json::array();
   for (std::size_t k = 1; k < regions.size(); ++k)
     if (!regions[k].name.starts_with("station_")) regions_legend.push_back(regions[k].name);
   j["vtu"] = {{"file", vtu.string()}, {"region_codes_from_1", regions_legend}};
+  if (boundary.size() > 0) j["wall_shear_vtp"] = (opt.out / "wall_shear.vtp").string();
   json stations = json::array();  // upstream to downstream
   for (const auto& [name, xs] : valve_stations(info)) stations.push_back({{"name", name}, {"x_m", xs}});
   j["stations"] = stations;

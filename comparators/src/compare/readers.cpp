@@ -123,9 +123,10 @@ Samples read_particle_snapshot(const fs::path& vtp) {
   vtkDataArray* vel = array_or_throw(pd, "velocity", vtp);
   vtkDataArray* p = array_or_throw(pd, "pressure", vtp);
   vtkDataArray* tau = array_or_throw(pd, "shear_stress", vtp);
+  vtkDataArray* wall_force = pd->GetArray("wall_viscous_force");  // optional (older runs lack it)
   Samples s;
   s.time = time_value(poly->GetFieldData());
-  Field v{2, {}}, pf{1, {}}, tf{1, {}};
+  Field v{2, {}}, pf{1, {}}, tf{1, {}}, wf{2, {}};
   for (vtkIdType i = 0; i < poly->GetNumberOfPoints(); ++i) {
     if (phase->GetTuple1(i) != 0) continue;  // fluid only
     double x[3];
@@ -137,10 +138,15 @@ Samples read_particle_snapshot(const fs::path& vtp) {
     v.values.push_back(vel->GetComponent(i, 1));
     pf.values.push_back(p->GetTuple1(i));
     tf.values.push_back(tau->GetTuple1(i));
+    if (wall_force) {
+      wf.values.push_back(wall_force->GetComponent(i, 0));
+      wf.values.push_back(wall_force->GetComponent(i, 1));
+    }
   }
   s.fields["velocity"] = std::move(v);
   s.fields["pressure"] = std::move(pf);
   s.fields["shear_stress"] = std::move(tf);
+  if (wall_force) s.fields["wall_viscous_force"] = std::move(wf);
   return s;
 }
 

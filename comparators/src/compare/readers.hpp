@@ -35,7 +35,9 @@ ParticleRunInfo read_particle_run_info(const std::filesystem::path& run_dir);
 /// Snapshots of a run (particles.pvd), in time order.
 std::vector<TimedFile> read_particle_series(const std::filesystem::path& run_dir);
 
-/// Fluid particles of one snapshot: fields "velocity" (2), "pressure", "shear_stress".
+/// Fluid particles of one snapshot: fields "velocity" (2), "pressure", "shear_stress",
+/// and "wall_viscous_force" (2, the walls' viscous force on the particle [N/m]) when
+/// the snapshot has it.
 Samples read_particle_snapshot(const std::filesystem::path& vtp);
 
 /// mean_fields.vtp of a run: fields "velocity" (2, the mean), "pressure", "shear_stress"

@@ -29,6 +29,24 @@ vtkNew<vtkDoubleArray> scalar(const char* name, const std::vector<double>& v) {
   return a;
 }
 
+// Add each field as a point array (2-component fields become 3-vectors with z = 0).
+void add_point_fields(vtkPolyData* poly, const std::vector<PointField>& fields) {
+  const vtkIdType n = poly->GetNumberOfPoints();
+  for (const auto& f : fields) {
+    if (f.values.size() != static_cast<std::size_t>(n) * static_cast<std::size_t>(f.components))
+      throw std::invalid_argument(fmt::format("point field '{}' has {} values for {} points", f.name, f.values.size(), n));
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(f.name.c_str());
+    const int nc = f.components == 2 ? 3 : f.components;
+    a->SetNumberOfComponents(nc);
+    a->SetNumberOfTuples(n);
+    for (vtkIdType i = 0; i < n; ++i)
+      for (int c = 0; c < nc; ++c)
+        a->SetComponent(i, c, c < f.components ? f.values[static_cast<std::size_t>(i * f.components + c)] : 0.0);
+    poly->GetPointData()->AddArray(a);
+  }
+}
+
 void write_poly_atomic(const std::filesystem::path& path, vtkPolyData* poly) {
   const auto tmp = temporary_path_for(path);
   vtkNew<vtkXMLPolyDataWriter> w;
@@ -45,7 +63,8 @@ void write_poly_atomic(const std::filesystem::path& path, vtkPolyData* poly) {
 
 }  // namespace
 
-void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& ps, double time) {
+void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& ps, double time,
+                         const std::vector<PointField>& extra) {
   const auto n = static_cast<vtkIdType>(ps.size());
   vtkNew<vtkPoints> pts;
   pts->SetDataTypeToDouble();
@@ -82,6 +101,7 @@ void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& p
   }
   pd->AddArray(phase);
   pd->AddArray(id);
+  add_point_fields(poly, extra);
   vtkNew<vtkDoubleArray> t;
   t->SetName("TimeValue");
   t->InsertNextValue(time);
@@ -105,19 +125,7 @@ void write_points_vtp(const std::filesystem::path& path, const std::vector<doubl
   vtkNew<vtkPolyData> poly;
   poly->SetPoints(pts);
   poly->SetVerts(verts);
-  for (const auto& f : fields) {
-    if (f.values.size() != static_cast<std::size_t>(n) * static_cast<std::size_t>(f.components))
-      throw std::invalid_argument(fmt::format("point field '{}' has {} values for {} points", f.name, f.values.size(), n));
-    vtkNew<vtkDoubleArray> a;
-    a->SetName(f.name.c_str());
-    const int nc = f.components == 2 ? 3 : f.components;
-    a->SetNumberOfComponents(nc);
-    a->SetNumberOfTuples(n);
-    for (vtkIdType i = 0; i < n; ++i)
-      for (int c = 0; c < nc; ++c)
-        a->SetComponent(i, c, c < f.components ? f.values[static_cast<std::size_t>(i * f.components + c)] : 0.0);
-    poly->GetPointData()->AddArray(a);
-  }
+  add_point_fields(poly, fields);
   vtkNew<vtkDoubleArray> t;
   t->SetName("TimeValue");
   t->InsertNextValue(time);

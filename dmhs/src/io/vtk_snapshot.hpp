@@ -10,16 +10,18 @@
 
 namespace dmhs {
 
-/// Write all particles (fluid and walls) with velocity, density, pressure, shear
-/// stress, mass, phase and id as point data; atomic.
-void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& ps, double time);
-
 /// A named per-point field: 1 component (scalar) or 3 (vector, z = 0 in 2D).
 struct PointField {
   std::string name;
   int components = 1;
   std::vector<double> values;  // size = points * components
 };
+
+/// Write all particles (fluid and walls) with velocity, density, pressure, shear
+/// stress, mass, phase and id as point data, plus the `extra` per-particle fields;
+/// atomic.
+void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& ps, double time,
+                         const std::vector<PointField>& extra = {});
 
 /// Write points (x, y, 0) with the given point fields as VTK XML PolyData; atomic.
 void write_points_vtp(const std::filesystem::path& path, const std::vector<double>& x, const std::vector<double>& y,

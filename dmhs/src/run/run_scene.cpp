@@ -13,6 +13,7 @@
 #include "analysis/flow_measures.hpp"
 #include "analysis/harmonic_fit.hpp"
 #include "analysis/shear_stress.hpp"
+#include "analysis/wall_viscous_force.hpp"
 #include "analysis/wall_traction.hpp"
 #include "core/version.hpp"
 #include "integrator/simulation.hpp"
@@ -187,14 +188,14 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
     }
     probes.add(std::move(row));
   };
-  auto write_snapshot = [&](const ParticleSet& ps, double t, const std::string& name) {
-    write_particles_vtp(out / "snapshots" / name, ps, t);
-  };
   auto take_snapshot = [&]() {
     compute_shear_stress(rs, sim.particles(), sim.neighbors());
     if (write) {
       const std::string name = fmt::format("particles_{:05d}.vtp", next_snapshot);
-      write_snapshot(sim.particles(), sim.time(), name);
+      // The walls' viscous force on each fluid particle: the comparator sums it along
+      // the boundary for a wall shear stress that is not kernel-smoothed.
+      write_particles_vtp(out / "snapshots" / name, sim.particles(), sim.time(),
+                          {{"wall_viscous_force", 2, wall_viscous_force(rs, sim.particles(), sim.neighbors())}});
       pvd.add(sim.time(), "snapshots/" + name);
       // The probe series so far, so that a long run can be followed (and is not lost
       // if it is killed); rewritten atomically, complete again at the end.
