@@ -122,7 +122,9 @@ set_tests_properties(cli_check_prints_membrane_groups_and_substeps PROPERTIES LA
 # about 5 minutes each on 2 threads), checked on leaflets.csv
 # (check_valve_outcome.py): intermediate opens, closes and is not reversed; soft is
 # reversed by the backflow; hard does not open fully (the paper's other half, its
-# tips sliding past each other, is not reproduced: they meet symmetrically).
+# tips sliding past each other, is not reproduced with d = 1 mm: they meet
+# symmetrically; at the same N_R it appears in a narrow band of F around 8e-4 N m,
+# d = 0.775 mm: README, "Where the paper's hard outcome lives").
 set(OUTCOME ${CMAKE_CURRENT_SOURCE_DIR}/run_valve_outcome.sh)
 add_test(NAME valve_intermediate_opens_and_closes COMMAND ${OUTCOME} ${DMHS_BIN}
   ${CMAKE_SOURCE_DIR}/reference_cases/valve_intermediate.toml ${OUT}/valve_intermediate_outcome opens closes not_reversed)

@@ -2,6 +2,7 @@
 // valve runs' time averages.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -184,4 +185,57 @@ TEST(PointSampler, ShepardInterpolationIsExactForLinearFieldsInsideALattice) {
     EXPECT_NEAR(f.p[k], 5 * y, 5 * tol) << k;
     EXPECT_NEAR(f.weight[k], 1.0, 0.02);  // partition of unity to the kernel's lattice error
   }
+}
+
+TEST(PointSampler, LinearOrderIsExactForLinearFieldsNextToAWallOnIrregularParticles) {
+  // Jittered particles (seeded) over 0 < y < 10 dx, nothing below y = 0 (a wall):
+  // at points in the first rows the support is one-sided. The first-order (MLS)
+  // sampler reproduces u = 2 + 3x - y, v = 4y, p = 5y + x there to round-off;
+  // Shepard, zeroth order, is off by |grad f| times the weighted centroid's offset,
+  // a sizeable fraction of dx (it must be, or the test would not see the order).
+  const double dx = 0.001, L = 0.02;
+  std::mt19937_64 gen(11);
+  std::uniform_real_distribution<double> jit(-0.3 * dx, 0.3 * dx);
+  ParticleSet ps;
+  for (int j = 0; j < 10; ++j)
+    for (int i = 0; i < 20; ++i) {
+      const std::size_t k = ps.size();
+      ps.resize(k + 1);
+      ps.x[k] = (i + 0.5) * dx + jit(gen);
+      ps.y[k] = std::max(0.05 * dx, (j + 0.5) * dx + jit(gen));
+      ps.m[k] = 1000 * dx * dx;
+      ps.rho[k] = 1000 * (1 + 0.2 * jit(gen) / dx);
+      ps.vx[k] = 2 + 3 * ps.x[k] - ps.y[k];
+      ps.vy[k] = 4 * ps.y[k];
+      ps.p[k] = 5 * ps.y[k] + ps.x[k];
+      ps.phase[k] = Phase::fluid;
+    }
+  const std::vector<double> xs{0.0093, 0.0102, 0.0111, 0.0087}, ys{0.0001, 0.0004, 0.0012, 0.0050};
+  const PointSampler lin(xs, ys, L, 2.6 * dx, SamplingOrder::linear), shep(xs, ys, L, 2.6 * dx);
+  const auto f = lin.sample(ps), g = shep.sample(ps);
+  EXPECT_EQ(f.shepard_fallbacks, 0);
+  double shepard_worst = 0;
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    const double x = xs[k], y = ys[k];
+    EXPECT_NEAR(f.u[k], 2 + 3 * x - y, 1e-12) << k;
+    EXPECT_NEAR(f.v[k], 4 * y, 1e-12) << k;
+    EXPECT_NEAR(f.p[k], 5 * y + x, 1e-12) << k;
+    EXPECT_EQ(f.weight[k], g.weight[k]);  // the same kernel sum either way
+    shepard_worst = std::max(shepard_worst, std::abs(g.v[k] - 4 * y));
+  }
+  EXPECT_GT(shepard_worst, 4 * 0.1 * dx);  // next to the wall: centroid offset > dx / 10
+  // A support with fluid on one line only cannot fix a gradient across it: Shepard.
+  ParticleSet line;
+  for (int i = 0; i < 20; ++i) {
+    line.resize(static_cast<std::size_t>(i) + 1);
+    line.x[i] = (i + 0.5) * dx;
+    line.y[i] = 0.5 * dx;
+    line.m[i] = 1000 * dx * dx;
+    line.rho[i] = 1000;
+    line.vx[i] = 1.0;
+    line.phase[i] = Phase::fluid;
+  }
+  const auto h = PointSampler({0.01}, {0.0015}, L, 2.6 * dx, SamplingOrder::linear).sample(line);
+  EXPECT_EQ(h.shepard_fallbacks, 1);
+  EXPECT_NEAR(h.u[0], 1.0, 1e-12);
 }

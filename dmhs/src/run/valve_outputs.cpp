@@ -28,7 +28,7 @@ PointSampler probe_points(const ResolvedScene& rs, const ValveGeometry& g, std::
       x.push_back(xs);
       y.push_back(-Z + (static_cast<double>(j) + 0.5) * 2.0 * Z / static_cast<double>(section_points));
     }
-  return PointSampler(std::move(x), std::move(y), rs.derived.length, rs.derived.support);
+  return PointSampler(std::move(x), std::move(y), rs.derived.length, rs.derived.support, SamplingOrder::linear);
 }
 
 PointSampler fluid_sites(const ResolvedScene& rs, const ParticleSet& ps) {
@@ -38,7 +38,7 @@ PointSampler fluid_sites(const ResolvedScene& rs, const ParticleSet& ps) {
       x.push_back(ps.x[i]);
       y.push_back(ps.y[i]);
     }
-  return PointSampler(std::move(x), std::move(y), rs.derived.length, rs.derived.support);
+  return PointSampler(std::move(x), std::move(y), rs.derived.length, rs.derived.support, SamplingOrder::linear);
 }
 
 }  // namespace
@@ -153,6 +153,7 @@ void ValveOutputs::update(Simulation& sim, const ProbeTable& probes) {
     svv_[i] += f.v[i] * f.v[i];
     sw_[i] += f.weight[i];
   }
+  fallbacks_ += f.shepard_fallbacks;
   ++samples_;
   next_sample_ += rs_.derived.average_interval;
   if (t >= start_ + a.window - eps) done_ = true;
@@ -162,7 +163,7 @@ nlohmann::json ValveOutputs::state() const {
   return {{"started", started_}, {"done", done_},          {"start", start_}, {"next_sample", next_sample_},
           {"steady_time", steady_time_}, {"steady_changes", steady_changes_},
           {"steady_significance", steady_significance_}, {"passing_since", passing_since_},
-          {"samples", samples_},
+          {"samples", samples_}, {"shepard_fallbacks", fallbacks_},
           {"su", su_},           {"sv", sv_},              {"sp", sp_},       {"st", st_},
           {"suu", suu_},         {"svv", svv_},            {"sw", sw_}};
 }
@@ -177,6 +178,7 @@ void ValveOutputs::restore(const nlohmann::json& j) {
   steady_significance_ = j.value("steady_significance", std::vector<double>{});
   passing_since_ = j.value("passing_since", -1.0);
   samples_ = j.at("samples");
+  fallbacks_ = j.value("shepard_fallbacks", 0LL);  // (checkpoints written before it had none)
   su_ = j.at("su").get<std::vector<double>>();
   sv_ = j.at("sv").get<std::vector<double>>();
   sp_ = j.at("sp").get<std::vector<double>>();
@@ -236,7 +238,9 @@ nlohmann::json ValveOutputs::metrics(const ProbeTable& probes) const {
                  {"window_s", d.steady_window},
                  {"tolerance", s.averaging.steady_tolerance}};
   m["averaging"] = {{"enabled", enabled_}, {"started", started_}, {"complete", done_},
-                    {"start_s", started_ ? start_ : -1.0}, {"window_s", s.averaging.window}, {"samples", samples_}};
+                    {"start_s", started_ ? start_ : -1.0}, {"window_s", s.averaging.window}, {"samples", samples_},
+                    {"sampling", "first-order moving least squares at the fixed points (analysis/point_sampler.hpp)"},
+                    {"shepard_fallbacks", fallbacks_}};
   double flux_dev = 0;
   const double flux = mean_of("flux_velocity_m_per_s", &flux_dev, U);
   m["flux_velocity"] = {{"target_m_per_s", U},

@@ -1,7 +1,7 @@
 #pragma once
 // What a valve run measures beyond the channel probes:
 //  * probes at fixed points: just downstream of each leaflet tip and at the chamber
-//    centre (Shepard-interpolated u, v, p);
+//    centre (first-order MLS-interpolated u, v, p, analysis/point_sampler.hpp);
 //  * pressure drops: the driving drop rho0 g Lx the body force supplies per period
 //    (in a periodic domain it replaces the mean pressure gradient), and the drop
 //    between a section one half-width upstream of the chamber and one downstream,
@@ -11,7 +11,8 @@
 //  * statistical steadiness (analysis/steadiness.hpp) of the kinetic energy, the
 //    kinetic energy in the chamber caps (the slowest part) and the driving body
 //    force, then an Eulerian time average over the scene's window of
-//    velocity, pressure and shear stress at the initial fluid lattice sites, with
+//    velocity, pressure and shear stress at the initial fluid lattice sites (first-order
+//    MLS sampling, Shepard only where a support is degenerate), with
 //    the rms velocity fluctuations (mean_fields.vtp).
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -60,6 +61,7 @@ class ValveOutputs {
   std::vector<double> steady_significance_;  // change / sqrt(SE_1^2 + SE_2^2) per signal
   double passing_since_ = -1;                // time since which the test has held [s], -1: not holding
   long long samples_ = 0;
+  long long fallbacks_ = 0;  // mean-field points sampled by Shepard (degenerate support), summed over samples
   std::vector<double> su_, sv_, sp_, st_, suu_, svv_, sw_;
 };
 
