@@ -21,15 +21,30 @@ using json = nlohmann::json;
 
 namespace {
 
+// A point locator over the samples' positions (z = 0); it keeps its data set alive.
+struct Locator {
+  vtkNew<vtkPolyData> poly;
+  vtkNew<vtkStaticPointLocator> loc;
+  explicit Locator(const Samples& s) {
+    vtkNew<vtkPoints> pts;
+    for (std::size_t i = 0; i < s.size(); ++i) pts->InsertNextPoint(s.x[i], s.y[i], 0.0);
+    poly->SetPoints(pts);
+    loc->SetDataSet(poly);
+    loc->BuildLocator();
+  }
+  vtkStaticPointLocator* operator->() { return loc.GetPointer(); }
+};
+
+// Faces i and k lie in one window of `width` along the boundary: the same side of the
+// axis y = 0 and centres within width/2.
+bool in_window(const Samples& faces, std::size_t i, std::size_t k, double width) {
+  return faces.y[i] * faces.y[k] > 0 &&
+         std::hypot(faces.x[i] - faces.x[k], faces.y[i] - faces.y[k]) <= 0.5 * width;
+}
+
 // Flip each face normal to point into the fluid: towards the nearest cell centroid.
 void orient_into_fluid(Samples& faces, const Samples& cells) {
-  vtkNew<vtkPoints> pts;
-  for (std::size_t i = 0; i < cells.size(); ++i) pts->InsertNextPoint(cells.x[i], cells.y[i], 0.0);
-  vtkNew<vtkPolyData> poly;
-  poly->SetPoints(pts);
-  vtkNew<vtkStaticPointLocator> loc;
-  loc->SetDataSet(poly);
-  loc->BuildLocator();
+  Locator loc(cells);
   Field& n = faces.fields.at("normal");
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const double at[3] = {faces.x[f], faces.y[f], 0.0};
@@ -61,8 +76,7 @@ std::vector<double> filtered(const std::vector<double>& v, const Samples& faces,
     double s = 0, w = 0;
     bool all = true;
     for (std::size_t k = 0; k < v.size(); ++k) {
-      if (faces.y[i] * faces.y[k] <= 0 || std::hypot(faces.x[i] - faces.x[k], faces.y[i] - faces.y[k]) > 0.5 * width)
-        continue;
+      if (!in_window(faces, i, k, width)) continue;
       if (std::isnan(v[k])) all = false;
       s += faces.weight[k] * v[k];
       w += faces.weight[k];
@@ -92,13 +106,7 @@ FaceTraction traction_on_faces(const Samples& faces, const std::vector<Samples>&
   FaceTraction t;
   for (const Samples& p : particle_samples)
     if (!p.fields.count("wall_viscous_force")) return t;
-  vtkNew<vtkPoints> pts;
-  for (std::size_t i = 0; i < faces.size(); ++i) pts->InsertNextPoint(faces.x[i], faces.y[i], 0.0);
-  vtkNew<vtkPolyData> poly;
-  poly->SetPoints(pts);
-  vtkNew<vtkStaticPointLocator> loc;
-  loc->SetDataSet(poly);
-  loc->BuildLocator();
+  Locator loc(faces);
   const Field& n = faces.field("normal");
   t.force.assign(faces.size(), 0.0);
   t.hits.assign(faces.size(), 0);
@@ -145,8 +153,7 @@ std::vector<double> windowed_traction(const std::vector<double>& force, const st
     double s = 0, w = 0;
     int h = 0;
     for (std::size_t k = 0; k < force.size(); ++k) {
-      if (faces.y[i] * faces.y[k] <= 0 || std::hypot(faces.x[i] - faces.x[k], faces.y[i] - faces.y[k]) > 0.5 * width)
-        continue;
+      if (!in_window(faces, i, k, width)) continue;
       s += force[k];
       w += faces.weight[k];
       h += hits[k];
