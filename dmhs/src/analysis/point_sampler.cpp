@@ -74,6 +74,7 @@ SampledFields PointSampler::sample(const ParticleSet& ps) const {
   f.weight.assign(n, 0.0);
   const double rc2 = support_ * support_, L = length_;
   const bool linear = order_ == SamplingOrder::linear;
+  const int moments = linear ? 3 : 1;  // Shepard needs only the zeroth moments
   long long fallbacks = 0;
 #pragma omp parallel for schedule(static) reduction(+ : fallbacks)
   for (std::size_t s = 0; s < n; ++s) {
@@ -97,8 +98,8 @@ SampledFields PointSampler::sample(const ParticleSet& ps) const {
           const double w = ps.m[j] / ps.rho[j] * k.W(std::sqrt(r2));
           const double q[3] = {1.0, dx / h, dy / h};
           const double fj[4] = {ps.vx[j], ps.vy[j], ps.p[j], ps.tau[j]};
-          for (int a = 0; a < 3; ++a) {
-            for (int c = 0; c < 3; ++c) M[a][c] += w * q[a] * q[c];
+          for (int a = 0; a < moments; ++a) {
+            for (int c = 0; c < moments; ++c) M[a][c] += w * q[a] * q[c];
             for (int g = 0; g < 4; ++g) b[g][a] += w * q[a] * fj[g];
           }
         }
