@@ -62,31 +62,58 @@ TEST(ValveParticles, FirstWallLayerLiesHalfASpacingBehindTheExportedCurves) {
 // The first wall layer is the one that stops the fluid. At 100 across the seam where
 // a root fillet meets the chamber arc had a hole in it (first-layer neighbours 1.6 dx
 // apart, the nearest wall particles 0.79 dx from its centre, 0.44 dx behind the arc),
-// and at 0.9 m/s a fluid particle went through it within 200 steps. Walk the chamber
-// circle 0.45 dx behind its surface, wherever that is wall, and require a wall particle
-// within 0.75 dx of every point.
-TEST(ValveParticles, FirstWallLayerHasNoHolesAlongTheChamberAtLevelTwo) {
-  const double dxf = 0.025 / 100;
-  const ParticleSet ps = make_valve_particles(g, dxf, layers, 2.6 * dxf, 1056.0);
+// and at 0.9 m/s a fluid particle went through it within 200 steps; at 110 and 120
+// across the same seam (the fillet's tangent point T2 on the chamber circle) kept a
+// hole of 1.67 dx (nearest wall particle 0.83 dx from its centre) after the gap
+// filling, and at 0.2 m/s a fluid particle went 0.25 dx into the wall there within
+// 200 steps. Walk the chamber circle and both fillet arcs 0.45 dx behind their
+// surface, wherever that is wall, and return the largest distance from such a point
+// to the nearest wall particle [m] (with where it is).
+struct LayerGap {
+  double distance = 0;
+  Vec2 at;
+  int checked = 0;
+};
+LayerGap first_layer_gap(const ValveGeometry& geo, const ParticleSet& ps, double dxf) {
   std::vector<Vec2> walls;
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.phase[i] == Phase::wall && ps.face[i] == 0) walls.push_back({ps.x[i], ps.y[i]});
-  const double r = g.spec().chamber_radius + 0.45 * dxf;
-  int checked = 0;
-  double worst = 0, worst_angle = 0;
+  LayerGap gap;
+  auto probe = [&](double x, double y) {
+    const auto q = geo.query(x, y);
+    if (q.region != Region::wall || q.distance < -0.5 * dxf) return;  // behind the first layer only
+    if (geo.leaflet_distance(0, x, y) < 0.5 * dxf || geo.leaflet_distance(1, x, y) < 0.5 * dxf) return;
+    double nearest = 1.0;
+    for (const Vec2& w : walls) nearest = std::min(nearest, std::hypot(w.x - geo.wrap_x(x), w.y - y));
+    ++gap.checked;
+    if (nearest > gap.distance) gap.distance = nearest, gap.at = {x, y};
+  };
+  const double r = geo.spec().chamber_radius + 0.45 * dxf;
   for (int k = 0; k < 20000; ++k) {
     const double phi = 2 * std::numbers::pi * k / 20000;
-    const double x = g.chamber_x() + r * std::cos(phi), y = r * std::sin(phi);
-    const auto q = g.query(x, y);
-    if (q.region != Region::wall || q.distance < -0.5 * dxf) continue;  // behind the arc's first layer only
-    double nearest = 1.0;
-    for (const Vec2& w : walls) nearest = std::min(nearest, std::hypot(w.x - x, w.y - y));
-    ++checked;
-    if (nearest > worst) worst = nearest, worst_angle = phi;
+    probe(geo.chamber_x() + r * std::cos(phi), r * std::sin(phi));
   }
-  EXPECT_GT(checked, 5000);
-  EXPECT_LE(worst, 0.75 * dxf) << "largest gap " << worst / dxf << " dx at " << worst_angle * 180 / std::numbers::pi
-                               << " deg";
+  const double rf = geo.spec().root_fillet_radius + 0.45 * dxf;
+  for (int f = 0; f < 2; ++f)
+    for (int k = 0; k < 4000; ++k) {
+      const double phi = 2 * std::numbers::pi * k / 4000;
+      probe(geo.fillet_centre(f).x + rf * std::cos(phi), geo.fillet_centre(f).y + rf * std::sin(phi));
+    }
+  return gap;
+}
+
+TEST(ValveParticles, FirstWallLayerHasNoHolesAlongTheChamberAndTheFillets) {
+  for (int across : {50, 100, 110, 120, 125}) {
+    const double dxf = 0.025 / across;
+    ValveSpec spec;
+    spec.length = static_cast<double>(std::lround(spec.length / dxf)) * dxf;  // whole columns, as resolve does
+    const ValveGeometry geo{spec};
+    const ParticleSet ps = make_valve_particles(geo, dxf, layers, 2.6 * dxf, 1056.0);
+    const LayerGap gap = first_layer_gap(geo, ps, dxf);
+    EXPECT_GT(gap.checked, 5000) << across << " across";
+    EXPECT_LE(gap.distance, 0.75 * dxf) << across << " across: largest gap " << gap.distance / dxf << " dx at ("
+                                        << gap.at.x * 1e3 << ", " << gap.at.y * 1e3 << ") mm";
+  }
 }
 
 TEST(ValveParticles, LeafletFaceCopiesLieTheirDepthBehindTheExportedOutline) {

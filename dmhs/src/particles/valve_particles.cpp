@@ -64,7 +64,15 @@ struct ProbeGrid {
         const double x = xc - R + i * step, y = -R + j * step;
         if (keep(x, y)) at.push_back({g.wrap_x(x), y});
       }
-    grid = CellGrid(g.spec().length, -R, R, reach);
+    bucket(g, R);
+  }
+  /// Given probe points (x in [0, Lx), |y| <= R + margin).
+  ProbeGrid(const ValveGeometry& g, std::vector<Vec2> points, double margin, double reach_m)
+      : at(std::move(points)), reach(reach_m) {
+    bucket(g, g.spec().chamber_radius + margin);
+  }
+  void bucket(const ValveGeometry& g, double half_height) {
+    grid = CellGrid(g.spec().length, -half_height, half_height, reach);
     cells.resize(grid.cells());
     for (std::uint32_t p = 0; p < at.size(); ++p) cells[grid.cell(at[p].x, at[p].y)].push_back(p);
   }
@@ -86,24 +94,58 @@ struct ProbeGrid {
   }
 };
 
+/// Probes on the first wall layer's own line, half a spacing behind the walls'
+/// surface: the exported wall curves (points dx/8 apart) moved dx/2 along their
+/// normal into the wall, kept where that point is wall at that depth (not at the
+/// corners, where the move lands elsewhere) and a spacing or more from the leaflets.
+std::vector<Vec2> first_layer_line(const ValveGeometry& g, double dx) {
+  std::vector<Vec2> line;
+  for (const BoundaryCurve& c : g.boundary_curves(0.125 * dx)) {
+    if (c.closed) continue;  // the leaflet outlines
+    for (std::size_t i = 1; i + 1 < c.points.size(); ++i) {
+      const Vec2 a = c.points[i - 1], p = c.points[i], b = c.points[i + 1];
+      const double tx = b.x - a.x, ty = b.y - a.y, tl = std::hypot(tx, ty);
+      if (!(tl > 0)) continue;
+      for (double sgn : {1.0, -1.0}) {  // the side of the curve the wall is on
+        const double x = p.x - sgn * 0.5 * dx * ty / tl, y = p.y + sgn * 0.5 * dx * tx / tl;
+        const auto q = g.query(x, y);
+        if (q.region != Region::wall || std::abs(q.distance + 0.5 * dx) > 0.05 * dx) continue;
+        if (g.leaflet_distance(0, x, y) < dx || g.leaflet_distance(1, x, y) < dx) continue;
+        line.push_back({g.wrap_x(x), y});
+      }
+    }
+  }
+  return line;
+}
+
 /// Close the holes the seams leave in the chamber wall (where the chamber arcs, the
 /// fillet arcs and the lattice fill meet and the sites closer than 0.75 dx to an arc
-/// were dropped) in the first wall layer, the one that stops the fluid: probes in the
-/// band 0.4 - 0.6 dx behind the wall surface; repeatedly add a wall particle at the
-/// probe farthest from every wall particle while that distance is at least 0.75 dx.
-/// Without this, at 100 across a 1.6 dx gap in the first layer at the seam between a
-/// root fillet and the chamber arc let a fluid particle into the wall within 200 steps
-/// at 0.9 m/s. Returns the insertions.
+/// were dropped) in the first wall layer, the one that stops the fluid: probes on
+/// that layer's line (first_layer_line) and in the band 0.4 - 0.6 dx behind the wall
+/// surface (dx/4 apart); repeatedly add a wall particle at the probe farthest from
+/// every wall particle while that distance is at least 0.75 dx (a hole wider than
+/// 1.5 dx). Without this, at 100 across a 1.6 dx gap in the first layer at the seam
+/// between a root fillet and the chamber arc let a fluid particle into the wall
+/// within 200 steps at 0.9 m/s. The band's probes alone missed the same seam's
+/// 1.67 dx hole at 110 and 120 across (the region farther than 0.75 dx from every
+/// wall particle there is a sliver about 0.7 x 0.15 dx, which the dx/4 grid can
+/// miss), and a fluid particle went into the wall there at 0.2 m/s. Returns the
+/// insertions.
 long long fill_wall_gaps(Builder& b, const ValveGeometry& g, double dx, int layers,
                          const std::function<bool(double, double)>& add_wall) {
   const double min_gap = 0.75 * dx;
-  const ProbeGrid probes(g, dx, layers * dx, dx, [&](double x, double y) {
-    // Behind the fluid boundary (not just behind the walls' own surface, which
-    // continues under the leaflet roots), and away from the leaflets.
-    const auto q = g.query(x, y);
-    return q.region == Region::wall && q.distance <= -0.4 * dx && q.distance >= -0.6 * dx &&
-           g.leaflet_distance(0, x, y) > 0.5 * dx && g.leaflet_distance(1, x, y) > 0.5 * dx;
-  });
+  std::vector<Vec2> points = first_layer_line(g, dx);
+  {
+    const ProbeGrid band(g, dx, layers * dx, dx, [&](double x, double y) {
+      // Behind the fluid boundary (not just behind the walls' own surface, which
+      // continues under the leaflet roots), and away from the leaflets.
+      const auto q = g.query(x, y);
+      return q.region == Region::wall && q.distance <= -0.4 * dx && q.distance >= -0.6 * dx &&
+             g.leaflet_distance(0, x, y) > 0.5 * dx && g.leaflet_distance(1, x, y) > 0.5 * dx;
+    });
+    points.insert(points.end(), band.at.begin(), band.at.end());
+  }
+  const ProbeGrid probes(g, std::move(points), layers * dx, dx);
   std::vector<double> nearest(probes.at.size(), dx);
   for (std::size_t j = 0; j < b.ps.size(); ++j)
     if (b.ps.phase[j] == Phase::wall)
