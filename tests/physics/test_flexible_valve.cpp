@@ -139,3 +139,29 @@ TEST(FlexibleValve, RestoredStateIsWatchedAfreshByTheCrossingMonitor) {
   sim.step(rs.derived.dt);
   EXPECT_EQ(sim.crossings().total(), 0) << "a restored state was judged against the faces of the start";
 }
+
+// The half sweep (neighbors/strip_sweep.hpp) with the leaflets: moving leaflet
+// copies, chain sub-steps, walls and the valve's strips of cell columns. Every sum
+// keeps its order for any thread count, so 1 and 2 threads give the same leaflet
+// series and probes to the last printed digit.
+TEST(FlexibleValve, CoupledRunIsIndependentOfThreadCount) {
+  const ResolvedScene rs = load_scene("valve_hard.toml", {"resolution.particles_across=25", "valve.leaflet_thickness=0.002",
+                                                          "run.end_time=0.02", "output.probe_interval=0.001",
+                                                          "output.snapshots=1"});
+  std::vector<std::vector<std::string>> leaflets, probes;
+  for (int threads : {1, 2}) {
+    const fs::path dir = fs::temp_directory_path() / ("dmhs_valve_threads_" + std::to_string(threads));
+    fs::remove_all(dir);
+    RunOptions o;
+    o.out_dir = dir;
+    o.threads = threads;
+    const RunResult r = run_scene(rs, o);
+    ASSERT_TRUE(r.ok) << (r.failure ? r.failure->message() : "");
+    leaflets.push_back(csv_lines(dir / "leaflets.csv"));
+    probes.push_back(csv_lines(dir / "probes.csv"));
+    fs::remove_all(dir);
+  }
+  ASSERT_GE(leaflets[0].size(), 20u);
+  EXPECT_EQ(leaflets[0], leaflets[1]);
+  EXPECT_EQ(probes[0], probes[1]);
+}
