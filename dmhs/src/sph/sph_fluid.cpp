@@ -84,7 +84,9 @@ class SphFluid final : public PhysicsTerm {
       const double uxi = ux[i], uyi = uy[i], mi = m[i], Vi = V[i];
       const double p_rho2_i = P[i], visc_i = visc[i], Vi2 = Vi * Vi;
       double axi = 0, ayi = 0, bxi = 0, byi = 0;
-      auto pair_F = [&](std::uint32_t j, double dx, double dy, double r2, double& F0) {
+      // F0 = F(r_ij) of the pair; with Transport it also adds the pair's transport term
+      // to b_i and returns its weight wF (j gets +wF r_ij), else 0.
+      auto kernel_and_transport = [&](std::uint32_t j, double dx, double dy, double r2, double& F0) {
         F0 = k_.F(std::sqrt(r2));
         if constexpr (Transport) {
           const double wF = (Vi2 + V[j] * V[j]) * F0;  // (V_i^2 + V_j^2) grad_i W_ij = wF r_ij
@@ -97,7 +99,7 @@ class SphFluid final : public PhysicsTerm {
       for_each_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
                           [&](std::uint32_t j, double dx, double dy, double r2) {
                             double F0;
-                            const double wF = pair_F(j, dx, dy, r2, F0);
+                            const double wF = kernel_and_transport(j, dx, dy, r2, F0);
                             if constexpr (Transport) {
                               bx[j] += wF * dx;
                               by[j] += wF * dy;
@@ -115,7 +117,7 @@ class SphFluid final : public PhysicsTerm {
       for_each_in_segment(ps, nl, i, nl.ahead_end(i), nl.wall_end(i), rc2,
                           [&](std::uint32_t j, double dx, double dy, double r2) {
                             double F0;
-                            pair_F(j, dx, dy, r2, F0);
+                            kernel_and_transport(j, dx, dy, r2, F0);
                             NormalisedPair F{F0, F0};
                             if constexpr (Normalize) F = normalised_pair(F0, Axx, Axy, Ayy, i, j, dx, dy, r2);
                             const auto a = pair_momentum(F.Fp, F.Fv, dx, dy, p_rho2_i, P[j], m[j], visc_i, V[j], uxi - ux[j],
