@@ -140,10 +140,9 @@ TEST(FlexibleValve, RestoredStateIsWatchedAfreshByTheCrossingMonitor) {
   EXPECT_EQ(sim.crossings().total(), 0) << "a restored state was judged against the faces of the start";
 }
 
-// The half sweep (neighbors/strip_sweep.hpp) with the leaflets: moving leaflet
-// copies, chain sub-steps, walls and the valve's strips of cell columns. Every sum
-// keeps its order for any thread count, so 1 and 2 threads give the same leaflet
-// series and probes to the last printed digit.
+// Thread-count independence with the leaflets (moving leaflet copies, chain
+// sub-steps, walls): every pair sum is accumulated per particle in its row's order,
+// so 1 and 2 threads give the same leaflet series and probes to the last printed digit.
 TEST(FlexibleValve, CoupledRunIsIndependentOfThreadCount) {
   const ResolvedScene rs = load_scene("valve_hard.toml", {"resolution.particles_across=25", "valve.leaflet_thickness=0.002",
                                                           "run.end_time=0.02", "output.probe_interval=0.001",
