@@ -6,6 +6,7 @@
 // below the fluid step, so these runs sub-cycle it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -140,9 +141,42 @@ TEST(FlexibleValve, RestoredStateIsWatchedAfreshByTheCrossingMonitor) {
   EXPECT_EQ(sim.crossings().total(), 0) << "a restored state was judged against the faces of the start";
 }
 
-// Thread-count independence with the leaflets (moving leaflet copies, chain
-// sub-steps, walls): every pair sum is accumulated per particle in its row's order,
-// so 1 and 2 threads give the same leaflet series and probes to the last printed digit.
+// The pressure level of a valve at rest. Continuity density drifts off the area the
+// particles fill (measured without the hold: the mean pressure of this scene fell from
+// 2000 Pa to 1652 Pa in 0.02 s); the volume hold keeps sum m/rho = M/rho0, so that with
+// rho = rho0 (1 + delta) the mass-weighted mean of delta is mean(delta^2) + O(delta^3),
+// and the Tait pressure p - p_b = rho0 c0^2 (delta + (gamma - 1)/2 delta^2 + ...) has the
+// mass-weighted mean rho0 c0^2 (1 + (gamma - 1)/2) mean(delta^2) <= 4 rho0 c0^2 max
+// delta^2 (gamma = 7; the factor 5 covers the cubic terms).
+TEST(FlexibleValve, ValveAtRestKeepsItsPressureLevel) {
+  const ResolvedScene rs =
+      load_scene("valve_hard.toml", {"resolution.particles_across=25", "valve.leaflet_thickness=0.002",
+                                     "forcing.peak_velocity=0.001", "run.end_time=0.02"});
+  ASSERT_TRUE(rs.derived.hold_volume);
+  ASSERT_GT(rs.derived.background_pressure, 0.0);
+  Simulation sim(rs, [](double) { return 0.0; });
+  for (long long s = 0; s < rs.derived.steps; ++s) sim.step(rs.derived.dt);
+  const ParticleSet& ps = sim.particles();
+  const double rho0 = rs.scene.fluid.density, c0 = rs.derived.sound_speed;
+  double mass = 0, volume = 0, mp = 0, worst = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.phase[i] != Phase::fluid) continue;
+    mass += ps.m[i];
+    volume += ps.m[i] / ps.rho[i];
+    mp += ps.m[i] * (ps.p[i] - rs.derived.background_pressure);
+    worst = std::max(worst, std::abs(ps.rho[i] / rho0 - 1.0));
+  }
+  EXPECT_NEAR(volume, mass / rho0, 1e-12 * volume);
+  EXPECT_GT(worst, 0.0);
+  EXPECT_LE(std::abs(mp / mass), 5.0 * rho0 * c0 * c0 * worst * worst)
+      << "mean pressure " << mp / mass + rs.derived.background_pressure << " Pa, level "
+      << rs.derived.background_pressure << " Pa, largest density deviation " << worst;
+}
+
+// The half sweep (neighbors/strip_sweep.hpp) with the leaflets: moving leaflet
+// copies, chain sub-steps, walls and the valve's strips of cell columns. Every sum
+// keeps its order for any thread count, so 1 and 2 threads give the same leaflet
+// series and probes to the last printed digit.
 TEST(FlexibleValve, CoupledRunIsIndependentOfThreadCount) {
   const ResolvedScene rs = load_scene("valve_hard.toml", {"resolution.particles_across=25", "valve.leaflet_thickness=0.002",
                                                           "run.end_time=0.02", "output.probe_interval=0.001",

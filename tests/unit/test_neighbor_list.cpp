@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <random>
+#include <map>
 #include <set>
 
 #include "neighbors/neighbor_list.hpp"
@@ -143,4 +144,59 @@ TEST(LeafletFaces, FluidSeesALeafletThroughItsNearestFace) {
   for (auto face : {LeafletFace::upper, LeafletFace::lower, LeafletFace::tip, LeafletFace::root})
     seen += dmhs::sees_leaflet_copy(frames, dmhs::leaflet_face_code(0, face), 0.013, -0.0004, period);
   EXPECT_EQ(seen, 1);
+}
+
+// The half sweep's rows (neighbor_list.hpp): every fluid-fluid pair is handled
+// exactly once, by a particle whose row lists it in the first segment; walls sit in
+// the second segment of every fluid row, the fluid that handles i in the third; and
+// a handled neighbour lies in the handler's strip or the next one (periodic), which
+// is what lets all even strips run at once. Strip count even (or 1), strips cover
+// every particle once.
+TEST(NeighborList, HalfSweepHandlesEveryFluidPairOnceWithinNeighbouringStrips) {
+  for (double L : {1.0, 0.25}) {  // 12 strips; 3 columns -> one strip
+    const double ylo = -0.5, yhi = 0.5, rc = 0.07, skin = 0.01;
+    std::mt19937_64 rng(11);
+    ParticleSet ps = random_particles(static_cast<std::size_t>(700 * L), rng, L, ylo + 1e-6, yhi - 1e-6, 6);
+    NeighborList nl(L, ylo, yhi, rc, skin);
+    ps.permute(nl.cell_order(ps));
+    nl.build(ps);
+    const int S = nl.strips();
+    EXPECT_TRUE(S == 1 || (S >= 4 && S % 2 == 0)) << S;
+    EXPECT_EQ(S == 1, L < 0.3) << S;
+    std::vector<int> strip_of(ps.size(), -1);
+    for (int s = 0; s < S; ++s)
+      for (const std::uint32_t* it = nl.strip_begin(s); it != nl.strip_end(s); ++it) {
+        ASSERT_EQ(strip_of[*it], -1) << "particle " << *it << " in two strips";
+        strip_of[*it] = s;
+      }
+    for (int s : strip_of) ASSERT_GE(s, 0);
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> handled;
+    long long fluid_pairs = 0;
+    for (std::uint32_t i = 0; i < ps.size(); ++i) {
+      const auto* nbr = nl.neighbors().data();
+      if (ps.phase[i] == Phase::wall) {
+        ASSERT_EQ(nl.ahead_end(i), nl.begin(i));
+        ASSERT_EQ(nl.wall_end(i), nl.begin(i));
+        continue;
+      }
+      ASSERT_LE(nl.begin(i), nl.ahead_end(i));
+      ASSERT_LE(nl.ahead_end(i), nl.wall_end(i));
+      ASSERT_LE(nl.wall_end(i), nl.end(i));
+      for (auto k = nl.begin(i); k < nl.ahead_end(i); ++k) {
+        const std::uint32_t j = nbr[k];
+        ASSERT_EQ(ps.phase[j], Phase::fluid);
+        ++handled[{std::min(i, j), std::max(i, j)}];
+        const int si = strip_of[i], sj = strip_of[j];
+        ASSERT_TRUE(si == sj || sj == (si + 1) % S) << "handled pair " << i << ", " << j << " in strips " << si << ", " << sj;
+      }
+      for (auto k = nl.ahead_end(i); k < nl.wall_end(i); ++k) ASSERT_EQ(ps.phase[nbr[k]], Phase::wall);
+      for (auto k = nl.wall_end(i); k < nl.end(i); ++k) {
+        ASSERT_EQ(ps.phase[nbr[k]], Phase::fluid);
+        ++fluid_pairs;  // each fluid pair is behind in exactly one of its two rows
+      }
+    }
+    EXPECT_GT(fluid_pairs, 300);
+    EXPECT_EQ(static_cast<long long>(handled.size()), fluid_pairs);
+    for (const auto& [pair, times] : handled) ASSERT_EQ(times, 1) << pair.first << ", " << pair.second;
+  }
 }

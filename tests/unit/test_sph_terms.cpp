@@ -11,6 +11,7 @@
 
 #include "integrator/simulation.hpp"
 #include "physics/physics_term.hpp"
+#include "scene/scene_error.hpp"
 #include "scene/scene_reader.hpp"
 
 using namespace dmhs;
@@ -83,6 +84,47 @@ TEST(TaitEos, MeanGaugeRemovesOnlyTheUniformLevel) {
   }
   EXPECT_GT(offset, 0.0);  // the compressed fluid had a positive absolute level
   EXPECT_NEAR(sum / n, 0.0, 1e-9 * offset);
+}
+
+TEST(VolumeHold, RestoresTheFluidVolumeAndKeepsTheDensityRatios) {
+  // A fluid whose continuity density has drifted 0.7 % low with a spatial ripple: the
+  // hold must bring sum m/rho back to M/rho0 (to round-off) with one factor for all.
+  const ResolvedScene rs = scene({"numerics.pressure_gauge=\"absolute\""});
+  ASSERT_TRUE(rs.derived.hold_volume) << "continuity with the absolute gauge holds the volume by default";
+  Simulation sim(rs, [](double) { return 0.0; });
+  ParticleSet ps = sim.particles();
+  const double rho0 = rs.scene.fluid.density;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.phase[i] == Phase::fluid) ps.rho[i] = rho0 * (0.993 + 0.002 * std::sin(ps.y[i] * 1e4 + ps.x[i] * 3e3));
+  const ParticleSet before = ps;
+  const StepContext ctx{0, rs.derived.dt, 0, 0, sim.neighbors()};
+  builtin_terms().create("volume_hold", rs)->apply(ps, ctx);
+  double volume = 0, mass = 0, ratio = 0;
+  bool first = true;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.phase[i] != Phase::fluid) {
+      EXPECT_EQ(ps.rho[i], before.rho[i]) << "wall densities are not the fluid's";
+      continue;
+    }
+    volume += ps.m[i] / ps.rho[i];
+    mass += ps.m[i];
+    if (first) ratio = ps.rho[i] / before.rho[i], first = false;
+    EXPECT_NEAR(ps.rho[i] / before.rho[i], ratio, 1e-14);  // one factor for every particle
+  }
+  EXPECT_NEAR(ratio, 1.0 / 0.993, 2e-3);  // the drift undone (the ripple averages to ~0)
+  EXPECT_NEAR(volume, mass / rho0, 1e-13 * volume);
+}
+
+TEST(VolumeHold, IsOffWithTheMeanGaugeAndRefusedWithSummationDensity) {
+  EXPECT_FALSE(scene().derived.hold_volume);
+  EXPECT_TRUE(scene({"numerics.hold_volume=true"}).derived.hold_volume);
+  EXPECT_FALSE(scene({"numerics.pressure_gauge=\"absolute\"", "numerics.hold_volume=false"}).derived.hold_volume);
+  try {
+    scene({"numerics.density=\"summation\"", "numerics.hold_volume=true"});
+    FAIL() << "hold_volume with summation density must be refused";
+  } catch (const SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("numerics.hold_volume"), std::string::npos) << e.what();
+  }
 }
 
 TEST(TransportVelocity, BackgroundForceVanishesOnTheLatticeAndRepelsADisplacedParticle) {

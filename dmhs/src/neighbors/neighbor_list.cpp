@@ -13,6 +13,15 @@ NeighborList::NeighborList(double length, double y_min, double y_max, double rad
     : grid_(length, y_min, y_max, radius + skin), search_radius_(radius + skin), skin_(skin),
       leaflets_() {
   set_leaflets(std::move(leaflets));
+  // Strips of whole cell columns (cells are at least the search radius wide, so a
+  // neighbour is at most one column away): S = ncx rounded down to even, the last
+  // strip taking the odd column; one strip when fewer than 4 columns (then strip s + 1
+  // and s - 1 would be the same strip).
+  const int ncx = grid_.ncx, ncy = grid_.ncy;
+  strips_ = ncx >= 4 ? ncx - ncx % 2 : 1;
+  strip_cell_.resize(static_cast<std::size_t>(strips_) + 1);
+  for (int s = 0; s < strips_; ++s) strip_cell_[static_cast<std::size_t>(s)] = static_cast<std::uint32_t>(s * ncy);
+  strip_cell_[static_cast<std::size_t>(strips_)] = static_cast<std::uint32_t>(ncx * ncy);
 }
 
 void NeighborList::set_leaflets(std::vector<LeafletFrame> leaflets) {
@@ -24,12 +33,16 @@ std::vector<std::uint32_t> NeighborList::cell_order(const ParticleSet& ps) const
   const std::size_t n = ps.size();
   std::vector<std::uint32_t> cell(n), count(grid_.cells() + 1, 0), order(n);
   for (std::size_t i = 0; i < n; ++i) {
-    cell[i] = grid_.cell(ps.x[i], ps.y[i]);
+    cell[i] = column_major_cell(ps.x[i], ps.y[i]);
     ++count[cell[i] + 1];
   }
   std::partial_sum(count.begin(), count.end(), count.begin());
   for (std::size_t i = 0; i < n; ++i) order[count[cell[i]]++] = static_cast<std::uint32_t>(i);
   return order;
+}
+
+std::uint32_t NeighborList::column_major_cell(double x, double y) const {
+  return static_cast<std::uint32_t>(grid_.cx(x) * grid_.ncy + grid_.cy(y));
 }
 
 void NeighborList::build(const ParticleSet& ps) {
@@ -39,7 +52,7 @@ void NeighborList::build(const ParticleSet& ps) {
   cell_start_.assign(nc + 1, 0);
   std::vector<std::uint32_t> cell(n);
   for (std::size_t i = 0; i < n; ++i) {
-    cell[i] = grid_.cell(ps.x[i], ps.y[i]);
+    cell[i] = column_major_cell(ps.x[i], ps.y[i]);
     ++cell_start_[cell[i] + 1];
   }
   std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
@@ -72,7 +85,7 @@ void NeighborList::build(const ParticleSet& ps) {
       for (int k = 0; k < nx; ++k) {
         const int ox = ncx >= 3 ? k - 1 : k - cxi;
         const int cxj = ((cxi + ox) % ncx + ncx) % ncx;
-        const std::uint32_t c = static_cast<std::uint32_t>(cyj * ncx + cxj);
+        const std::uint32_t c = static_cast<std::uint32_t>(cxj * ncy + cyj);
         for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
           const std::uint32_t j = cell_items_[s];
           if (j == i) continue;
@@ -99,7 +112,21 @@ void NeighborList::build(const ParticleSet& ps) {
   // are then copied behind it in particle order. The list is the same for any thread
   // count, and one thread needs no buffer. (Counting first and filling second visits
   // every candidate twice.)
+  // Each row is written in its three segments (header): the candidates are visited
+  // once, the fluid neighbours i handles go straight into the row, the walls and the
+  // fluid that handles i into two small buffers appended behind them.
+  const int S = strips_;
+  auto strip = [&](std::size_t k) { return std::min(grid_.cx(ps.x[k]), S - 1); };
+  auto handles = [&](std::size_t i, std::uint32_t j) {
+    const int si = strip(i), sj = strip(j);
+    if (si == sj) return j > i;
+    return sj == (si + 1) % S;
+  };
+  // Per row: the number of listed neighbours, of handled fluid neighbours and of
+  // walls; turned into offsets below.
   counts_.resize(n);
+  ahead_end_.resize(n);
+  wall_end_.resize(n);
 #pragma omp parallel
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num()), nt = static_cast<std::size_t>(omp_get_num_threads());
@@ -107,10 +134,26 @@ void NeighborList::build(const ParticleSet& ps) {
     thread_lists_.resize(nt);
     std::vector<std::uint32_t>& buf = t == 0 ? nbr_ : thread_lists_[t];
     buf.clear();
+    std::vector<std::uint32_t> walls, behind;
     const std::size_t a = n * t / nt, b = n * (t + 1) / nt;
     for (std::size_t i = a; i < b; ++i) {
       const std::size_t before = buf.size();
-      visit(i, [&buf](std::uint32_t j) { buf.push_back(j); });
+      if (ps.phase[i] == Phase::fluid) {
+        walls.clear();
+        behind.clear();
+        visit(i, [&](std::uint32_t j) {
+          if (ps.phase[j] != Phase::fluid) walls.push_back(j);
+          else if (handles(i, j)) buf.push_back(j);
+          else behind.push_back(j);
+        });
+        ahead_end_[i] = static_cast<std::uint32_t>(buf.size() - before);
+        wall_end_[i] = static_cast<std::uint32_t>(walls.size());
+        buf.insert(buf.end(), walls.begin(), walls.end());
+        buf.insert(buf.end(), behind.begin(), behind.end());
+      } else {
+        visit(i, [&buf](std::uint32_t j) { buf.push_back(j); });
+        ahead_end_[i] = wall_end_[i] = 0;
+      }
       counts_[i] = static_cast<std::uint32_t>(buf.size() - before);
     }
 #pragma omp barrier
@@ -118,7 +161,11 @@ void NeighborList::build(const ParticleSet& ps) {
     {
       offsets_.resize(n + 1);
       offsets_[0] = 0;
-      for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + counts_[i];
+      for (std::size_t i = 0; i < n; ++i) {
+        offsets_[i + 1] = offsets_[i] + counts_[i];
+        ahead_end_[i] += offsets_[i];
+        wall_end_[i] += ahead_end_[i];
+      }
       nbr_.resize(offsets_[n]);  // keeps the first thread's rows in front
     }
     if (t > 0) std::copy(buf.begin(), buf.end(), nbr_.begin() + offsets_[a]);

@@ -8,6 +8,24 @@
 // neighbours only if the copy's face is the one nearest to the fluid particle
 // (neighbors/leaflet_faces.hpp); two fluid particles on opposite sides of a flexible
 // leaflet's centre line are not neighbours (frames with cut_through).
+//
+// Newton's third law without races (the half sweep of the hot pair terms,
+// neighbors/strip_sweep.hpp): the cell columns are grouped into S strips, S even
+// (S = ncx, or ncx - 1 with the last strip two columns wide; S = 1 when the box is
+// fewer than 4 cells long), each strip one column or more wide, so that every
+// neighbour of a particle lies in its own strip or the next one either side
+// (periodic). Each fluid-fluid pair is given to one of its two particles, its
+// handler: the lower index within a strip, else the particle whose strip is the
+// other's left neighbour (strip s handles its pairs with strip s + 1 mod S). A
+// fluid particle's row is kept in three segments,
+//   [begin, ahead_end)     fluid neighbours it handles,
+//   [ahead_end, wall_end)  wall neighbours (always handled from the fluid side),
+//   [wall_end, end)        fluid neighbours that handle it,
+// so a term that visits [begin, wall_end) and writes to both particles of each pair
+// touches only particles of strips s and s + 1: all even strips can run at once, then
+// all odd ones, and every sum is accumulated in the same order for any thread count.
+// The cells are numbered column by column (x-major), and so is cell_order, so that a
+// strip's particles are one contiguous range once the set is sorted.
 #include <cstdint>
 #include <vector>
 
@@ -36,15 +54,28 @@ class NeighborList {
 
   std::uint32_t begin(std::size_t i) const { return offsets_[i]; }
   std::uint32_t end(std::size_t i) const { return offsets_[i + 1]; }
+  /// End of the fluid neighbours particle i handles (see above; = begin(i) for a wall particle).
+  std::uint32_t ahead_end(std::size_t i) const { return ahead_end_[i]; }
+  /// End of the wall neighbours of fluid particle i (= begin(i) for a wall particle).
+  std::uint32_t wall_end(std::size_t i) const { return wall_end_[i]; }
+  /// Number of strips S (1 or even) and the particles of strip s, in index order of the
+  /// build (cell by cell).
+  int strips() const { return strips_; }
+  const std::uint32_t* strip_begin(int s) const { return cell_items_.data() + cell_start_[strip_cell_[static_cast<std::size_t>(s)]]; }
+  const std::uint32_t* strip_end(int s) const { return cell_items_.data() + cell_start_[strip_cell_[static_cast<std::size_t>(s) + 1]]; }
   const std::vector<std::uint32_t>& neighbors() const { return nbr_; }
   std::size_t pairs() const { return nbr_.size(); }
   long long builds() const { return builds_; }
   double length() const { return grid_.length; }
 
  private:
+  std::uint32_t column_major_cell(double x, double y) const;  // cx * ncy + cy
   CellGrid grid_;
   double search_radius_, skin_;
   std::vector<std::uint32_t> offsets_, nbr_, cell_start_, cell_items_, counts_;
+  std::vector<std::uint32_t> ahead_end_, wall_end_;  // row segments (see above), as offsets into nbr_
+  std::vector<std::uint32_t> strip_cell_;  // first cell (x-major) of each strip, and ncx * ncy at the end
+  int strips_ = 1;
   std::vector<double> x0_, y0_;
   std::vector<std::vector<std::uint32_t>> thread_lists_;  // build buffers of threads 1.., kept between builds
   std::vector<LeafletFrame> leaflets_;

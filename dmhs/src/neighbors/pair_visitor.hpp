@@ -10,15 +10,19 @@
 
 namespace dmhs {
 
+/// Visit the listed neighbours j of particle i in [first, last) of its row that lie
+/// inside the support: f(j, dx, dy, r2), (dx, dy) = r_i - r_j (periodic minimum image
+/// along x), r2 < rc2. The row segments are NeighborList::begin / ahead_end /
+/// wall_end / end.
 template <class F>
-inline void for_each_in_support(const ParticleSet& ps, const NeighborList& nl, std::size_t i, double rc2, F&& f) {
+inline void for_each_in_segment(const ParticleSet& ps, const NeighborList& nl, std::size_t i, std::uint32_t first,
+                                std::uint32_t last, double rc2, F&& f) {
   const std::uint32_t* nbr = nl.neighbors().data();
   const double* x = ps.x.data();
   const double* y = ps.y.data();
   const double L = nl.length(), halfL = 0.5 * L;
   const double xi = x[i], yi = y[i];
-  const std::uint32_t end = nl.end(i);
-  for (std::uint32_t k = nl.begin(i); k < end; ++k) {
+  for (std::uint32_t k = first; k < last; ++k) {
     const std::uint32_t j = nbr[k];
     double dx = xi - x[j];
     if (dx > halfL) dx -= L;
@@ -27,6 +31,11 @@ inline void for_each_in_support(const ParticleSet& ps, const NeighborList& nl, s
     const double r2 = dx * dx + dy * dy;
     if (r2 < rc2) f(j, dx, dy, r2);
   }
+}
+
+template <class F>
+inline void for_each_in_support(const ParticleSet& ps, const NeighborList& nl, std::size_t i, double rc2, F&& f) {
+  for_each_in_segment(ps, nl, i, nl.begin(i), nl.end(i), rc2, static_cast<F&&>(f));
 }
 
 }  // namespace dmhs

@@ -25,6 +25,7 @@ TermRegistry builtin_terms() {
   r.add("continuity", make_continuity);
   r.add("summation_density", make_summation_density);
   r.add("tait_eos", make_tait_eos);
+  r.add("volume_hold", make_volume_hold);
   r.add("generalized_wall", make_generalized_wall);
   r.add("sph_fluid", make_sph_fluid);
   r.add("body_force", make_body_force);
@@ -36,6 +37,7 @@ TermRegistry builtin_terms() {
 std::vector<std::string> terms_for(const ResolvedScene& rs) {
   std::vector<std::string> t;
   t.push_back(rs.scene.numerics.density == DensityMethod::summation ? "summation_density" : "continuity");
+  if (rs.derived.hold_volume) t.push_back("volume_hold");  // before the EOS reads the densities
   // With the transport velocity on, its pair sum runs in the momentum sweep.
   t.insert(t.end(), {"tait_eos", "generalized_wall", rs.derived.transport_factor > 0 ? "sph_fluid_transport" : "sph_fluid",
                      "body_force"});

@@ -308,6 +308,24 @@ ResolvedScene resolve(const Scene& scene) {
   // now removed. numerics.background_pressure can still set a level.
   d.background_pressure = num.background_pressure.value_or(0.0);
 
+  // Volume hold. Continuity density is not tied to the area the particles fill: the
+  // discrete divergence of a disordered, sheared particle set integrates to a slow
+  // uniform drift of the density level (measured, coarse hard valve at 25 across:
+  // the mean density fell 0.33 % in 0.3 s at rest, 1 % in 2 s of pulsatile flow with
+  // the mean gauge, while the particles' spacing and wall distances stayed put). With
+  // the absolute gauge that drift is a fall of the pressure level (2000 Pa to 250 Pa
+  // in 1.5 s, c0 = 20 m/s), and fluid jetting into the closed valve's V then met
+  // negative absolute pressure (tensile instability, density blow-up at t = 1.49 s in
+  // a build that differed only in the order of its sums). A closed periodic domain of
+  // fixed area A holds sum_i m_i / rho_i = A = M / rho0 (particles placed at rho0);
+  // volume_hold scales the fluid densities by one factor each step to keep it. Where
+  // the level is removed anyway (mean gauge) or set by summation, it is off by default.
+  const bool continuity_density = num.density == DensityMethod::continuity;
+  if (num.hold_volume && *num.hold_volume && !continuity_density)
+    throw SceneError("numerics.hold_volume = true needs numerics.density = \"continuity\" (summation density sets "
+                     "its own level); allowed: false with summation density");
+  d.hold_volume = num.hold_volume.value_or(continuity_density && num.pressure_gauge == PressureGauge::absolute);
+
   // Particle regularisation: needed once the viscous diffusion over one particle
   // spacing is slower than advection across it (cell Reynolds number > 1), where
   // lattice-scale disorder is no longer damped by viscosity.
@@ -328,9 +346,8 @@ ResolvedScene resolve(const Scene& scene) {
   // needed grows with the cell Reynolds number, so delta = Re_cell / 70, at least the
   // usual 0.1 and at most 2 (the explicit bound below then takes dt to 0.55 of the
   // acoustic limit).
-  const bool continuity = num.density == DensityMethod::continuity;
   d.density_diffusion =
-      continuity ? num.density_diffusion.value_or(std::clamp(d.cell_reynolds / 70.0, 0.1, 2.0)) : 0.0;
+      continuity_density ? num.density_diffusion.value_or(std::clamp(d.cell_reynolds / 70.0, 0.1, 2.0)) : 0.0;
   d.laplacian_eigenvalue = with_kernel(num.kernel, d.support, [&](auto k) {
     return lattice_laplacian_max_eigenvalue(k, d.dx, num.gradient_normalization ? d.lattice_moment : 1.0);
   });

@@ -88,6 +88,7 @@ struct DerivedParameters {
   std::string sound_speed_source;
   double eos_B = 0;              // Tait B = rho0 c0^2 / gamma [Pa]
   double background_pressure = 0; // p_b [Pa]: level of the fluid pressure (0 unless the scene sets one)
+  bool hold_volume = false;       // density level held to the fluid's volume (sph/volume_hold.cpp)
 
   // Particle regularisation (transport velocity)
   double cell_reynolds = 0;      // u_max dx / nu

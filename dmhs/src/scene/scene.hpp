@@ -99,6 +99,9 @@ struct NumericsSpec {
   std::optional<double> background_pressure;  // p_b [Pa] added to the Tait equation; derived when absent
   WallVelocity wall_velocity = WallVelocity::quadratic;
   PressureGauge pressure_gauge = PressureGauge::mean;
+  // Hold the fluid's volume sum_i m_i / rho_i at M / rho0 (sph/volume_hold.cpp); derived
+  // when absent: on for continuity density with the absolute gauge.
+  std::optional<bool> hold_volume;
   // Transport-velocity background pressure / (rho0 c0^2); 0 = off. Derived when absent:
   // 1 where the cell Reynolds number u_max dx / nu exceeds 1, else 0.
   std::optional<double> transport_velocity;

@@ -206,6 +206,7 @@ void read_numerics(const toml::table& root, Scene& s) {
   n.pressure_gauge = sec.choice("pressure_gauge", {"mean", "absolute"}, "mean") == "absolute"
                          ? PressureGauge::absolute
                          : PressureGauge::mean;
+  if (sec.has("hold_volume")) n.hold_volume = sec.boolean("hold_volume", false);
   n.transport_velocity =
       sec.optional_number("transport_velocity", Range::closed(0, 10), "(background pressure / (rho0 c0^2); 0 = off)");
   n.eos_exponent = sec.number("eos_exponent", Range::closed(1, 7), "", 7.0);

@@ -62,6 +62,7 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                       {"transport_velocity", d.transport_factor},
                                       {"wall_velocity", n.wall_velocity == WallVelocity::adami ? "adami" : "quadratic"},
                                       {"pressure_gauge", n.pressure_gauge == PressureGauge::mean ? "mean" : "absolute"},
+                                      {"hold_volume", d.hold_volume},
                                       {"eos_exponent", n.eos_exponent},
                                       {"wall_layers", d.wall_layers},
                                       {"skin_factor", n.skin_factor},
@@ -197,6 +198,8 @@ std::string describe(const ResolvedScene& rs) {
                        ? fmt::format(" with delta-SPH diffusion, delta = {:g}", d.density_diffusion)
                        : std::string(),
                    s.numerics.eos_exponent, d.eos_B, d.background_pressure));
+  if (d.hold_volume)
+    line("  volume          density level held to the fluid's volume: sum m/rho = M/rho0 every step");
   if (d.transport_factor > 0)
     line(fmt::format("  regularisation  transport velocity (Adami et al. 2013), background pressure {:.6g} Pa "
                      "= {:g} rho0 c0^2{}; cell Reynolds number u_max dx/nu = {:.3g}",

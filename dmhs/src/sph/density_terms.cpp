@@ -21,6 +21,7 @@
 // that the continuity and momentum pair terms are weighted with.
 #include "core/deterministic_reduce.hpp"
 #include "neighbors/pair_visitor.hpp"
+#include "neighbors/strip_sweep.hpp"
 #include "sph/moment_tensor.hpp"
 #include "sph/tait_eos.hpp"
 #include "sph/terms.hpp"
@@ -45,6 +46,15 @@ void commit_norm(ParticleSet& ps, const std::vector<NormTensor>& next) {
 // Normalize / Diffuse are the scene's gradient normalisation and density diffusion
 // (delta > 0), fixed at set-up: without them the pair loop is the plain continuity
 // equation. The normalisation tensor is measured only where the operators use it.
+//
+// One half sweep (neighbors/strip_sweep.hpp): each fluid-fluid pair once, written to
+// both particles. Its terms are symmetric under i <-> j up to the factors the other
+// particle brings: with F the pair's (normalised) F_ij, w_ij = w_i - w_j,
+//   drho_i += m_j F w_ij . r_ij,              drho_j += m_i F w_ij . r_ij
+//   drho_i += 2 D V_j (rho_i - rho_j) F,      drho_j -= 2 D V_i (rho_i - rho_j) F
+//   T_i    += V_j F0 r r r r / r^2,           T_j    += V_i F0 r r r r / r^2
+// (r_ji = -r_ij appears squared or with w_ji = -w_ij). Wall neighbours are summed
+// from the fluid side only. A_i is solved once every pair is in.
 template <class Kernel, bool Normalize, bool Diffuse>
 class Continuity final : public PhysicsTerm {
  public:
@@ -54,12 +64,14 @@ class Continuity final : public PhysicsTerm {
   void apply(ParticleSet& ps, const StepContext& ctx) override {
     const double rc2 = k_.rc * k_.rc;
     const std::size_t n = ps.size();
+    const NeighborList& nl = ctx.neighbors;
     const double* Axx = ps.norm_xx.data();
     const double* Ayy = ps.norm_yy.data();
     const double* m = ps.m.data();
     const double* rho = ps.rho.data();
     const double* wx = ps.wx.data();
     const double* wy = ps.wy.data();
+    double* drho = ps.drho.data();
     // V_j = m_j / rho_j, once per particle; only the moments and the diffusion use it.
     double* V = nullptr;
     if constexpr (Normalize || Diffuse) {
@@ -68,37 +80,68 @@ class Continuity final : public PhysicsTerm {
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) V[i] = m[i] / rho[i];
     }
-    if constexpr (Normalize) next_norm_.resize(n);
-    const Phase* phase = ps.phase.data();
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (phase[i] != Phase::fluid) continue;
-      double drho = 0, laplace_rho = 0;
-      FourthMoment moment;
-      const double wxi = wx[i], wyi = wy[i], rhoi = rho[i], Axxi = Axx[i], Ayyi = Ayy[i];
-      for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
-        const double F0 = k_.F(std::sqrt(r2));
-        double F = F0;
-        if constexpr (Normalize) {
-          moment.add(V[j] * F0, dx, dy, r2);
-          F = F0 * pair_scalar_normalisation(Axxi + Axx[j], Ayyi + Ayy[j]);
-        }
-        drho += m[j] * F * ((wxi - wx[j]) * dx + (wyi - wy[j]) * dy);
-        if constexpr (Diffuse) {
-          const double fluid_j = phase[j] == Phase::fluid ? 1.0 : 0.0;
-          laplace_rho += fluid_j * V[j] * (rhoi - rho[j]) * F;
-        }
-      });
-      ps.drho[i] += drho + 2.0 * diffusivity_ * laplace_rho;
-      if constexpr (Normalize) next_norm_[i] = normalisation_tensor(moment);
+    FourthMoment* T = nullptr;
+    if constexpr (Normalize) {
+      moments_.assign(n, FourthMoment{});
+      T = moments_.data();
     }
-    if constexpr (Normalize) commit_norm(ps, next_norm_);
+    const Phase* phase = ps.phase.data();
+    const double two_D = 2.0 * diffusivity_;
+    sweep_strips(nl, [&](std::uint32_t i) {
+      if (phase[i] != Phase::fluid) return;
+      double drho_i = 0;
+      FourthMoment T_i;
+      const double wxi = wx[i], wyi = wy[i], rhoi = rho[i], Axxi = Axx[i], Ayyi = Ayy[i], mi = m[i];
+      const double Vi = (Normalize || Diffuse) ? V[i] : 0.0;
+      auto pair_F = [&](std::uint32_t j, double r2, double& F0) {
+        F0 = k_.F(std::sqrt(r2));
+        if constexpr (Normalize) return F0 * pair_scalar_normalisation(Axxi + Axx[j], Ayyi + Ayy[j]);
+        return F0;
+      };
+      for_each_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
+                          [&](std::uint32_t j, double dx, double dy, double r2) {
+                            double F0;
+                            const double F = pair_F(j, r2, F0);
+                            const double wr = F * ((wxi - wx[j]) * dx + (wyi - wy[j]) * dy);
+                            drho_i += m[j] * wr;
+                            drho[j] += mi * wr;
+                            if constexpr (Diffuse) {  // density diffusion, D = delta h c0
+                              const double dr = two_D * (rhoi - rho[j]) * F;
+                              drho_i += V[j] * dr;
+                              drho[j] -= Vi * dr;
+                            }
+                            if constexpr (Normalize) {
+                              const double F_r2 = -F0 / r2;
+                              T_i.add_scaled(V[j] * F_r2, dx, dy);
+                              T[j].add_scaled(Vi * F_r2, dx, dy);
+                            }
+                          });
+      for_each_in_segment(ps, nl, i, nl.ahead_end(i), nl.wall_end(i), rc2,
+                          [&](std::uint32_t j, double dx, double dy, double r2) {
+                            double F0;
+                            const double F = pair_F(j, r2, F0);
+                            drho_i += m[j] * F * ((wxi - wx[j]) * dx + (wyi - wy[j]) * dy);
+                            if constexpr (Normalize) T_i.add(V[j] * F0, dx, dy, r2);
+                          });
+      drho[i] += drho_i;
+      if constexpr (Normalize) T[i] += T_i;
+    });
+    if constexpr (Normalize) {
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        if (phase[i] != Phase::fluid) continue;
+        const NormTensor A = normalisation_tensor(T[i]);
+        ps.norm_xx[i] = A.xx;
+        ps.norm_xy[i] = A.xy;
+        ps.norm_yy[i] = A.yy;
+      }
+    }
   }
 
  private:
   Kernel k_;
   double diffusivity_;                 // delta h c0 [m^2/s]
-  std::vector<NormTensor> next_norm_;  // double buffer: no read-after-write across threads
+  std::vector<FourthMoment> moments_;  // T_i, summed by the sweep; A_i follows once it is complete
   std::vector<double> volume_;         // V = m / rho per particle [m^2 per depth]
 };
 

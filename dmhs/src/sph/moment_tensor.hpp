@@ -40,13 +40,24 @@ namespace dmhs {
 struct FourthMoment {
   double xxxx = 0, xxxy = 0, xxyy = 0, xyyy = 0, yyyy = 0;
   /// Adds the pair at offset (dx, dy), r2 = dx^2 + dy^2 > 0, with weight VF = V_j F_ij.
-  void add(double VF, double dx, double dy, double r2) {
-    const double q = -VF / r2, x2 = dx * dx, y2 = dy * dy, xy = dx * dy;
+  void add(double VF, double dx, double dy, double r2) { add_scaled(-VF / r2, dx, dy); }
+  /// The same with the pair's weight q = -V_j F_ij / r^2 given (one division per pair
+  /// for the two particles of a half sweep).
+  void add_scaled(double q, double dx, double dy) {
+    const double x2 = dx * dx, y2 = dy * dy, xy = dx * dy;
     xxxx += q * x2 * x2;
     xxxy += q * x2 * xy;
     xxyy += q * x2 * y2;
     xyyy += q * xy * y2;
     yyyy += q * y2 * y2;
+  }
+  FourthMoment& operator+=(const FourthMoment& o) {
+    xxxx += o.xxxx;
+    xxxy += o.xxxy;
+    xxyy += o.xxyy;
+    xyyy += o.xyyy;
+    yyyy += o.yyyy;
+    return *this;
   }
   /// Isotropic second moment C = tr(M) / 2 = (T_xxxx + 2 T_xxyy + T_yyyy) / 2.
   double isotropic() const { return 0.5 * (xxxx + 2.0 * xxyy + yyyy); }

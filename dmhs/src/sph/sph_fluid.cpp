@@ -15,6 +15,7 @@
 //   a_w = -(1/m_w) sum_f m_f a_{f<-w}
 // in the copy's ax, ay (membrane/leaflet_coupling.hpp sums m_w a_w onto the beads).
 #include "neighbors/pair_visitor.hpp"
+#include "neighbors/strip_sweep.hpp"
 #include "sph/moment_tensor.hpp"
 #include "sph/pair_momentum.hpp"
 #include "sph/terms.hpp"
@@ -50,41 +51,95 @@ class SphFluid final : public PhysicsTerm {
     const double* Axx = ps.norm_xx.data();
     const double* Axy = ps.norm_xy.data();
     const double* Ayy = ps.norm_yy.data();
-    // p / rho^2 and V = m / rho of every particle, once per step instead of once per pair.
+    // p / rho^2, V = m / rho and 2 mu / rho of every particle, once per step instead of
+    // once per pair.
     p_rho2_.resize(n);
     volume_.resize(n);
+    visc_.resize(n);
     double* P = p_rho2_.data();
     double* V = volume_.data();
+    double* visc = visc_.data();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       P[i] = p[i] / (rho[i] * rho[i]);
       V[i] = m[i] / rho[i];
+      visc[i] = 2.0 * mu_ / rho[i];
     }
+    double* ax = ps.ax.data();
+    double* ay = ps.ay.data();
+    double* bx = ps.bx.data();
+    double* by = ps.by.data();
+    if constexpr (Transport) {
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (ps.phase[i] != Phase::fluid) continue;
-      const double uxi = ux[i], uyi = uy[i];
-      const double p_rho2_i = P[i], visc_i = 2.0 * mu_ / rho[i], Vi2 = V[i] * V[i];
-      double ax = 0, ay = 0, bx = 0, by = 0;
-      for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
-        const double F0 = k_.F(std::sqrt(r2));
+      for (std::size_t i = 0; i < n; ++i) bx[i] = by[i] = 0.0;
+    }
+    const NeighborList& nl = ctx.neighbors;
+    // One half sweep (neighbors/strip_sweep.hpp): each fluid-fluid pair once, its
+    // pair term from both sides, pair_momentum(i <- j) onto i and pair_momentum(j <- i)
+    // (the same operator with r_ji = -r_ij, u_ji = -u_ij and the other particle's
+    // factors) onto j; the transport sum's pair term is antisymmetric. Walls from the
+    // fluid side only.
+    sweep_strips(nl, [&](std::uint32_t i) {
+      if (ps.phase[i] != Phase::fluid) return;
+      const double uxi = ux[i], uyi = uy[i], mi = m[i], Vi = V[i];
+      const double p_rho2_i = P[i], visc_i = visc[i], Vi2 = Vi * Vi;
+      double axi = 0, ayi = 0, bxi = 0, byi = 0;
+      // F0 = F(r_ij) of the pair; with Transport it also adds the pair's transport term
+      // to b_i and returns its weight wF (j gets +wF r_ij), else 0.
+      auto kernel_and_transport = [&](std::uint32_t j, double dx, double dy, double r2, double& F0) {
+        F0 = k_.F(std::sqrt(r2));
         if constexpr (Transport) {
           const double wF = (Vi2 + V[j] * V[j]) * F0;  // (V_i^2 + V_j^2) grad_i W_ij = wF r_ij
-          bx -= wF * dx;
-          by -= wF * dy;
+          bxi -= wF * dx;
+          byi -= wF * dy;
+          return wF;
         }
-        NormalisedPair F{F0, F0};
-        if constexpr (Normalize) F = normalised_pair(F0, Axx, Axy, Ayy, i, j, dx, dy, r2);
-        const auto a = pair_momentum(F.Fp, F.Fv, dx, dy, p_rho2_i, P[j], m[j], visc_i, V[j], uxi - ux[j], uyi - uy[j]);
-        ax += a.ax;
-        ay += a.ay;
-      });
-      ps.ax[i] += ax;
-      ps.ay[i] += ay;
+        return 0.0;
+      };
+      for_each_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
+                          [&](std::uint32_t j, double dx, double dy, double r2) {
+                            double F0;
+                            const double wF = kernel_and_transport(j, dx, dy, r2, F0);
+                            if constexpr (Transport) {
+                              bx[j] += wF * dx;
+                              by[j] += wF * dy;
+                            }
+                            NormalisedPair F{F0, F0};
+                            if constexpr (Normalize) F = normalised_pair(F0, Axx, Axy, Ayy, i, j, dx, dy, r2);
+                            const double dux = uxi - ux[j], duy = uyi - uy[j];
+                            const auto a = pair_momentum(F.Fp, F.Fv, dx, dy, p_rho2_i, P[j], m[j], visc_i, V[j], dux, duy);
+                            const auto b = pair_momentum(F.Fp, F.Fv, -dx, -dy, P[j], p_rho2_i, mi, visc[j], Vi, -dux, -duy);
+                            axi += a.ax;
+                            ayi += a.ay;
+                            ax[j] += b.ax;
+                            ay[j] += b.ay;
+                          });
+      for_each_in_segment(ps, nl, i, nl.ahead_end(i), nl.wall_end(i), rc2,
+                          [&](std::uint32_t j, double dx, double dy, double r2) {
+                            double F0;
+                            kernel_and_transport(j, dx, dy, r2, F0);
+                            NormalisedPair F{F0, F0};
+                            if constexpr (Normalize) F = normalised_pair(F0, Axx, Axy, Ayy, i, j, dx, dy, r2);
+                            const auto a = pair_momentum(F.Fp, F.Fv, dx, dy, p_rho2_i, P[j], m[j], visc_i, V[j], uxi - ux[j],
+                                                         uyi - uy[j]);
+                            axi += a.ax;
+                            ayi += a.ay;
+                          });
+      ax[i] += axi;
+      ay[i] += ayi;
       if constexpr (Transport) {
-        ps.bx[i] = pb_ / m[i] * bx;
-        ps.by[i] = pb_ / m[i] * by;
+        bx[i] += bxi;
+        by[i] += byi;
       }
+    });
+    if constexpr (Transport) {
+      // b_i = -(p_b / m_i) sum_j (V_i^2 + V_j^2) F_ij r_ij, the sum complete now.
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i)
+        if (ps.phase[i] == Phase::fluid) {
+          bx[i] = pb_ / m[i] * bx[i];
+          by[i] = pb_ / m[i] * by[i];
+        }
     }
     if (!moving_leaflets_) return;
 #pragma omp parallel for schedule(static)
@@ -98,7 +153,7 @@ class SphFluid final : public PhysicsTerm {
         const double F0 = k_.F(std::sqrt(r2));
         NormalisedPair F{F0, F0};
         if constexpr (Normalize) F = normalised_pair(F0, Axx, Axy, Ayy, f, w, -dx, -dy, r2);
-        const auto a = pair_momentum(F.Fp, F.Fv, -dx, -dy, P[f], p_rho2_w, m[w], 2.0 * mu_ / rho[f], V[w], ux[f] - ux[w],
+        const auto a = pair_momentum(F.Fp, F.Fv, -dx, -dy, P[f], p_rho2_w, m[w], visc[f], V[w], ux[f] - ux[w],
                                      uy[f] - uy[w]);
         fx -= m[f] * a.ax;
         fy -= m[f] * a.ay;
@@ -115,6 +170,7 @@ class SphFluid final : public PhysicsTerm {
   double pb_;                   // transport-velocity background pressure p_b [Pa] (Transport only)
   std::vector<double> p_rho2_;  // p / rho^2 per particle [m^5 kg^-1 s^-2]
   std::vector<double> volume_;  // V = m / rho per particle [m^2 per depth]
+  std::vector<double> visc_;    // 2 mu / rho per particle [m^2/s]
 };
 
 std::unique_ptr<PhysicsTerm> sph_fluid(const ResolvedScene& rs, bool transport) {

@@ -13,6 +13,8 @@ TaitEos eos_of(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_continuity(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_summation_density(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_tait_eos(const ResolvedScene& rs);
+/// Scales the fluid densities so that sum m / rho = M / rho0 (sph/volume_hold.cpp).
+std::unique_ptr<PhysicsTerm> make_volume_hold(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_generalized_wall(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_sph_fluid(const ResolvedScene& rs);
 std::unique_ptr<PhysicsTerm> make_body_force(const ResolvedScene& rs);

@@ -31,7 +31,7 @@
 // A run computes the same sum inside the momentum sweep (the fused term
 // sph_fluid_transport of sph_fluid.cpp, one neighbour sweep fewer per step); this
 // standalone term is the reference the fused one is tested against, bit for bit.
-#include "neighbors/pair_visitor.hpp"
+#include "neighbors/strip_sweep.hpp"
 #include "sph/terms.hpp"
 #include "sph/with_kernel.hpp"
 
@@ -58,20 +58,39 @@ class TransportVelocity final : public PhysicsTerm {
       const double V = m[i] / rho[i];
       V2[i] = V * V;
     }
+    // One half sweep (neighbors/strip_sweep.hpp), as sph_fluid_transport sums it: the
+    // pair term (V_i^2 + V_j^2) F_ij r_ij is antisymmetric, walls from the fluid side.
+    double* bx = ps.bx.data();
+    double* by = ps.by.data();
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (ps.phase[i] != Phase::fluid) continue;
+    for (std::size_t i = 0; i < n; ++i) bx[i] = by[i] = 0.0;
+    const NeighborList& nl = ctx.neighbors;
+    sweep_strips(nl, [&](std::uint32_t i) {
+      if (ps.phase[i] != Phase::fluid) return;
       const double Vi2 = V2[i];
-      double bx = 0, by = 0;
-      for_each_in_support(ps, ctx.neighbors, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
+      double bxi = 0, byi = 0;
+      for_each_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
         const double F = k_.F(std::sqrt(r2));
         const double wF = (Vi2 + V2[j]) * F;  // (V_i^2 + V_j^2) grad_i W_ij = wF r_ij
-        bx -= wF * dx;
-        by -= wF * dy;
+        bxi -= wF * dx;
+        byi -= wF * dy;
+        bx[j] += wF * dx;
+        by[j] += wF * dy;
       });
-      ps.bx[i] = pb_ / m[i] * bx;
-      ps.by[i] = pb_ / m[i] * by;
-    }
+      for_each_in_segment(ps, nl, i, nl.ahead_end(i), nl.wall_end(i), rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
+        const double wF = (Vi2 + V2[j]) * k_.F(std::sqrt(r2));
+        bxi -= wF * dx;
+        byi -= wF * dy;
+      });
+      bx[i] += bxi;
+      by[i] += byi;
+    });
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      if (ps.phase[i] == Phase::fluid) {
+        bx[i] = pb_ / m[i] * bx[i];
+        by[i] = pb_ / m[i] * by[i];
+      }
   }
 
  private:
