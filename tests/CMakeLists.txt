@@ -43,7 +43,9 @@ dmhs_gtest(dmhs_physics_tests
   physics/test_checkpoint.cpp
   physics/test_valve.cpp
   physics/test_flexible_valve.cpp)
-gtest_discover_tests(dmhs_physics_tests PROPERTIES LABELS physics TIMEOUT 900 DISCOVERY_TIMEOUT 60)
+# TIMEOUT is a hang guard: the longest test (Womersley start from rest) takes 370-400 s
+# alone on 2 cores and took 710 s in one CI run on a busier host (2026-12-17).
+gtest_discover_tests(dmhs_physics_tests PROPERTIES LABELS physics TIMEOUT 1500 DISCOVERY_TIMEOUT 60)
 
 
 add_subdirectory(integration)
