@@ -313,11 +313,12 @@ ResolvedScene resolve(const Scene& scene) {
   // uniform drift of the density level (measured, coarse hard valve at 25 across:
   // the mean density fell 0.33 % in 0.3 s at rest, 1 % in 2 s of pulsatile flow with
   // the mean gauge, while the particles' spacing and wall distances stayed put). With
-  // the absolute gauge that drift is a fall of the pressure level (2000 Pa to 250 Pa
-  // in 1.5 s, c0 = 20 m/s), and fluid jetting into the closed valve's V then met
-  // negative absolute pressure (tensile instability, density blow-up at t = 1.49 s in
-  // a build that differed only in the order of its sums). A closed periodic domain of
-  // fixed area A holds sum_i m_i / rho_i = A = M / rho0 (particles placed at rho0);
+  // the absolute gauge that drift is a fall of the pressure level (mean 2000 Pa to
+  // 234-1276 Pa in the second cycle, c0 = 20 m/s), and fluid jetting into the closed
+  // valve's V then met negative absolute pressure (-990 Pa; density blow-up at t =
+  // 1.49 s in a build that differed only in the order of its sums). A closed periodic
+  // domain of fixed area A holds sum_i m_i / rho_i = A = M / rho0 (the particles fill
+  // it at rho0: m = rho0 dx^2 on a lattice of spacing dx);
   // volume_hold scales the fluid densities by one factor each step to keep it. Where
   // the level is removed anyway (mean gauge) or set by summation, it is off by default.
   const bool continuity_density = num.density == DensityMethod::continuity;

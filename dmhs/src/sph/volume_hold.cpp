@@ -1,7 +1,8 @@
 // Volume hold: the level of the continuity density tied to the area the fluid fills.
 //
 // The fluid's particles fill a fixed area A (a closed periodic domain; the leaflets
-// bend without changing their own area), and at set-up every particle has rho0, so
+// bend without changing their own area) at rho0 (m = rho0 dx^2 on a lattice of
+// spacing dx; a start from a snapshot keeps that mass), so
 //     sum_i m_i / rho_i = A = M / rho0,   M = sum_i m_i.
 // Continuity density does not keep this: rho_i changes by the discrete divergence
 // sum_j m_j (w_i - w_j) . grad W_ij, whose sum over a disordered, sheared particle set
