@@ -13,6 +13,23 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -fno-math-errno")
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# SIMD: the batched pair loops (dmhs/src/neighbors/pair_batch.hpp) are vectorised by
+# the compiler for the instructions of the machine that builds (as GROMACS and
+# LAMMPS' KOKKOS builds choose their SIMD level at configure time); dmhs/CMakeLists.txt
+# names the translation units (DMHS_SIMD_FLAGS). Contraction of a * b + c into one
+# fused multiply-add is off everywhere, so that a build with FMA gives the same
+# numbers, bit for bit, as one without (vector and scalar IEEE arithmetic agree).
+option(DMHS_NATIVE "Compile the pair loops for the SIMD instructions of the build machine (-march=native)" ON)
+add_compile_options(-ffp-contract=off)
+set(DMHS_SIMD_FLAGS "")
+if(DMHS_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native DMHS_HAS_MARCH_NATIVE)
+  if(DMHS_HAS_MARCH_NATIVE)
+    set(DMHS_SIMD_FLAGS -march=native)
+  endif()
+endif()
+
 option(DMHS_WERROR "Treat warnings in dmhs code as errors" OFF)
 option(DMHS_BUILD_TESTS "Build the GoogleTest and ctest suite" ON)
 option(DMHS_BUILD_BENCH "Build the Google Benchmark programs" ON)

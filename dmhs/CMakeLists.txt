@@ -1,6 +1,10 @@
 # The particle solver library and the `dmhs` command-line tool.
 file(GLOB_RECURSE DMHS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(dmhs_core STATIC ${DMHS_SOURCES})
+# The hot pair loops, compiled for the build machine's SIMD instructions (top-level
+# CMakeLists.txt; only these: Eigen-using code keeps the default target).
+set_source_files_properties(src/sph/density_terms.cpp src/sph/sph_fluid.cpp
+  PROPERTIES COMPILE_OPTIONS "${DMHS_SIMD_FLAGS}")
 target_include_directories(dmhs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 find_package(Eigen3 REQUIRED NO_MODULE)
 target_link_libraries(dmhs_core
