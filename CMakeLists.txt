@@ -13,12 +13,13 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -fno-math-errno")
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# SIMD: the batched pair loops (dmhs/src/neighbors/pair_batch.hpp) are vectorised by
-# the compiler for the instructions of the machine that builds (as GROMACS and
-# LAMMPS' KOKKOS builds choose their SIMD level at configure time); dmhs/CMakeLists.txt
-# names the translation units (DMHS_SIMD_FLAGS). Contraction of a * b + c into one
-# fused multiply-add is off everywhere, so that a build with FMA gives the same
-# numbers, bit for bit, as one without (vector and scalar IEEE arithmetic agree).
+# SIMD: the hot pair loops (the two translation units dmhs/CMakeLists.txt names) are
+# compiled for the instructions of the machine that builds (as GROMACS and LAMMPS'
+# KOKKOS builds choose their SIMD level at configure time): measured 2026-12-17 on the
+# benchmark channel, 9 % less wall time on 2 threads (bench/NOTES.md). Contraction of
+# a * b + c into one fused multiply-add is off everywhere, so that a build with FMA
+# gives the same numbers, bit for bit, as one without (checked on channel and valve
+# snapshots; vector and scalar IEEE arithmetic agree).
 option(DMHS_NATIVE "Compile the pair loops for the SIMD instructions of the build machine (-march=native)" ON)
 add_compile_options(-ffp-contract=off)
 set(DMHS_SIMD_FLAGS "")

@@ -2,7 +2,8 @@
 file(GLOB_RECURSE DMHS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(dmhs_core STATIC ${DMHS_SOURCES})
 # The hot pair loops, compiled for the build machine's SIMD instructions (top-level
-# CMakeLists.txt; only these: Eigen-using code keeps the default target).
+# CMakeLists.txt; only these: Eigen-using code keeps the default target, and GCC 12
+# warns falsely inside Eigen's AVX-512 code).
 set_source_files_properties(src/sph/density_terms.cpp src/sph/sph_fluid.cpp
   PROPERTIES COMPILE_OPTIONS "${DMHS_SIMD_FLAGS}")
 target_include_directories(dmhs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -7,8 +7,6 @@
 #include <set>
 
 #include "neighbors/neighbor_list.hpp"
-#include "neighbors/pair_batch.hpp"
-#include "neighbors/pair_visitor.hpp"
 
 using namespace dmhs;
 
@@ -201,53 +199,4 @@ TEST(NeighborList, HalfSweepHandlesEveryFluidPairOnceWithinNeighbouringStrips) {
     EXPECT_EQ(static_cast<long long>(handled.size()), fluid_pairs);
     for (const auto& [pair, times] : handled) ASSERT_EQ(times, 1) << pair.first << ", " << pair.second;
   }
-}
-
-// The batched pair loop (neighbors/pair_batch.hpp) must hand a term exactly the pairs
-// the scalar visitor hands it, in the same order and with the same offsets bit for
-// bit -- that is what keeps the batched terms' sums identical to the scalar ones --
-// also when a row segment is longer than one batch, and its padding must be inert.
-TEST(PairBatch, GathersTheSupportPairsOfEachSegmentInRowOrder) {
-  const double L = 1.0, ylo = -0.5, yhi = 0.5, rc = 0.12, skin = 0.02;
-  std::mt19937_64 rng(5);
-  ParticleSet ps = random_particles(1200, rng, L, ylo + 1e-6, yhi - 1e-6, 7);
-  NeighborList nl(L, ylo, yhi, rc, skin);
-  ps.permute(nl.cell_order(ps));
-  nl.build(ps);
-  const double rc2 = rc * rc;
-  std::size_t longest = 0, batches_checked = 0;
-  for (std::uint32_t i = 0; i < ps.size(); ++i) {
-    struct Pair {
-      std::uint32_t j;
-      double dx, dy, r2;
-    };
-    std::vector<Pair> scalar, batched;
-    for_each_in_segment(ps, nl, i, nl.begin(i), nl.end(i), rc2,
-                        [&](std::uint32_t j, double dx, double dy, double r2) { scalar.push_back({j, dx, dy, r2}); });
-    PairBatch b;
-    for_each_batch_in_segment(ps, nl, i, nl.begin(i), nl.end(i), rc2, b, [&](const PairBatch& bt) {
-      ASSERT_GT(bt.size, 0);
-      ASSERT_LE(bt.size, PairBatch::capacity);
-      ASSERT_EQ(bt.padded() % PairBatch::lanes, 0);
-      ASSERT_LT(bt.padded() - bt.size, PairBatch::lanes);
-      for (int c = 0; c < bt.size; ++c) batched.push_back({bt.j[c], bt.dx[c], bt.dy[c], bt.r2[c]});
-      for (int c = bt.size; c < bt.padded(); ++c) {  // padding: the particle itself at zero offset, r2 = rc2
-        ASSERT_EQ(bt.j[c], i);
-        ASSERT_EQ(bt.dx[c], 0.0);
-        ASSERT_EQ(bt.dy[c], 0.0);
-        ASSERT_EQ(bt.r2[c], rc2);
-      }
-      ++batches_checked;
-    });
-    ASSERT_EQ(batched.size(), scalar.size()) << "particle " << i;
-    for (std::size_t k = 0; k < scalar.size(); ++k) {
-      ASSERT_EQ(batched[k].j, scalar[k].j) << "particle " << i << ", pair " << k;
-      ASSERT_EQ(batched[k].dx, scalar[k].dx);
-      ASSERT_EQ(batched[k].dy, scalar[k].dy);
-      ASSERT_EQ(batched[k].r2, scalar[k].r2);
-    }
-    longest = std::max<std::size_t>(longest, nl.end(i) - nl.begin(i));
-  }
-  EXPECT_GT(longest, 2u * PairBatch::capacity);  // rows that span several batches were checked
-  EXPECT_GT(batches_checked, ps.size());
 }

@@ -20,7 +20,6 @@
 // kernel gradient and from it the normalisation tensor A_i (sph/moment_tensor.hpp)
 // that the continuity and momentum pair terms are weighted with.
 #include "core/deterministic_reduce.hpp"
-#include "neighbors/pair_batch.hpp"
 #include "neighbors/pair_visitor.hpp"
 #include "neighbors/strip_sweep.hpp"
 #include "sph/moment_tensor.hpp"
@@ -99,99 +98,24 @@ class Continuity final : public PhysicsTerm {
         if constexpr (Normalize) return F0 * pair_scalar_normalisation(Axxi + Axx[j], Ayyi + Ayy[j]);
         return F0;
       };
-      if constexpr (Normalize) {
-        // The fluid pairs i handles, in batches (neighbors/pair_batch.hpp): the pair
-        // arithmetic as one vectorisable loop, then the sums in row order.
-        PairBatch b;
-        for_each_batch_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2, b, [&](const PairBatch& bt) {
-          constexpr int cap = PairBatch::capacity + PairBatch::lanes;
-          const int nb = bt.size, np = bt.padded();
-          // The neighbours' operands, gathered (padding included: j = i there).
-          alignas(64) double wxj[cap], wyj[cap], Axxj[cap], Ayyj[cap], mj[cap], Vj[cap], rhoj[cap];
-          for (int c = 0; c < np; ++c) {
-            const std::uint32_t j = bt.j[c];
-            wxj[c] = wx[j];
-            wyj[c] = wy[j];
-            mj[c] = m[j];
-            Axxj[c] = Axx[j];
-            Ayyj[c] = Ayy[j];
-            Vj[c] = V[j];
-            if constexpr (Diffuse) rhoj[c] = rho[j];
-          }
-          alignas(64) double to_i[cap], to_j[cap], dif_i[cap], dif_j[cap], ti[5][cap], tj[5][cap];
-          for (int c0 = 0; c0 < np; c0 += PairBatch::lanes)
-#pragma GCC unroll 8
-          for (int c = c0; c < c0 + PairBatch::lanes; ++c) {
-            const double dx = bt.dx[c], dy = bt.dy[c], r2 = bt.r2[c];
-            const double F0 = k_.F(std::sqrt(r2));
-            const double F = F0 * pair_scalar_normalisation(Axxi + Axxj[c], Ayyi + Ayyj[c]);
-            const double wr = F * ((wxi - wxj[c]) * dx + (wyi - wyj[c]) * dy);
-            to_i[c] = mj[c] * wr;
-            to_j[c] = mi * wr;
-            if constexpr (Diffuse) {  // density diffusion, D = delta h c0
-              const double dr = two_D * (rhoi - rhoj[c]) * F;
-              dif_i[c] = Vj[c] * dr;
-              dif_j[c] = Vi * dr;
-            }
-            {  // FourthMoment::add_scaled of both sides, term by term
-              const double F_r2 = -F0 / r2;
-              const double qi = Vj[c] * F_r2, qj = Vi * F_r2;
-              const double x2 = dx * dx, y2 = dy * dy, xy = dx * dy;
-              ti[0][c] = qi * x2 * x2;
-              ti[1][c] = qi * x2 * xy;
-              ti[2][c] = qi * x2 * y2;
-              ti[3][c] = qi * xy * y2;
-              ti[4][c] = qi * y2 * y2;
-              tj[0][c] = qj * x2 * x2;
-              tj[1][c] = qj * x2 * xy;
-              tj[2][c] = qj * x2 * y2;
-              tj[3][c] = qj * xy * y2;
-              tj[4][c] = qj * y2 * y2;
-            }
-          }
-          for (int c = 0; c < nb; ++c) {
-            const std::uint32_t j = bt.j[c];
-            drho_i += to_i[c];
-            drho[j] += to_j[c];
-            if constexpr (Diffuse) {
-              drho_i += dif_i[c];
-              drho[j] -= dif_j[c];
-            }
-            {
-              T_i.xxxx += ti[0][c];
-              T_i.xxxy += ti[1][c];
-              T_i.xxyy += ti[2][c];
-              T_i.xyyy += ti[3][c];
-              T_i.yyyy += ti[4][c];
-              FourthMoment& Tj = T[j];
-              Tj.xxxx += tj[0][c];
-              Tj.xxxy += tj[1][c];
-              Tj.xxyy += tj[2][c];
-              Tj.xyyy += tj[3][c];
-              Tj.yyyy += tj[4][c];
-            }
-          }
-        });
-      } else {  // the plain operators: too little arithmetic per pair for batches to pay
-        for_each_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
-                            [&](std::uint32_t j, double dx, double dy, double r2) {
-                              double F0;
-                              const double F = pair_F(j, r2, F0);
-                              const double wr = F * ((wxi - wx[j]) * dx + (wyi - wy[j]) * dy);
-                              drho_i += m[j] * wr;
-                              drho[j] += mi * wr;
-                              if constexpr (Diffuse) {  // density diffusion, D = delta h c0
-                                const double dr = two_D * (rhoi - rho[j]) * F;
-                                drho_i += V[j] * dr;
-                                drho[j] -= Vi * dr;
-                              }
-                              if constexpr (Normalize) {
-                                const double F_r2 = -F0 / r2;
-                                T_i.add_scaled(V[j] * F_r2, dx, dy);
-                                T[j].add_scaled(Vi * F_r2, dx, dy);
-                              }
-                            });
-      }
+      for_each_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
+                          [&](std::uint32_t j, double dx, double dy, double r2) {
+                            double F0;
+                            const double F = pair_F(j, r2, F0);
+                            const double wr = F * ((wxi - wx[j]) * dx + (wyi - wy[j]) * dy);
+                            drho_i += m[j] * wr;
+                            drho[j] += mi * wr;
+                            if constexpr (Diffuse) {  // density diffusion, D = delta h c0
+                              const double dr = two_D * (rhoi - rho[j]) * F;
+                              drho_i += V[j] * dr;
+                              drho[j] -= Vi * dr;
+                            }
+                            if constexpr (Normalize) {
+                              const double F_r2 = -F0 / r2;
+                              T_i.add_scaled(V[j] * F_r2, dx, dy);
+                              T[j].add_scaled(Vi * F_r2, dx, dy);
+                            }
+                          });
       for_each_in_segment(ps, nl, i, nl.ahead_end(i), nl.wall_end(i), rc2,
                           [&](std::uint32_t j, double dx, double dy, double r2) {
                             double F0;

@@ -14,7 +14,6 @@
 // (so each pair's two forces are exact opposites), stored as an acceleration
 //   a_w = -(1/m_w) sum_f m_f a_{f<-w}
 // in the copy's ax, ay (membrane/leaflet_coupling.hpp sums m_w a_w onto the beads).
-#include "neighbors/pair_batch.hpp"
 #include "neighbors/pair_visitor.hpp"
 #include "neighbors/strip_sweep.hpp"
 #include "sph/moment_tensor.hpp"
@@ -84,7 +83,6 @@ class SphFluid final : public PhysicsTerm {
       if (ps.phase[i] != Phase::fluid) return;
       const double uxi = ux[i], uyi = uy[i], mi = m[i], Vi = V[i];
       const double p_rho2_i = P[i], visc_i = visc[i], Vi2 = Vi * Vi;
-      const double Axxi = Axx[i], Axyi = Axy[i], Ayyi = Ayy[i];
       double axi = 0, ayi = 0, bxi = 0, byi = 0;
       // F0 = F(r_ij) of the pair; with Transport it also adds the pair's transport term
       // to b_i and returns its weight wF (j gets +wF r_ij), else 0.
@@ -98,84 +96,24 @@ class SphFluid final : public PhysicsTerm {
         }
         return 0.0;
       };
-      if constexpr (Normalize) {
-        // The fluid pairs i handles, in batches (neighbors/pair_batch.hpp): the pair
-        // arithmetic as one vectorisable loop, then the sums in row order.
-        PairBatch batch;
-        for_each_batch_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2, batch, [&](const PairBatch& bt) {
-          constexpr int cap = PairBatch::capacity + PairBatch::lanes;
-          const int nb = bt.size, np = bt.padded();
-          // The neighbours' operands, gathered (padding included: j = i there).
-          alignas(64) double uxj[cap], uyj[cap], Pj[cap], mj[cap], Vj[cap], viscj[cap], Axxj[cap], Axyj[cap], Ayyj[cap];
-          for (int c = 0; c < np; ++c) {
-            const std::uint32_t j = bt.j[c];
-            uxj[c] = ux[j];
-            uyj[c] = uy[j];
-            Pj[c] = P[j];
-            mj[c] = m[j];
-            Vj[c] = V[j];
-            viscj[c] = visc[j];
-            Axxj[c] = Axx[j];
-            Axyj[c] = Axy[j];
-            Ayyj[c] = Ayy[j];
-          }
-          alignas(64) double aix[cap], aiy[cap], ajx[cap], ajy[cap], tbx[cap], tby[cap];
-          for (int c0 = 0; c0 < np; c0 += PairBatch::lanes)
-#pragma GCC unroll 8
-          for (int c = c0; c < c0 + PairBatch::lanes; ++c) {
-            const double dx = bt.dx[c], dy = bt.dy[c], r2 = bt.r2[c];
-            const double F0 = k_.F(std::sqrt(r2));
-            if constexpr (Transport) {
-              const double wF = (Vi2 + Vj[c] * Vj[c]) * F0;  // (V_i^2 + V_j^2) grad_i W_ij = wF r_ij
-              tbx[c] = wF * dx;
-              tby[c] = wF * dy;
-            }
-            // normalised_pair (sph/moment_tensor.hpp) on the gathered tensors
-            const double sxx = Axxi + Axxj[c], syy = Ayyi + Ayyj[c];
-            const NormalisedPair F{F0 * pair_scalar_normalisation(sxx, syy),
-                                   F0 * pair_normalisation(sxx, Axyi + Axyj[c], syy, dx, dy, r2)};
-            const double dux = uxi - uxj[c], duy = uyi - uyj[c];
-            const auto a = pair_momentum(F.Fp, F.Fv, dx, dy, p_rho2_i, Pj[c], mj[c], visc_i, Vj[c], dux, duy);
-            const auto b = pair_momentum(F.Fp, F.Fv, -dx, -dy, Pj[c], p_rho2_i, mi, viscj[c], Vi, -dux, -duy);
-            aix[c] = a.ax;
-            aiy[c] = a.ay;
-            ajx[c] = b.ax;
-            ajy[c] = b.ay;
-          }
-          for (int c = 0; c < nb; ++c) {
-            const std::uint32_t j = bt.j[c];
-            if constexpr (Transport) {
-              bxi -= tbx[c];
-              byi -= tby[c];
-              bx[j] += tbx[c];
-              by[j] += tby[c];
-            }
-            axi += aix[c];
-            ayi += aiy[c];
-            ax[j] += ajx[c];
-            ay[j] += ajy[c];
-          }
-        });
-      } else {  // the plain operators: too little arithmetic per pair for batches to pay
-        for_each_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
-                            [&](std::uint32_t j, double dx, double dy, double r2) {
-                              double F0;
-                              const double wF = kernel_and_transport(j, dx, dy, r2, F0);
-                              if constexpr (Transport) {
-                                bx[j] += wF * dx;
-                                by[j] += wF * dy;
-                              }
-                              NormalisedPair F{F0, F0};
-                              if constexpr (Normalize) F = normalised_pair(F0, Axx, Axy, Ayy, i, j, dx, dy, r2);
-                              const double dux = uxi - ux[j], duy = uyi - uy[j];
-                              const auto a = pair_momentum(F.Fp, F.Fv, dx, dy, p_rho2_i, P[j], m[j], visc_i, V[j], dux, duy);
-                              const auto b = pair_momentum(F.Fp, F.Fv, -dx, -dy, P[j], p_rho2_i, mi, visc[j], Vi, -dux, -duy);
-                              axi += a.ax;
-                              ayi += a.ay;
-                              ax[j] += b.ax;
-                              ay[j] += b.ay;
-                            });
-      }
+      for_each_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
+                          [&](std::uint32_t j, double dx, double dy, double r2) {
+                            double F0;
+                            const double wF = kernel_and_transport(j, dx, dy, r2, F0);
+                            if constexpr (Transport) {
+                              bx[j] += wF * dx;
+                              by[j] += wF * dy;
+                            }
+                            NormalisedPair F{F0, F0};
+                            if constexpr (Normalize) F = normalised_pair(F0, Axx, Axy, Ayy, i, j, dx, dy, r2);
+                            const double dux = uxi - ux[j], duy = uyi - uy[j];
+                            const auto a = pair_momentum(F.Fp, F.Fv, dx, dy, p_rho2_i, P[j], m[j], visc_i, V[j], dux, duy);
+                            const auto b = pair_momentum(F.Fp, F.Fv, -dx, -dy, P[j], p_rho2_i, mi, visc[j], Vi, -dux, -duy);
+                            axi += a.ax;
+                            ayi += a.ay;
+                            ax[j] += b.ax;
+                            ay[j] += b.ay;
+                          });
       for_each_in_segment(ps, nl, i, nl.ahead_end(i), nl.wall_end(i), rc2,
                           [&](std::uint32_t j, double dx, double dy, double r2) {
                             double F0;
