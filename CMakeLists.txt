@@ -16,7 +16,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # SIMD: the hot pair loops (the two translation units dmhs/CMakeLists.txt names) are
 # compiled for the instructions of the machine that builds (as GROMACS and LAMMPS'
 # KOKKOS builds choose their SIMD level at configure time): measured 2026-12-17 on the
-# benchmark channel, 9 % less wall time on 2 threads (bench/NOTES.md). Contraction of
+# benchmark channel, 5-9 % less wall time on 2 threads (bench/NOTES.md). Contraction of
 # a * b + c into one fused multiply-add is off everywhere, so that a build with FMA
 # gives the same numbers, bit for bit, as one without (checked on channel and valve
 # snapshots; vector and scalar IEEE arithmetic agree).
