@@ -13,6 +13,7 @@
 //     (set-up and ten steps), the memory figure of bench/NOTES.md.
 //   build/bench/bench_channel_step [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 #include <omp.h>
 
 #include <cmath>
@@ -87,13 +88,23 @@ double proc_memory(const std::string& key) {
   return 0;
 }
 
+/// Return freed heap to the system and reset the peak resident memory (VmHWM) to the
+/// current one (Linux: "5" to clear_refs).
+void reset_peak_memory() {
+  malloc_trim(0);
+  std::ofstream("/proc/self/clear_refs") << "5";
+}
+
 // Peak RSS over particle count: 1000 across, 1000 columns (1.0e6 fluid + 1.2e4 wall
-// particles), the default numerics. The peak includes the set-up's transients.
+// particles), the default numerics, with 1 or 2 threads (the neighbour list is built
+// per thread block). The peak includes the set-up's transients; it is reset first, so
+// each thread count is measured on its own in one process.
 void BM_PeakMemory(benchmark::State& state) {
-  omp_set_num_threads(1);
-  const double before = proc_memory("VmRSS");
+  omp_set_num_threads(static_cast<int>(state.range(0)));
   double per_particle = 0, n = 0;
   for (auto _ : state) {
+    reset_peak_memory();
+    const double before = proc_memory("VmRSS");
     const ResolvedScene rs = bench_scene("wendland_c2", true, false, 1000, 0.025);
     Simulation sim(rs, [&](double y) { return 0.01 * (1 - y * y / (0.0125 * 0.0125)); });
     for (int i = 0; i < 10; ++i) sim.step(rs.derived.dt);
@@ -101,6 +112,7 @@ void BM_PeakMemory(benchmark::State& state) {
     per_particle = (proc_memory("VmHWM") - before) / n;
   }
   state.counters["particles"] = n;
+  state.counters["threads"] = static_cast<double>(state.range(0));
   state.counters["peak_bytes_per_particle"] = per_particle;
 }
 
@@ -108,5 +120,5 @@ void BM_PeakMemory(benchmark::State& state) {
 
 BENCHMARK(BM_ChannelStep_Default)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 BENCHMARK(BM_ChannelStep_Plain)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
-BENCHMARK(BM_PeakMemory)->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_PeakMemory)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond);
 BENCHMARK_MAIN();

@@ -5,6 +5,9 @@
 #include <random>
 #include <map>
 #include <set>
+#include <vector>
+
+#include <omp.h>
 
 #include "neighbors/neighbor_list.hpp"
 
@@ -110,6 +113,59 @@ TEST(NeighborList, KeptListHoldsEveryPairWithinTheSupport) {
   EXPECT_GT(rebuilt, 5);
 }
 
+namespace {
+/// Every row of nl against a brute-force periodic search within rc + skin, and the
+/// total entry count.
+void expect_brute_force_rows(const ParticleSet& ps, const NeighborList& nl, double L, double r_search) {
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    std::set<std::uint32_t> expect, got;
+    for (std::size_t j = 0; j < ps.size(); ++j) {
+      if (i == j || (ps.phase[i] == Phase::wall && ps.phase[j] == Phase::wall)) continue;
+      double dx = ps.x[i] - ps.x[j];
+      dx -= L * std::round(dx / L);
+      const double dy = ps.y[i] - ps.y[j];
+      if (dx * dx + dy * dy < r_search * r_search) expect.insert(static_cast<std::uint32_t>(j));
+    }
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) got.insert(nl.neighbors()[k]);
+    ASSERT_EQ(got, expect) << "particle " << i;
+    ASSERT_EQ(nl.end(i) - nl.begin(i), got.size()) << "particle " << i << " lists a neighbour twice";
+    total += got.size();
+  }
+  EXPECT_EQ(nl.pairs(), total);
+}
+}  // namespace
+
+// The rows are written into per-thread regions sized from the previous build plus a
+// margin (1/16 + 256 entries). A list that grows beyond that margin (here: the
+// particles squeezed into a quarter of the height, four times the neighbours) makes
+// the build start over with larger regions; a change of thread count counts afresh.
+// Each build must still give exactly the brute-force rows, and the same rows for 1
+// and 2 threads.
+TEST(NeighborList, RowsStayExactWhenTheListOutgrowsItsRegionsOrTheThreadCountChanges) {
+  const double L = 1.0, ylo = -0.5, yhi = 0.5, rc = 0.06, skin = 0.01;
+  std::mt19937_64 rng(11);
+  ParticleSet ps = random_particles(3000, rng, L, ylo + 1e-6, yhi - 1e-6, 9);
+  NeighborList nl(L, ylo, yhi, rc, skin);
+  const int threads_before = omp_get_max_threads();
+  omp_set_num_threads(2);
+  ps.permute(nl.cell_order(ps));
+  nl.build(ps);
+  expect_brute_force_rows(ps, nl, L, rc + skin);
+  const std::size_t sparse = nl.pairs();
+  for (auto& y : ps.y) y *= 0.25;  // four times the density
+  ps.permute(nl.cell_order(ps));
+  nl.build(ps);
+  expect_brute_force_rows(ps, nl, L, rc + skin);
+  EXPECT_GT(nl.pairs(), 3 * sparse);  // far beyond the margin: the restart was taken
+  std::vector<std::uint32_t> two(nl.neighbors(), nl.neighbors() + nl.pairs());
+  omp_set_num_threads(1);
+  nl.build(ps);
+  expect_brute_force_rows(ps, nl, L, rc + skin);
+  EXPECT_TRUE(std::equal(two.begin(), two.end(), nl.neighbors())) << "rows differ between 1 and 2 threads";
+  omp_set_num_threads(threads_before);
+}
+
 TEST(NeighborList, CellOrderIsAPermutationSortedByCell) {
   ParticleSet ps;
   ps.resize(100);
@@ -173,7 +229,7 @@ TEST(NeighborList, HalfSweepHandlesEveryFluidPairOnceWithinNeighbouringStrips) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> handled;
     long long fluid_pairs = 0;
     for (std::uint32_t i = 0; i < ps.size(); ++i) {
-      const auto* nbr = nl.neighbors().data();
+      const auto* nbr = nl.neighbors();
       if (ps.phase[i] == Phase::wall) {
         ASSERT_EQ(nl.ahead_end(i), nl.begin(i));
         ASSERT_EQ(nl.wall_end(i), nl.begin(i));

@@ -128,7 +128,7 @@ void Simulation::density_stage(double dt, bool integrate) {
   const std::size_t n = ps_.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) ps_.drho[i] = 0.0;
-  const StepContext ctx{t_, dt, forcing_.gx(t_), 0.0, nl_};
+  const StepContext ctx{t_, dt, forcing_.gx(t_), 0.0, nl_, &scratch_};
   for (auto& term : terms_)
     if (term->stage() == Stage::density) term->apply(ps_, ctx);
   if (integrate && continuity_) {
@@ -143,7 +143,7 @@ void Simulation::force_stage(double dt) {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) ps_.ax[i] = ps_.ay[i] = 0.0;
   gx_ = forcing_.gx(t_);
-  const StepContext ctx{t_, dt, gx_, 0.0, nl_};
+  const StepContext ctx{t_, dt, gx_, 0.0, nl_, &scratch_};
   for (auto& term : terms_)
     if (term->stage() == Stage::force) term->apply(ps_, ctx);
   if (leaflets_) leaflets_->gather_fluid_forces(ps_);

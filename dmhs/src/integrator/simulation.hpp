@@ -102,6 +102,7 @@ class Simulation {
   ParticleSet ps_;
   NeighborList nl_;
   std::vector<std::unique_ptr<PhysicsTerm>> terms_;
+  StepScratch scratch_;  // shared by the terms within a step (physics/step_scratch.hpp)
   BodyForceSchedule forcing_;
   std::optional<membrane::LeafletCoupling> leaflets_;
   LeafletCrossings crossings_;

@@ -111,6 +111,19 @@ void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& p
 }
 
 
+void keep_snapshot_fields(const ParticleSet& ps, ParticleSet& kept) {
+  kept.x = ps.x;
+  kept.y = ps.y;
+  kept.vx = ps.vx;
+  kept.vy = ps.vy;
+  kept.rho = ps.rho;
+  kept.p = ps.p;
+  kept.tau = ps.tau;
+  kept.m = ps.m;
+  kept.phase = ps.phase;
+  kept.id = ps.id;
+}
+
 void write_points_vtp(const std::filesystem::path& path, const std::vector<double>& x, const std::vector<double>& y,
                       const std::vector<PointField>& fields, double time) {
   const auto n = static_cast<vtkIdType>(x.size());

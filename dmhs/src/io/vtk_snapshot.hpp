@@ -23,6 +23,11 @@ struct PointField {
 void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& ps, double time,
                          const std::vector<PointField>& extra = {});
 
+/// Copy into `kept` only the arrays write_particles_vtp writes (positions, velocity,
+/// density, pressure, shear stress, mass, phase, id; the others are left empty), reusing
+/// kept's storage: a state to write later, at 69 of the set's ~200 bytes per particle.
+void keep_snapshot_fields(const ParticleSet& ps, ParticleSet& kept);
+
 /// Write points (x, y, 0) with the given point fields as VTK XML PolyData; atomic.
 void write_points_vtp(const std::filesystem::path& path, const std::vector<double>& x, const std::vector<double>& y,
                       const std::vector<PointField>& fields, double time);

@@ -1,6 +1,7 @@
 #include "neighbors/neighbor_list.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <omp.h>
@@ -106,12 +107,17 @@ void NeighborList::build(const ParticleSet& ps) {
     }
   };
 
-  // One pass over the candidates: each thread lists a contiguous block of particles
-  // (the same blocks as a static schedule), the first thread straight into the
-  // compressed rows (its block comes first), the others into their own buffers, which
-  // are then copied behind it in particle order. The list is the same for any thread
-  // count, and one thread needs no buffer. (Counting first and filling second visits
-  // every candidate twice.)
+  // One pass over the candidates, written straight into the compressed rows. Each
+  // thread lists a contiguous block of particles (the blocks of a static schedule)
+  // into its own region of nbr_: region t starts at R_t = sum_{s<t} (N_s + N_s/16 +
+  // 256), N_s the entries of block s in the previous build (counted in a first pass at
+  // the first build or when the thread count changes). Afterwards the blocks are
+  // closed up in block order: block t moves left to the sum of the actual sizes before
+  // it, which is at most R_t, so a serial memmove in that order never overwrites rows
+  // not yet moved. A block that outgrows its region (the list grew by more than the
+  // margin since the last build) makes the build start over with regions sized from
+  // the sizes just measured. The list is the same for any thread count, and no copy of
+  // it is kept beside it: its memory is the list plus the margin.
   // Each row is written in its three segments (header): the candidates are visited
   // once, the fluid neighbours i handles go straight into the row, the walls and the
   // fluid that handles i into two small buffers appended behind them.
@@ -127,36 +133,74 @@ void NeighborList::build(const ParticleSet& ps) {
   counts_.resize(n);
   ahead_end_.resize(n);
   wall_end_.resize(n);
+  bool overflow = false, count_first = false;
 #pragma omp parallel
   {
     const auto t = static_cast<std::size_t>(omp_get_thread_num()), nt = static_cast<std::size_t>(omp_get_num_threads());
-#pragma omp single
-    thread_lists_.resize(nt);
-    std::vector<std::uint32_t>& buf = t == 0 ? nbr_ : thread_lists_[t];
-    buf.clear();
-    std::vector<std::uint32_t> walls, behind;
     const std::size_t a = n * t / nt, b = n * (t + 1) / nt;
-    for (std::size_t i = a; i < b; ++i) {
-      const std::size_t before = buf.size();
-      if (ps.phase[i] == Phase::fluid) {
-        walls.clear();
-        behind.clear();
-        visit(i, [&](std::uint32_t j) {
-          if (ps.phase[j] != Phase::fluid) walls.push_back(j);
-          else if (handles(i, j)) buf.push_back(j);
-          else behind.push_back(j);
-        });
-        ahead_end_[i] = static_cast<std::uint32_t>(buf.size() - before);
-        wall_end_[i] = static_cast<std::uint32_t>(walls.size());
-        buf.insert(buf.end(), walls.begin(), walls.end());
-        buf.insert(buf.end(), behind.begin(), behind.end());
-      } else {
-        visit(i, [&buf](std::uint32_t j) { buf.push_back(j); });
-        ahead_end_[i] = wall_end_[i] = 0;
-      }
-      counts_[i] = static_cast<std::uint32_t>(buf.size() - before);
+#pragma omp single
+    {
+      count_first = block_size_.size() != nt;
+      if (count_first) block_size_.assign(nt, 0);
     }
+    if (count_first) {
+      std::size_t c = 0;
+      for (std::size_t i = a; i < b; ++i) visit(i, [&c](std::uint32_t) { ++c; });
+      block_size_[t] = c;
+    }
+    std::vector<std::uint32_t> walls, behind;
+    for (;;) {
 #pragma omp barrier
+#pragma omp single
+      {
+        region_begin_.assign(nt + 1, 0);
+        for (std::size_t s = 0; s < nt; ++s)
+          region_begin_[s + 1] = region_begin_[s] + block_size_[s] + block_size_[s] / 16 + 256;
+        if (nbr_size_ < region_begin_[nt]) {
+          nbr_.reset();  // free first: the old rows are not needed
+          nbr_size_ = region_begin_[nt];
+          nbr_.reset(new std::uint32_t[nbr_size_]);  // default-initialised: pages untouched until written
+        }
+        overflow = false;
+      }
+      std::uint32_t* out = nbr_.get();
+      const std::size_t lim = region_begin_[t + 1];
+      std::size_t pos = region_begin_[t];
+      auto put = [&](std::uint32_t j) {
+        if (pos < lim) out[pos] = j;
+        ++pos;
+      };
+      for (std::size_t i = a; i < b; ++i) {
+        const std::size_t before = pos;
+        if (ps.phase[i] == Phase::fluid) {
+          walls.clear();
+          behind.clear();
+          visit(i, [&](std::uint32_t j) {
+            if (ps.phase[j] != Phase::fluid) walls.push_back(j);
+            else if (handles(i, j)) put(j);
+            else behind.push_back(j);
+          });
+          ahead_end_[i] = static_cast<std::uint32_t>(pos - before);
+          wall_end_[i] = static_cast<std::uint32_t>(walls.size());
+          for (const std::uint32_t j : walls) put(j);
+          for (const std::uint32_t j : behind) put(j);
+        } else {
+          visit(i, put);
+          ahead_end_[i] = wall_end_[i] = 0;
+        }
+        counts_[i] = static_cast<std::uint32_t>(pos - before);
+      }
+      block_size_[t] = pos - region_begin_[t];
+      if (pos > lim) {
+#pragma omp atomic write
+        overflow = true;
+      }
+#pragma omp barrier
+      bool again;
+#pragma omp atomic read
+      again = overflow;
+      if (!again) break;
+    }
 #pragma omp single
     {
       offsets_.resize(n + 1);
@@ -166,9 +210,13 @@ void NeighborList::build(const ParticleSet& ps) {
         ahead_end_[i] += offsets_[i];
         wall_end_[i] += ahead_end_[i];
       }
-      nbr_.resize(offsets_[n]);  // keeps the first thread's rows in front
+      // Close up the regions (block 0 is in place).
+      std::size_t to = block_size_[0];
+      for (std::size_t s = 1; s < nt; ++s) {
+        std::memmove(nbr_.get() + to, nbr_.get() + region_begin_[s], block_size_[s] * sizeof(std::uint32_t));
+        to += block_size_[s];
+      }
     }
-    if (t > 0) std::copy(buf.begin(), buf.end(), nbr_.begin() + offsets_[a]);
   }
   x0_ = ps.x;
   y0_ = ps.y;

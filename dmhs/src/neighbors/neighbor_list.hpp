@@ -27,6 +27,7 @@
 // The cells are numbered column by column (x-major), and so is cell_order, so that a
 // strip's particles are one contiguous range once the set is sorted.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "neighbors/cell_grid.hpp"
@@ -63,8 +64,10 @@ class NeighborList {
   int strips() const { return strips_; }
   const std::uint32_t* strip_begin(int s) const { return cell_items_.data() + cell_start_[strip_cell_[static_cast<std::size_t>(s)]]; }
   const std::uint32_t* strip_end(int s) const { return cell_items_.data() + cell_start_[strip_cell_[static_cast<std::size_t>(s) + 1]]; }
-  const std::vector<std::uint32_t>& neighbors() const { return nbr_; }
-  std::size_t pairs() const { return nbr_.size(); }
+  /// The rows, back to back: row i is [begin(i), end(i)).
+  const std::uint32_t* neighbors() const { return nbr_.get(); }
+  /// Listed entries (all rows); the storage behind neighbors() is longer by the margin of the build.
+  std::size_t pairs() const { return offsets_.empty() ? 0 : offsets_.back(); }
   long long builds() const { return builds_; }
   double length() const { return grid_.length; }
 
@@ -72,12 +75,16 @@ class NeighborList {
   std::uint32_t column_major_cell(double x, double y) const;  // cx * ncy + cy
   CellGrid grid_;
   double search_radius_, skin_;
-  std::vector<std::uint32_t> offsets_, nbr_, cell_start_, cell_items_, counts_;
+  std::vector<std::uint32_t> offsets_, cell_start_, cell_items_, counts_;
+  // The rows: allocated without initialisation, so the unused margin is never touched
+  // (not resident); nbr_size_ entries.
+  std::unique_ptr<std::uint32_t[]> nbr_;
+  std::size_t nbr_size_ = 0;
   std::vector<std::uint32_t> ahead_end_, wall_end_;  // row segments (see above), as offsets into nbr_
   std::vector<std::uint32_t> strip_cell_;  // first cell (x-major) of each strip, and ncx * ncy at the end
   int strips_ = 1;
   std::vector<double> x0_, y0_;
-  std::vector<std::vector<std::uint32_t>> thread_lists_;  // build buffers of threads 1.., kept between builds
+  std::vector<std::size_t> block_size_, region_begin_;  // per thread block of rows: entries last build, region in nbr_ (see build)
   std::vector<LeafletFrame> leaflets_;
   bool cut_through_ = false;  // some frame cuts fluid-fluid pairs
   long long builds_ = 0;

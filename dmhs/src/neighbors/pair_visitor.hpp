@@ -17,7 +17,7 @@ namespace dmhs {
 template <class F>
 inline void for_each_in_segment(const ParticleSet& ps, const NeighborList& nl, std::size_t i, std::uint32_t first,
                                 std::uint32_t last, double rc2, F&& f) {
-  const std::uint32_t* nbr = nl.neighbors().data();
+  const std::uint32_t* nbr = nl.neighbors();
   const double* x = ps.x.data();
   const double* y = ps.y.data();
   const double L = nl.length(), halfL = 0.5 * L;

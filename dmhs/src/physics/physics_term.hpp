@@ -10,6 +10,7 @@
 
 #include "neighbors/neighbor_list.hpp"
 #include "particles/particle_set.hpp"
+#include "physics/step_scratch.hpp"
 #include "scene/resolved_scene.hpp"
 
 namespace dmhs {
@@ -19,6 +20,12 @@ struct StepContext {
   double dt;          // current step [s]
   double gx, gy;      // body acceleration at `time` [m/s^2]
   const NeighborList& neighbors;
+  // Shared scratch of the terms (physics/step_scratch.hpp); null: a term uses its own.
+  StepScratch* scratch = nullptr;
+  /// `count` doubles of scratch: the shared buffer, else the term's own `fallback`.
+  double* scratch_doubles(StepScratch& fallback, std::size_t count) const {
+    return (scratch ? *scratch : fallback).doubles(count);
+  }
 };
 
 /// When a term runs inside a step: the density stage (continuity or summation)

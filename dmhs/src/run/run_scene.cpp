@@ -256,7 +256,11 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   Progress progress(opt.quiet ? Progress::Mode::quiet : Progress::detect(false), t_end);
   const auto wall_start = std::chrono::steady_clock::now();
   if (!opt.resume) handle_events();
-  ParticleSet last_valid = sim.particles();
+  // The last state the guard passed, for last_valid.vtp after a failure: only the
+  // fields the snapshot writes (a full copy of the set would add ~200 B per particle to
+  // the run's resident memory).
+  ParticleSet last_valid;
+  keep_snapshot_fields(sim.particles(), last_valid);
   double last_valid_time = sim.time();
   const long long steps_at_start = sim.steps();
   bool averaging_complete = false;
@@ -280,7 +284,7 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
         result.failure = diag;
         break;
       }
-      last_valid = sim.particles();
+      keep_snapshot_fields(sim.particles(), last_valid);
       last_valid_time = sim.time();
     }
     handle_events();

@@ -19,6 +19,9 @@
 // With gradient normalisation both density terms also measure the fourth moment of the
 // kernel gradient and from it the normalisation tensor A_i (sph/moment_tensor.hpp)
 // that the continuity and momentum pair terms are weighted with.
+#include <new>
+#include <type_traits>
+
 #include "core/deterministic_reduce.hpp"
 #include "neighbors/pair_visitor.hpp"
 #include "neighbors/strip_sweep.hpp"
@@ -73,17 +76,21 @@ class Continuity final : public PhysicsTerm {
     const double* wy = ps.wy.data();
     double* drho = ps.drho.data();
     // V_j = m_j / rho_j, once per particle; only the moments and the diffusion use it.
+    // Scratch shared with the other terms: V (n doubles), then the moments T_i (5 n).
+    static_assert(sizeof(FourthMoment) == 5 * sizeof(double) && std::is_trivially_copyable_v<FourthMoment>);
+    double* scratch = nullptr;
+    if constexpr (Normalize || Diffuse) scratch = ctx.scratch_doubles(own_scratch_, (Normalize ? 6 : 1) * n);
     double* V = nullptr;
     if constexpr (Normalize || Diffuse) {
-      volume_.resize(n);
-      V = volume_.data();
+      V = scratch;
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) V[i] = m[i] / rho[i];
     }
     FourthMoment* T = nullptr;
     if constexpr (Normalize) {
-      moments_.assign(n, FourthMoment{});
-      T = moments_.data();
+      T = reinterpret_cast<FourthMoment*>(scratch + n);
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) new (&T[i]) FourthMoment{};
     }
     const Phase* phase = ps.phase.data();
     const double two_D = 2.0 * diffusivity_;
@@ -141,8 +148,9 @@ class Continuity final : public PhysicsTerm {
  private:
   Kernel k_;
   double diffusivity_;                 // delta h c0 [m^2/s]
-  std::vector<FourthMoment> moments_;  // T_i, summed by the sweep; A_i follows once it is complete
-  std::vector<double> volume_;         // V = m / rho per particle [m^2 per depth]
+  // Used when the step has no shared scratch: V = m / rho per particle [m^2 per
+  // depth], then T_i, summed by the sweep (A_i follows once it is complete).
+  StepScratch own_scratch_;
 };
 
 template <class Kernel>

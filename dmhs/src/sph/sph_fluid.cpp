@@ -53,12 +53,9 @@ class SphFluid final : public PhysicsTerm {
     const double* Ayy = ps.norm_yy.data();
     // p / rho^2, V = m / rho and 2 mu / rho of every particle, once per step instead of
     // once per pair.
-    p_rho2_.resize(n);
-    volume_.resize(n);
-    visc_.resize(n);
-    double* P = p_rho2_.data();
-    double* V = volume_.data();
-    double* visc = visc_.data();
+    double* P = ctx.scratch_doubles(own_scratch_, 3 * n);  // shared with the other terms
+    double* V = P + n;
+    double* visc = V + n;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       P[i] = p[i] / (rho[i] * rho[i]);
@@ -168,9 +165,7 @@ class SphFluid final : public PhysicsTerm {
   double mu_;
   bool moving_leaflets_;
   double pb_;                   // transport-velocity background pressure p_b [Pa] (Transport only)
-  std::vector<double> p_rho2_;  // p / rho^2 per particle [m^5 kg^-1 s^-2]
-  std::vector<double> volume_;  // V = m / rho per particle [m^2 per depth]
-  std::vector<double> visc_;    // 2 mu / rho per particle [m^2/s]
+  StepScratch own_scratch_;  // used when the step has no shared scratch: P = p / rho^2 [m^5 kg^-1 s^-2], V = m / rho [m^2 per depth], 2 mu / rho [m^2/s]
 };
 
 std::unique_ptr<PhysicsTerm> sph_fluid(const ResolvedScene& rs, bool transport) {
