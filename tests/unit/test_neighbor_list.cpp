@@ -28,6 +28,27 @@ ParticleSet random_particles(std::size_t n, std::mt19937_64& rng, double L, doub
   }
   return ps;
 }
+
+/// Every row of nl against a brute-force periodic search within rc + skin, and the
+/// total entry count.
+void expect_brute_force_rows(const ParticleSet& ps, const NeighborList& nl, double L, double r_search) {
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    std::set<std::uint32_t> expect, got;
+    for (std::size_t j = 0; j < ps.size(); ++j) {
+      if (i == j || (ps.phase[i] == Phase::wall && ps.phase[j] == Phase::wall)) continue;
+      double dx = ps.x[i] - ps.x[j];
+      dx -= L * std::round(dx / L);
+      const double dy = ps.y[i] - ps.y[j];
+      if (dx * dx + dy * dy < r_search * r_search) expect.insert(static_cast<std::uint32_t>(j));
+    }
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) got.insert(nl.neighbors()[k]);
+    ASSERT_EQ(got, expect) << "particle " << i;
+    ASSERT_EQ(nl.end(i) - nl.begin(i), got.size()) << "particle " << i << " lists a neighbour twice";
+    total += got.size();
+  }
+  EXPECT_EQ(nl.pairs(), total);
+}
 }  // namespace
 
 TEST(NeighborList, MatchesBruteForceWithPeriodicX) {
@@ -37,20 +58,7 @@ TEST(NeighborList, MatchesBruteForceWithPeriodicX) {
   NeighborList nl(L, ylo, yhi, rc, skin);
   ps.permute(nl.cell_order(ps));
   nl.build(ps);
-  const double r2 = (rc + skin) * (rc + skin);
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    std::set<std::uint32_t> expect, got;
-    for (std::size_t j = 0; j < ps.size(); ++j) {
-      if (i == j) continue;
-      if (ps.phase[i] == Phase::wall && ps.phase[j] == Phase::wall) continue;
-      double dx = ps.x[i] - ps.x[j];
-      dx -= L * std::round(dx / L);
-      const double dy = ps.y[i] - ps.y[j];
-      if (dx * dx + dy * dy < r2) expect.insert(static_cast<std::uint32_t>(j));
-    }
-    for (auto k = nl.begin(i); k < nl.end(i); ++k) got.insert(nl.neighbors()[k]);
-    ASSERT_EQ(got, expect) << "particle " << i;
-  }
+  expect_brute_force_rows(ps, nl, L, rc + skin);
   EXPECT_FALSE(nl.needs_rebuild(ps));
   // One particle moved by 0.6 skin: no distance changed by more than that, the list
   // still holds every pair within rc (the test below); by 1.1 skin it may not.
@@ -113,28 +121,6 @@ TEST(NeighborList, KeptListHoldsEveryPairWithinTheSupport) {
   EXPECT_GT(rebuilt, 5);
 }
 
-namespace {
-/// Every row of nl against a brute-force periodic search within rc + skin, and the
-/// total entry count.
-void expect_brute_force_rows(const ParticleSet& ps, const NeighborList& nl, double L, double r_search) {
-  std::size_t total = 0;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    std::set<std::uint32_t> expect, got;
-    for (std::size_t j = 0; j < ps.size(); ++j) {
-      if (i == j || (ps.phase[i] == Phase::wall && ps.phase[j] == Phase::wall)) continue;
-      double dx = ps.x[i] - ps.x[j];
-      dx -= L * std::round(dx / L);
-      const double dy = ps.y[i] - ps.y[j];
-      if (dx * dx + dy * dy < r_search * r_search) expect.insert(static_cast<std::uint32_t>(j));
-    }
-    for (auto k = nl.begin(i); k < nl.end(i); ++k) got.insert(nl.neighbors()[k]);
-    ASSERT_EQ(got, expect) << "particle " << i;
-    ASSERT_EQ(nl.end(i) - nl.begin(i), got.size()) << "particle " << i << " lists a neighbour twice";
-    total += got.size();
-  }
-  EXPECT_EQ(nl.pairs(), total);
-}
-}  // namespace
 
 // The rows are written into per-thread regions sized from the previous build plus a
 // margin (1/16 + 256 entries). A list that grows beyond that margin (here: the
