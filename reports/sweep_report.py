@@ -36,6 +36,16 @@ def ran(p):
     return p["outcome"] in ("accurate", "inaccurate") and p.get("error", 0) > 0
 
 
+def error_label(maps):
+    """The y axis: the exact profile's error, or |u| against the family's reference mesh level."""
+    ref = next((m["reference"] for m in maps if m.get("accuracy") == "mesh" and m.get("reference")), None)
+    if ref is None:
+        return "relative L2 error of u(y)"
+    axis = next((m["x"]["key"].split(".")[-1] for m in maps if m["name"] == ref["map"]), "")
+    return (f"rel. L2 error of |u|, {ref['window_s'][0]:g}-{ref['window_s'][1]:g} s, "
+            f"against OpenFOAM {axis} {ref['x']:g}")
+
+
 def draw(family, maps, fits, front, path):
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
     for ax, key, label in ((axes[0], "wall_time_s", "wall time [s]"),
@@ -62,7 +72,7 @@ def draw(family, maps, fits, front, path):
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(label)
-        ax.set_ylabel("relative L2 error of u(y)")
+        ax.set_ylabel(error_label(maps))
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=7)
     fig.suptitle(f"Speed against accuracy: {family}", fontsize=10)
@@ -81,7 +91,7 @@ def section(js, figdir):
         front = [p for m in maps for p in m["points"] if f"{m['name']}/{p['name']}" in names]
         png = figdir / f"sweep_{fam}.png"
         draw(fam, maps, fits, front, png)
-        parts.append(f"<h3>{html.escape(fam)}</h3>{embed(png, fam)}")
+        parts.append(f"<h3>{html.escape(fam)}</h3><p>Error: {html.escape(error_label(maps))}.</p>{embed(png, fam)}")
         rows = []
         for m in maps:
             f = fits.get(m["name"])

@@ -52,7 +52,7 @@ add_subdirectory(integration)
 
 # The comparator library alone (it links neither solver).
 add_executable(dmhs_compare_tests compare/test_interpolation.cpp compare/test_metrics.cpp compare/test_readers.cpp
-  compare/test_vortex_centres.cpp compare/test_wall_shear.cpp)
+  compare/test_vortex_centres.cpp compare/test_wall_shear.cpp compare/test_mesh_on_mesh.cpp)
 target_link_libraries(dmhs_compare_tests PRIVATE dmhs_compare dmhs_warnings GTest::gtest_main ${VTK_LIBRARIES})
 gtest_discover_tests(dmhs_compare_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

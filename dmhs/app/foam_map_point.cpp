@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "analysis/channel_reference.hpp"
+#include "compare/comparison.hpp"
+#include "compare/mesh_on_mesh.hpp"
 #include "compare/readers.hpp"
 #include "foam/foam_case.hpp"
 #include "io/atomic_file.hpp"
@@ -58,10 +60,10 @@ void fill(stability::MapPoint& p, const json& j) {
 
 }  // namespace
 
-void run_foam_map_point(const ResolvedScene& rs, const fs::path& dir, stability::MapPoint& p) {
+void run_foam_map_point(const ResolvedScene& rs, const fs::path& dir, stability::MapPoint& p, bool exact_error) {
   const auto& s = rs.scene;
   const auto ref = channel_reference(rs);
-  if (s.geometry != GeometryKind::channel || !ref || s.reference.times.empty())
+  if (exact_error && (s.geometry != GeometryKind::channel || !ref || s.reference.times.empty()))
     throw SceneError(fmt::format("stability: OpenFOAM map point {}: measured against the exact channel solution at "
                                  "reference.times, so the scene must be a channel with one (see `dmhs check`)",
                                  p.name));
@@ -90,6 +92,8 @@ void run_foam_map_point(const ResolvedScene& rs, const fs::path& dir, stability:
     j["mode"] = "diverged";
     j["cause"] = cause_tag(cause);
     j["detail"] = cause;
+  } else if (!exact_error) {
+    j["outcome"] = "ran";  // its error is measured by the map against its reference case
   } else {
     // The largest error over the scene's reference times, each at the written time
     // nearest to it (the scene's snapshots should fall on them).
@@ -111,6 +115,22 @@ void run_foam_map_point(const ResolvedScene& rs, const fs::path& dir, stability:
   write_text_atomic(dir / "scene.resolved.toml", resolved);
   write_text_atomic(dir / "point.json", j.dump(2) + "\n");
   fill(p, j);
+}
+
+double mesh_map_point_error(const fs::path& point_dir, bool foam_point, const fs::path& reference_dir, double t0,
+                            double t1) {
+  if (foam_point) return compare::compare_mesh_on_mesh(point_dir, reference_dir, t0, t1).speed.rel_l2;
+  compare::CompareOptions o;
+  o.particles = point_dir;
+  o.mesh = reference_dir;
+  o.out = point_dir / "comparison";
+  o.mode = compare::CompareOptions::Mode::window;
+  o.t0 = t0;
+  o.t1 = t1;
+  o.method = compare::Method::mls;
+  o.overwrite = true;
+  const json j = compare::run_comparison(o);
+  return j.at("errors").at("fluid").at("velocity_magnitude").at("rel_l2").get<double>();
 }
 
 }  // namespace dmhs::app

@@ -549,10 +549,12 @@ int main(int argc, char** argv) {
     if (*export_lammps) return cmd_export_lammps(scene, sets, out, lmp);
     if (*sweep) {
       sweep_opt.foam = dmhs::app::run_foam_map_point;
+      sweep_opt.mesh_error = dmhs::app::mesh_map_point_error;
       return cmd_sweep(sweep_opt, !sweep_no_report);
     }
     if (*stability) {
       maps.foam = dmhs::app::run_foam_map_point;
+      maps.mesh_error = dmhs::app::mesh_map_point_error;
       return cmd_stability(maps, !maps_no_report);
     }
     if (*similarity) {

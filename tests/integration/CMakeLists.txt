@@ -163,6 +163,13 @@ set_tests_properties(foam_stability_map PROPERTIES LABELS foam TIMEOUT 600)
 add_test(NAME foam_sweep_pipeline COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_sweep_pipeline.sh ${DMHS_BIN}
   ${SC}/sweep_tiny.toml ${DMHS_SCENES}/poiseuille_valve_reynolds.toml ${OUT}/sweep)
 set_tests_properties(foam_sweep_pipeline PROPERTIES LABELS foam TIMEOUT 600)
+add_test(NAME foam_sweep_valve_against_a_mesh_level COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_sweep_valve.sh
+  ${DMHS_BIN} ${SC}/sweep_valve_tiny.toml ${OUT}/sweep_valve)
+set_tests_properties(foam_sweep_valve_against_a_mesh_level PROPERTIES LABELS foam TIMEOUT 600)
+add_test(NAME cli_sweep_mesh_reference_must_be_in_the_manifest COMMAND ${EXPECT} 1
+  "map valve_dmhs.reference = .valve_openfoam.: must name a one-axis OpenFOAM map of this manifest"
+  ${OUT}/sweep_bad_reference ${DMHS_BIN} sweep ${SC}/sweep_bad_reference.toml --out ${OUT}/sweep_bad_reference)
+set_tests_properties(cli_sweep_mesh_reference_must_be_in_the_manifest PROPERTIES LABELS cli)
 add_test(NAME cli_target_error_needs_a_sweep COMMAND ${EXPECT} 1 "--sweep: .*/no_sweep has no sweep.json"
   ${OUT}/no_sweep ${DMHS_BIN} check ${DMHS_SCENES}/poiseuille_valve_reynolds.toml --target-error 0.01 --sweep ${OUT}/no_sweep)
 set_tests_properties(cli_target_error_needs_a_sweep PROPERTIES LABELS cli)

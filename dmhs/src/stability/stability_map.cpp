@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <set>
 #include <toml++/toml.h>
@@ -113,6 +114,35 @@ void take_metrics(MapPoint& p, const json& m) {
   }
 }
 
+/// Accuracy "mesh": each point that ran, against its map's reference OpenFOAM point
+/// (every selected map has run by now), then classified.
+void measure_against_meshes(const MapOptions& opt, const std::vector<const MapSpec*>& selected,
+                            std::vector<MapPoint>& points) {
+  for (const MapSpec* s : selected) {
+    if (s->accuracy != "mesh") continue;
+    const auto ref = std::find_if(points.begin(), points.end(), [&](const MapPoint& q) {
+      return q.map == s->reference_map && q.x == s->reference_x;
+    });
+    for (MapPoint& p : points) {
+      if (p.map != s->name || p.outcome != "ran") continue;
+      if (ref != points.end() && &p == &*ref) {
+        p.detail = "the reference case: the errors of this family are measured against it";
+      } else if (ref == points.end() || ref->outcome != "ran") {
+        p.detail = fmt::format("error not measured: the reference case ({} at {:g}) did not run through",
+                               s->reference_map, s->reference_x);
+      } else {
+        try {
+          p.error = opt.mesh_error(opt.out / "runs" / s->name / p.name, s->solver == "openfoam",
+                                   opt.out / "runs" / ref->map / ref->name, s->window_t0, s->window_t1);
+        } catch (const std::exception& e) {
+          p.detail = std::string("error not measured: ") + e.what();
+        }
+      }
+      p.outcome = p.error < 0 ? "unmeasured" : p.error <= s->threshold ? "accurate" : "inaccurate";
+    }
+  }
+}
+
 }  // namespace
 
 MapManifest read_map_manifest(const fs::path& file) {
@@ -149,8 +179,22 @@ MapManifest read_map_manifest(const fs::path& file) {
     s.x = read_axis(*t, where, "x");
     if ((*t)["y"]) s.y = read_axis(*t, where, "y");
     s.accuracy = str_key(*t, where, "accuracy", true);
-    if (s.accuracy != "exact" && s.accuracy != "reference")
-      throw SceneError(fmt::format("{}.accuracy = \"{}\"; allowed \"exact\" or \"reference\"", where, s.accuracy));
+    if (s.accuracy != "exact" && s.accuracy != "reference" && s.accuracy != "mesh")
+      throw SceneError(fmt::format("{}.accuracy = \"{}\"; allowed \"exact\", \"reference\" or \"mesh\"", where,
+                                   s.accuracy));
+    if (s.accuracy == "mesh") {
+      s.reference_map = str_key(*t, where, "reference", true);
+      s.reference_x = (*t)["reference_x"].value<double>().value_or(std::numeric_limits<double>::quiet_NaN());
+      const toml::array* w = (*t)["window"].as_array();
+      if (!w || w->size() != 2 || !(*w)[0].is_number() || !(*w)[1].is_number())
+        throw SceneError(fmt::format("{}.window: accuracy \"mesh\" needs window = [t0, t1] (the averaging window, s)",
+                                     where));
+      s.window_t0 = (*w)[0].value<double>().value_or(0.0);
+      s.window_t1 = (*w)[1].value<double>().value_or(0.0);
+      if (!(s.window_t0 >= 0) || !(s.window_t1 >= s.window_t0))
+        throw SceneError(fmt::format("{}.window = [{:g}, {:g}]: allowed 0 <= t0 <= t1", where, s.window_t0,
+                                     s.window_t1));
+    }
     if (s.accuracy == "reference" && !s.y)
       throw SceneError(fmt::format("{}.accuracy = \"reference\" compares with the first y value: needs [map.y]", where));
     const auto th = (*t)["threshold"].value<double>();
@@ -161,11 +205,24 @@ MapManifest read_map_manifest(const fs::path& file) {
     s.beyond_limits = (*t)["beyond_limits"].value<bool>().value_or(true);
     if (s.solver != "dmhs" && s.solver != "openfoam")
       throw SceneError(fmt::format("{}.solver = \"{}\"; allowed \"dmhs\" or \"openfoam\"", where, s.solver));
-    if (s.solver == "openfoam" && s.accuracy != "exact")
-      throw SceneError(fmt::format("{}.accuracy: an OpenFOAM map is measured against the exact solution; allowed "
-                                   "\"exact\"",
+    if (s.solver == "openfoam" && s.accuracy == "reference")
+      throw SceneError(fmt::format("{}.accuracy: an OpenFOAM map is measured against the exact solution or a mesh "
+                                   "level; allowed \"exact\" or \"mesh\"",
                                    where));
     m.maps.push_back(std::move(s));
+  }
+  // The reference of each "mesh" map: an OpenFOAM map of this manifest and one of its
+  // x values (default the last).
+  for (MapSpec& s : m.maps) {
+    if (s.accuracy != "mesh") continue;
+    const auto ref = std::find_if(m.maps.begin(), m.maps.end(), [&](const MapSpec& r) { return r.name == s.reference_map; });
+    if (ref == m.maps.end() || ref->solver != "openfoam" || ref->y)
+      throw SceneError(fmt::format("map {}.reference = \"{}\": must name a one-axis OpenFOAM map of this manifest",
+                                   s.name, s.reference_map));
+    if (std::isnan(s.reference_x)) s.reference_x = ref->x.values.back();
+    if (std::find(ref->x.values.begin(), ref->x.values.end(), s.reference_x) == ref->x.values.end())
+      throw SceneError(fmt::format("map {}.reference_x = {:g}: not an x value of map {}", s.name, s.reference_x,
+                                   ref->name));
   }
   return m;
 }
@@ -178,9 +235,16 @@ std::vector<MapPoint> run_maps(const MapOptions& opt, const MapManifest& m) {
   for (const MapSpec& s : m.maps)
     if (opt.only.empty() || std::find(opt.only.begin(), opt.only.end(), s.name) != opt.only.end())
       selected.push_back(&s);
-  for (const MapSpec* s : selected)
+  for (const MapSpec* s : selected) {
     if (s->solver == "openfoam" && !opt.foam)
       throw SceneError(fmt::format("stability: map {} needs the OpenFOAM runner (run it with `dmhs stability`)", s->name));
+    if (s->accuracy == "mesh" && !opt.mesh_error)
+      throw SceneError(fmt::format("stability: map {} needs the comparator (run it with `dmhs sweep`)", s->name));
+    if (s->accuracy == "mesh" &&
+        std::none_of(selected.begin(), selected.end(), [&](const MapSpec* r) { return r->name == s->reference_map; }))
+      throw SceneError(fmt::format("stability: map {} is measured against map {}: select that one too (--only)", s->name,
+                                   s->reference_map));
+  }
   std::size_t total = 0;
   for (const MapSpec* s : selected) total += s->x.values.size() * (s->y ? s->y->values.size() : 1);
 
@@ -219,7 +283,7 @@ std::vector<MapPoint> run_maps(const MapOptions& opt, const MapManifest& m) {
             std::fflush(stdout);
           }
           try {
-            opt.foam(*rs, dir, p);
+            opt.foam(*rs, dir, p, s->accuracy == "exact");
           } catch (const SceneError&) {
             throw;  // the scene does not suit the map: bad input, stop
           } catch (const std::exception& e) {  // e.g. gmsh or checkMesh failed for this point
@@ -276,7 +340,7 @@ std::vector<MapPoint> run_maps(const MapOptions& opt, const MapManifest& m) {
     }();
     for (std::size_t k = first; k < points.size(); ++k) {
       MapPoint& p = points[k];
-      if (p.outcome != "ran") continue;
+      if (p.outcome != "ran" || s->accuracy == "mesh") continue;  // mesh: below, once its reference has run
       if (s->accuracy == "reference") {
         const auto ref = std::find_if(points.begin() + static_cast<std::ptrdiff_t>(first), points.end(),
                                       [&](const MapPoint& q) { return q.x == p.x && q.y == s->y->values.front(); });
@@ -294,6 +358,7 @@ std::vector<MapPoint> run_maps(const MapOptions& opt, const MapManifest& m) {
       p.outcome = p.error < 0 ? "unmeasured" : p.error <= s->threshold ? "accurate" : "inaccurate";
     }
   }
+  measure_against_meshes(opt, selected, points);
   return points;
 }
 
@@ -301,7 +366,7 @@ json maps_json(const std::vector<MapPoint>& points, const MapManifest& m) {
   json out;
   out["outcomes"] = {{"accurate", "ran through, error <= threshold"},
                      {"inaccurate", "ran through, error > threshold"},
-                     {"unmeasured", "ran through, error could not be measured (its reference failed)"},
+                     {"unmeasured", "ran through, error not measured (its reference failed, or it is the reference)"},
                      {"failed", "stopped by the stability guard (mode and likely cause from its diagnosis)"},
                      {"refused", "refused by the scene check before running"}};
   json maps = json::array();
@@ -370,6 +435,10 @@ json maps_json(const std::vector<MapPoint>& points, const MapManifest& m) {
                     {"x", {{"key", s.x.key}, {"label", s.x.label}, {"values", s.x.values}}},
                     {"y", s.y ? json{{"key", s.y->key}, {"label", s.y->label}, {"values", s.y->values}} : json()},
                     {"accuracy", s.accuracy},
+                    {"reference", s.accuracy == "mesh" ? json{{"map", s.reference_map},
+                                                              {"x", s.reference_x},
+                                                              {"window_s", {s.window_t0, s.window_t1}}}
+                                                       : json()},
                     {"solver", s.solver},
                     {"family", s.family},
                     {"threshold", s.threshold},

@@ -21,6 +21,15 @@
 //               the same x and the first y value (e.g. y = dt_factor from small to
 //               large: a time-step convergence error); the reference point itself
 //               is accurate by definition only when it ran through.
+//   mesh        the relative L2 error of the velocity magnitude, averaged over the
+//               map's window [t0, t1], against one point of an OpenFOAM map of the
+//               manifest (`reference` = its name, `reference_x` = its x value,
+//               default the last: the finest mesh level): a particle point through
+//               the comparator (`dmhs compare`, window mode, first-order MLS onto the
+//               reference's cells; written to the point's comparison/), a coarser
+//               mesh level through compare/mesh_on_mesh.hpp (on its own cells). For
+//               scenes without an exact solution (the fixed valve); the reference
+//               point itself is left unmeasured.
 //
 // A map with solver = "openfoam" runs the scene's OpenFOAM case instead (e.g. over
 // foam.max_courant with foam.fixed_time_step, foam.level and the velocity): the
@@ -50,7 +59,12 @@ struct MapSpec {
   std::vector<std::string> sets;   // applied to every point before the axes
   MapAxis x;
   std::optional<MapAxis> y;
-  std::string accuracy;            // "exact" or "reference"
+  std::string accuracy;            // "exact", "reference" or "mesh"
+  // accuracy "mesh": the OpenFOAM map and x value of the reference case, and the
+  // averaging window [s]
+  std::string reference_map;
+  double reference_x = 0;
+  double window_t0 = 0, window_t1 = 0;
   double threshold = 0;            // error above this is "inaccurate"
   std::string solver = "dmhs";     // "dmhs" or "openfoam"
   std::string family;              // maps of one scene family (sweeps: both methods); default the name
@@ -87,9 +101,17 @@ struct MapPoint {
 
 
 /// Runs one OpenFOAM point of a map into dir (or reuses it) and fills the point's
-/// outcome ("ran" or "failed" with mode and cause), error (accuracy "exact"),
-/// courant_max, wall_s, particles (cells), reused.
-using FoamPointRunner = std::function<void(const ResolvedScene&, const std::filesystem::path& dir, MapPoint&)>;
+/// outcome ("ran" or "failed" with mode and cause), error (when exact_error: against
+/// the scene's exact solution), courant_max, wall_s, particles (cells), reused.
+using FoamPointRunner =
+    std::function<void(const ResolvedScene&, const std::filesystem::path& dir, MapPoint&, bool exact_error)>;
+
+/// Accuracy "mesh": the relative L2 error of |u| of the finished point in point_dir
+/// (a particle run, or an OpenFOAM case when foam_point) against the OpenFOAM case
+/// reference_dir, both averaged over [t0, t1]. Throws std::runtime_error with the
+/// reason it could not be measured.
+using MeshErrorFn = std::function<double(const std::filesystem::path& point_dir, bool foam_point,
+                                         const std::filesystem::path& reference_dir, double t0, double t1)>;
 
 struct MapOptions {
   std::filesystem::path manifest, out;
@@ -97,6 +119,7 @@ struct MapOptions {
   int threads = 0;
   bool quiet = false;
   FoamPointRunner foam;  // needed by maps with solver = "openfoam"
+  MeshErrorFn mesh_error;  // needed by maps with accuracy = "mesh"
 };
 
 /// Runs (or reuses: same resolved scene, finished or failed) every point of the
