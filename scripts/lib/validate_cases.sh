@@ -65,6 +65,13 @@ foam_case() {  # name scene level end_time [--set K=V] [--initial-from CASE_NAME
   fi
 }
 
+last_snapshot() {  # case name: the path of its last snapshot (particles.pvd), or fails
+  local pvd=$out/$1/particles.pvd file
+  [[ -f $pvd ]] || return 1
+  file=$(grep -o 'file="[^"]*"' "$pvd" | tail -1 | cut -d'"' -f2)
+  [[ -n $file && -f $out/$1/$file ]] && echo "$out/$1/$file"
+}
+
 compare_case() {  # name particle_case foam_case [dmhs compare options ...]
   local name=$1 particles=$2 mesh=$3
   shift 3
