@@ -118,16 +118,29 @@ void take_metrics(MapPoint& p, const json& m) {
 /// (every selected map has run by now), then classified.
 void measure_against_meshes(const MapOptions& opt, const std::vector<const MapSpec*>& selected,
                             std::vector<MapPoint>& points) {
-  for (const MapSpec* s : selected) {
+  // Whether each reference ran through, taken before any point is classified (a
+  // reference is itself a point of a "mesh" map, whose outcome changes below).
+  std::vector<std::ptrdiff_t> ref_of(selected.size(), -1);
+  std::vector<char> ref_ran(selected.size(), 0);
+  for (std::size_t k = 0; k < selected.size(); ++k) {
+    const MapSpec* s = selected[k];
     if (s->accuracy != "mesh") continue;
     const auto ref = std::find_if(points.begin(), points.end(), [&](const MapPoint& q) {
       return q.map == s->reference_map && q.x == s->reference_x;
     });
+    if (ref == points.end()) continue;
+    ref_of[k] = ref - points.begin();
+    ref_ran[k] = ref->outcome == "ran";
+  }
+  for (std::size_t k = 0; k < selected.size(); ++k) {
+    const MapSpec* s = selected[k];
+    if (s->accuracy != "mesh") continue;
+    const MapPoint* ref = ref_of[k] < 0 ? nullptr : &points[static_cast<std::size_t>(ref_of[k])];
     for (MapPoint& p : points) {
       if (p.map != s->name || p.outcome != "ran") continue;
-      if (ref != points.end() && &p == &*ref) {
+      if (&p == ref) {
         p.detail = "the reference case: the errors of this family are measured against it";
-      } else if (ref == points.end() || ref->outcome != "ran") {
+      } else if (!ref || !ref_ran[k]) {
         p.detail = fmt::format("error not measured: the reference case ({} at {:g}) did not run through",
                                s->reference_map, s->reference_x);
       } else {
