@@ -55,7 +55,8 @@ struct TargetOptions {
 
 // `dmhs check --target-error E --sweep DIR`: from the sweep's fits of the scene's
 // family, the resolution each method needs for E and what it is expected to cost.
-void print_target(const dmhs::ResolvedScene& rs, const std::string& scene, const TargetOptions& t) {
+void print_target(const dmhs::ResolvedScene& rs, const std::string& scene, const std::vector<std::string>& sets,
+                  const TargetOptions& t) {
   namespace st = dmhs::stability;
   if (!(t.error > 0)) throw dmhs::SceneError("--target-error: must be > 0 (a relative error, e.g. 0.01)");
   if (!fs::exists(t.sweep / "sweep.json"))
@@ -95,14 +96,32 @@ void print_target(const dmhs::ResolvedScene& rs, const std::string& scene, const
                fit->error.exponent, fit->wall.exponent,
                c.extrapolated ? " (extrapolated beyond the swept resolutions)" : "");
   }
-  fmt::print("    cheapest: {} ({})\n", choices.front().solver, choices.front().map);
+  // A fit knows nothing of the scene's own limits: say when the scene check refuses
+  // the particle resolution it names (e.g. too few particles across a leaflet), and
+  // leave that choice out of the cheapest.
+  const dmhs::stability::TargetChoice* cheapest = nullptr;
+  for (const auto& c : choices) {
+    if (c.solver != "openfoam") {
+      const long long n = static_cast<long long>(std::ceil(2 * Z / c.h - 1e-9));
+      auto with_n = sets;
+      with_n.push_back(fmt::format("resolution.particles_across={}", n));
+      try {
+        (void)dmhs::resolve(dmhs::read_scene_file(scene, with_n));
+      } catch (const dmhs::SceneError& e) {
+        fmt::print("    note: the scene check refuses {} across for this scene: {}\n", n, e.what());
+        continue;
+      }
+    }
+    if (!cheapest) cheapest = &c;
+  }
+  if (cheapest) fmt::print("    cheapest: {} ({})\n", cheapest->solver, cheapest->map);
 }
 
 int cmd_check(const std::string& scene, const std::vector<std::string>& sets, const TargetOptions& t) {
   const dmhs::ResolvedScene rs = dmhs::with_counted_particles(dmhs::resolve(dmhs::read_scene_file(scene, sets)));
   fmt::print("{}", dmhs::describe(rs));
   fmt::print("  physics terms   {}\n", fmt::join(dmhs::terms_for(rs), ", "));
-  if (t.error != 0 || !t.sweep.empty()) print_target(rs, scene, t);
+  if (t.error != 0 || !t.sweep.empty()) print_target(rs, scene, sets, t);
   return 0;
 }
 

@@ -170,6 +170,12 @@ add_test(NAME cli_sweep_mesh_reference_must_be_in_the_manifest COMMAND ${EXPECT}
   "map valve_dmhs.reference = .valve_openfoam.: must name a one-axis OpenFOAM map of this manifest"
   ${OUT}/sweep_bad_reference ${DMHS_BIN} sweep ${SC}/sweep_bad_reference.toml --out ${OUT}/sweep_bad_reference)
 set_tests_properties(cli_sweep_mesh_reference_must_be_in_the_manifest PROPERTIES LABELS cli)
+# A fit extrapolated below the scene's own limit (the curated valve sweep at 1 %:
+# fewer particles across than the 1 mm leaflet allows) is named as refused and is
+# not the cheapest choice.
+add_test(NAME cli_target_error_names_a_refused_resolution COMMAND bash -c
+  "mkdir -p ${OUT}/curated_sweep && cp ${CMAKE_SOURCE_DIR}/reports/examples_sweep.json ${OUT}/curated_sweep/sweep.json && out=$(${DMHS_BIN} check ${DMHS_SCENES}/valve_fixed_0.2.toml --target-error 0.01 --sweep ${OUT}/curated_sweep) && grep -E 'note: the scene check refuses [0-9]+ across for this scene: valve.leaflet_thickness' <<<\"$out\" && grep 'cheapest: openfoam' <<<\"$out\"")
+set_tests_properties(cli_target_error_names_a_refused_resolution PROPERTIES LABELS cli)
 add_test(NAME cli_target_error_needs_a_sweep COMMAND ${EXPECT} 1 "--sweep: .*/no_sweep has no sweep.json"
   ${OUT}/no_sweep ${DMHS_BIN} check ${DMHS_SCENES}/poiseuille_valve_reynolds.toml --target-error 0.01 --sweep ${OUT}/no_sweep)
 set_tests_properties(cli_target_error_needs_a_sweep PROPERTIES LABELS cli)
