@@ -1,7 +1,6 @@
 #include "compare/mesh_on_mesh.hpp"
 
 #include <fmt/format.h>
-#include <vtkCharArray.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkNew.h>
