@@ -77,6 +77,8 @@ void print_target(const dmhs::ResolvedScene& rs, const std::string& scene, const
                                        family.empty() ? "matches" : "'" + family + "'", t.sweep.string(),
                                        fmt::join(known, ", ")));
   const double Z = rs.scene.channel.half_width;
+  // particles across 2Z for a spacing of at most h
+  const auto particles_across = [&](double h) { return static_cast<long long>(std::ceil(2 * Z / h - 1e-9)); };
   fmt::print("  target error    {:g} (family {}, fits of {}):\n", t.error, family, (t.sweep / "sweep.json").string());
   for (const auto& c : choices) {
     const auto fit = std::find_if(fits.begin(), fits.end(), [&](const auto& f) { return f.map == c.map; });
@@ -86,7 +88,7 @@ void print_target(const dmhs::ResolvedScene& rs, const std::string& scene, const
       res = fmt::format("mesh level {} (core cells <= {:.3g} m{})", level, c.h,
                         level > 3 ? "; beyond the generator's levels 0-3" : "");
     } else {
-      res = fmt::format("resolution.particles_across = {} (dx <= {:.3g} m)", static_cast<long long>(std::ceil(2 * Z / c.h - 1e-9)), c.h);
+      res = fmt::format("resolution.particles_across = {} (dx <= {:.3g} m)", particles_across(c.h), c.h);
     }
     fmt::print("    {:9} {}: expected {:.3g} s wall{} -- observed order {:.2f}, wall ~ h^{:.2f}{}\n", c.solver, res,
                c.expected_wall_s,
@@ -102,7 +104,7 @@ void print_target(const dmhs::ResolvedScene& rs, const std::string& scene, const
   const dmhs::stability::TargetChoice* cheapest = nullptr;
   for (const auto& c : choices) {
     if (c.solver != "openfoam") {
-      const long long n = static_cast<long long>(std::ceil(2 * Z / c.h - 1e-9));
+      const long long n = particles_across(c.h);
       auto with_n = sets;
       with_n.push_back(fmt::format("resolution.particles_across={}", n));
       try {
