@@ -20,6 +20,11 @@ run`): the driving (or inlet-outlet) pressure drop and the probe velocities. A t
 average carries a statistical standard error (batch means); where the level-to-level
 change of the finest pair is within 2 such errors the order is not measurable and the
 quantity is flagged "noise" (its GCI then rests on noise, not on the mesh).
+For a valve, also the FILTERED wall shear stress peaks of the comparison (upper and
+lower, leaflets and walls): the time average of rho |wallShearStress| over the VTK
+steps of the averaging window, averaged along the boundary over the leaflet thickness
+(the comparator's filter), its largest value on each side of the axis; standard
+error from the spread of the single steps' peaks.
 
 With four or more cases the finest three give the reference GCI and every further
 triplet (one level coarser each time) is reported too, so the trend of the observed
@@ -112,6 +117,7 @@ def case_quantities(case, stations, npts, time=None):
             if ok:
                 out[f"|{field}| at x={xs:.5f} y={y:+.5f}"] = float(np.hypot(uu[0], uu[1]))
     # Peak wall shear stress on the wall patches (boundary VTK), rho |tau_w|.
+    # (Raw: of the one step; the filtered peaks below: of the time average.)
     peak = 0.0
     for f in glob.glob(os.path.join(step, "boundary", "*.vtp")):
         if not any(n in os.path.basename(f) for n in ("walls", "leaflets")):
@@ -125,6 +131,74 @@ def case_quantities(case, stations, npts, time=None):
             peak = max(peak, float(np.max(np.linalg.norm(w, axis=1))) * info["density_kg_per_m3"])
     out["peak wall shear stress [Pa]"] = peak
     return out, info
+
+
+def patch_faces(vtp, density):
+    """Centres (x, y), lengths and rho |wallShearStress| [Pa] of a boundary patch's
+    faces: each face spans the mesh's thickness in z; its x-y trace is the segment
+    between its two most distant points (as the comparator's read_foam_patch)."""
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+    rb = vtk.vtkXMLPolyDataReader()
+    rb.SetFileName(vtp)
+    rb.Update()
+    poly = rb.GetOutput()
+    tau = density * np.linalg.norm(vtk_to_numpy(poly.GetCellData().GetArray("wallShearStress")), axis=1)
+    xy, length = [], []
+    ids = vtk.vtkIdList()
+    for c in range(poly.GetNumberOfCells()):
+        poly.GetCellPoints(c, ids)
+        pts = np.array([poly.GetPoint(ids.GetId(k))[:2] for k in range(ids.GetNumberOfIds())])
+        d = np.linalg.norm(pts[:, None, :] - pts[None, :, :], axis=2)
+        xy.append(pts.mean(axis=0))
+        length.append(d.max())
+    return np.array(xy), np.array(length), tau
+
+
+def filtered_peaks(xy, length, tau, width):
+    """Peaks on each side of the axis of the wall shear stress averaged over `width`
+    along the boundary: for each face the length-weighted mean of tau over the faces
+    of the same side (y of the same sign) whose centres lie within width/2 -- the
+    comparator's filter (compare/wall_shear.cpp), so that the mesh study and the
+    comparison measure one quantity. The raw peaks sit on the corners, where tau is
+    singular and grows with each level; averaged over a fixed length they converge."""
+    same = (xy[:, None, 1] * xy[None, :, 1]) > 0
+    near = np.linalg.norm(xy[:, None, :] - xy[None, :, :], axis=2) <= 0.5 * width
+    w = (same & near) * length[None, :]
+    f = (w @ tau) / w.sum(axis=1)
+    return {side: float(np.max(f[sign * xy[:, 1] > 0])) for side, sign in (("upper", 1), ("lower", -1))
+            if np.any(sign * xy[:, 1] > 0)}
+
+
+def filtered_peak_quantities(case, info, width):
+    """Filtered wall shear stress peaks (leaflets and walls, upper and lower) of the time
+    average over the case's averaging window (every VTK step at t >= average_start,
+    t > 0, as the comparator's steady mode), with a standard error from the spread of
+    the steps' own peaks: {name: (mean, standard error)}."""
+    series = glob.glob(os.path.join(case, "VTK", "*.vtm.series"))
+    files = json.load(open(series[0]))["files"] if series else []
+    t0 = info.get("average_start_s", 0.0)
+    steps = [os.path.join(case, "VTK", f["name"][:-len(".vtm")]) for f in files
+             if f["time"] >= t0 - 1e-9 and f["time"] > 0]
+    out = {}
+    for patch in ("leaflets", "walls"):
+        per_step, mean_tau, geom = [], None, None
+        for st in steps:
+            vtp = os.path.join(st, "boundary", patch + ".vtp")
+            if not os.path.exists(vtp):
+                continue
+            xy, length, tau = patch_faces(vtp, info["density_kg_per_m3"])
+            geom = (xy, length)
+            mean_tau = tau if mean_tau is None else mean_tau + tau
+            per_step.append(filtered_peaks(xy, length, tau, width))
+        if not per_step:
+            continue
+        peaks = filtered_peaks(geom[0], geom[1], mean_tau / len(per_step), width)
+        for side, v in peaks.items():
+            spread = np.array([p[side] for p in per_step])
+            se = float(np.std(spread, ddof=1) / math.sqrt(len(spread))) if len(spread) > 1 else float("nan")
+            out[f"{patch} {side} filtered wall shear peak [Pa]"] = (v, se)
+    return out
 
 
 def status_quantities(case):
@@ -160,6 +234,9 @@ def main():
     ap.add_argument("--stations", type=float, nargs="*", help="x of the profile stations [m] (default: tip + Z/2, "
                     "chamber centre, downstream junction + Z for a valve; mid-length for a channel)")
     ap.add_argument("--points", type=int, default=9, help="points across each station")
+    ap.add_argument("--filter-width", type=float, help="width [m] over which the wall shear stress is averaged "
+                    "along the boundary for its filtered peaks (default: the cases' leaflet_thickness_m, the "
+                    "comparator's width)")
     ap.add_argument("--time", type=float, help="transient study: the instantaneous fields at this time [s] (cases "
                     "started from the same state); default: the time averages of each case's last step")
     a = ap.parse_args()
@@ -177,9 +254,17 @@ def main():
                                                                     info["probes_m"][2][0]]
     q = [case_quantities(c, stations, a.points, a.time)[0] for c in a.cases]
     sq = [status_quantities(c) if a.time is None else {} for c in a.cases]
+    width = a.filter_width or info.get("leaflet_thickness_m")
+    if info["geometry"] == "valve" and a.time is None:
+        if not width or width <= 0:
+            raise SystemExit(f"grid_convergence.py: {a.cases[0]}/dmhs_case.json has no leaflet_thickness_m (a case "
+                             "generated before it was written): give --filter-width in m (> 0)")
+        for c, i, d in zip(a.cases, infos, sq):
+            d.update(filtered_peak_quantities(c, i, width))
     result = {"cases": a.cases, "levels": levels, "cells": [i.get("cells") for i in infos],
               "time_s": a.time, "kind": "steady (time averages)" if a.time is None else "transient (same start)",
               "initial_states": [i.get("initial_velocity") for i in infos],
+              "filter_width_m": width if info["geometry"] == "valve" and a.time is None else None,
               "refinement_ratio": 2.0, "safety_factor": 1.25, "quantities": {}, "coarser_triplets": []}
     print(f"levels {levels}; cells {result['cells']}")
     print(f"{'quantity':52s} {'fine':>12s} {'order':>7s} {'GCI_fine':>9s} {'asym.':>6s}")

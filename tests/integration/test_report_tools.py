@@ -12,6 +12,11 @@
    (GCI_23 is relative to f2);
    on f0 + C h^0.3 (too slow to trust): Fs = 3 with the order clamped to 0.5;
    and on an oscillating sequence, flagged.
+4. grid_convergence.py's filtered wall shear peak on a straight wall on each side of
+   the axis (faces of length h, tau = 1 Pa plus a triangular bump of half-width 2h
+   centred on a face): the face-centre sum of a piecewise-linear bump with nodes on
+   the centres is its exact area A, so the filtered peak is 1 + A / (n h) with n the
+   faces within half the width of the bump's face; the two sides must not mix.
 """
 import json
 import math
@@ -79,4 +84,17 @@ if abs(w["order"] - 0.3) > 1e-9 or w["reliable"] or abs(w["gci_fine"] - gci_slow
     print("FAIL: doubtful-order GCI"); ok = False
 if not observed_order(1.0, 1.1, 0.95)["oscillatory"]:
     print("FAIL: oscillatory convergence not flagged"); ok = False
+from grid_convergence import filtered_peaks  # noqa: E402
+h, width = 1e-4, 1.05e-3  # (no face centre on the window edge)
+xc = np.arange(100) * h
+xy = np.r_[np.c_[xc, np.full(100, 0.01)], np.c_[xc, np.full(100, -0.01)]]
+length = np.full(200, h)
+bump = lambda x, x0, a: a * np.clip(1 - np.abs(x - x0) / (2 * h), 0, None)  # noqa: E731
+tau = np.r_[1 + bump(xc, 50 * h, 5.0), 1 + bump(xc, 30 * h, 3.0)]
+pk = filtered_peaks(xy, length, tau, width)
+n = 2 * int(0.5 * width / h) + 1
+want = {"upper": 1 + 5.0 * 2 * h / (n * h), "lower": 1 + 3.0 * 2 * h / (n * h)}
+print(f"filtered wall shear peaks {pk} (expected {want})")
+if any(abs(pk[k] - want[k]) > 1e-12 for k in want):
+    print("FAIL: filtered wall shear peak"); ok = False
 sys.exit(0 if ok else 1)

@@ -308,6 +308,11 @@ nlohmann::json write_case(const ResolvedScene& rs, const GenerateOptions& opt, c
                       {"x_range_m", {x_in, x_out}},
                       {"inlet_profile", periodic ? "periodic" : s.foam.inlet_profile},
                       {"half_width_m", Z},
+                      // (the width over which shear-stress peaks are averaged along the
+                      // boundary, by the comparator and the mesh study)
+                      {"leaflet_thickness_m", s.geometry == GeometryKind::valve
+                                                  ? nlohmann::json(s.valve.leaflet_thickness)
+                                                  : nlohmann::json()},
                       {"nu_m2_per_s", c.nu},
                       {"density_kg_per_m3", s.fluid.density},
                       {"forcing", to_string(s.forcing.kind)},
