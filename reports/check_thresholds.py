@@ -5,6 +5,12 @@ Every check names a case (an output folder), a metric (a path into metrics.json,
 or into the file the check names with `file`, e.g. comparison.json; with [k] for
 list entries, [-1] for the last, or the special forms listed below) and a limit. Prints a table, writes summary.json, exits 1 if any check fails or
 cannot be evaluated. Standard library only (Python 3.11 tomllib).
+
+A check may name `reference_gci`: a quantity of the mesh study whose GCI the
+comparison carries (comparison.json: reference_uncertainty.scalars, from `dmhs
+compare --reference-gci`); its relative GCI is reported beside the value (the
+reference's own uncertainty on what the check measures). It does not change the
+verdict; where the comparison has no such quantity the row says so.
 """
 import argparse
 import json
@@ -44,6 +50,20 @@ def evaluate(check, results):
     return abs(lookup(metrics, metric)) if check.get("absolute", True) else lookup(metrics, metric)
 
 
+def reference_gci(check, results):
+    """{gci_fine, reliable} of the check's reference_gci quantity in its comparison file,
+    or {note} where the comparison carries no mesh study or not that quantity."""
+    name = check["reference_gci"]
+    try:
+        j = json.loads((results / check["case"] / check.get("file", "comparison.json")).read_text())
+    except (OSError, ValueError):
+        return {"quantity": name, "note": "no comparison file"}
+    q = ((j.get("reference_uncertainty") or {}).get("scalars") or {}).get(name)
+    if q is None:
+        return {"quantity": name, "note": "the comparison's mesh study has no such quantity"}
+    return {"quantity": name, "gci_fine": q["gci_fine"], "reliable": bool(q.get("reliable"))}
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--results", required=True, type=pathlib.Path)
@@ -64,6 +84,8 @@ def main():
         except Exception as e:  # a missing or failed case is a failed check
             row.update(value=None, passed=False, error=str(e))
             ok = False
+        if "reference_gci" in check:
+            row["reference_gci"] = reference_gci(check, args.results)
         failed += not ok
         rows.append(row)
     args.summary.write_text(json.dumps({"level": args.level, "checks": rows, "failed": failed}, indent=2) + "\n")
@@ -71,7 +93,11 @@ def main():
     for r in rows:
         limit = f"<= {r['max']:g}" if r.get("max") is not None else f">= {r['min']:g}"
         value = f"{r['value']:.4g}" if r["value"] is not None else "n/a"
-        print(f"{r['name']:44s} {value:>12s} {limit:>14s}  {'pass' if r['passed'] else 'FAIL ' + r.get('error', '')}")
+        gci = r.get("reference_gci")
+        note = "" if gci is None else (f"  (reference GCI {gci['gci_fine']:.3g}{'' if gci['reliable'] else ', order not asymptotic'})"
+                                       if "gci_fine" in gci else f"  ({gci['note']})")
+        print(f"{r['name']:44s} {value:>12s} {limit:>14s}  {'pass' if r['passed'] else 'FAIL ' + r.get('error', '')}"
+              f"{note}")
     print(f"\n{len(rows) - failed} passed, {failed} failed")
     print(f"results: {args.results.resolve()}  (summary: {args.summary.resolve()})")
     sys.exit(1 if failed else 0)

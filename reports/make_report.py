@@ -54,10 +54,15 @@ def checks_section(summary):
     for c in summary["checks"]:
         limit = f"&le; {c['max']:g}" if c.get("max") is not None else f"&ge; {c['min']:g}"
         verdict = '<b class="pass">pass</b>' if c["passed"] else f'<b class="fail">FAIL</b> {fmt(c.get("error", ""))}'
-        rows.append([fmt(c["name"]), fmt(c["case"]), fmt(c.get("value")), limit, verdict, fmt(c.get("source"))])
+        g = c.get("reference_gci")
+        gci = "" if g is None else (fmt(g["gci_fine"]) + ("" if g["reliable"] else " (order not asymptotic)")
+                                    if "gci_fine" in g else fmt(g.get("note")))
+        rows.append([fmt(c["name"]), fmt(c["case"]), fmt(c.get("value")), limit, verdict, gci, fmt(c.get("source"))])
     n, failed = len(summary["checks"]), summary["failed"]
-    head = f"<p>{n - failed} of {n} checks passed (level <code>{html.escape(summary['level'])}</code>).</p>"
-    return head + table(["check", "case", "value", "limit", "result", "source of the limit"], rows)
+    head = f"<p>{n - failed} of {n} checks passed (level <code>{html.escape(summary['level'])}</code>). " \
+        "Reference GCI: the mesh study's relative uncertainty of the quantity a check measures, where it " \
+        "names one.</p>"
+    return head + table(["check", "case", "value", "limit", "result", "reference GCI", "source of the limit"], rows)
 
 
 def comparison_section(case, comp_dir, out_dir, checks):

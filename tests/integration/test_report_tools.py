@@ -17,6 +17,9 @@
    centred on a face): the face-centre sum of a piecewise-linear bump with nodes on
    the centres is its exact area A, so the filtered peak is 1 + A / (n h) with n the
    faces within half the width of the bump's face; the two sides must not mix.
+5. check_thresholds.py on a hand-made comparison.json: a check within its limit passes
+   and one beyond fails (exit 1); `reference_gci` carries the mesh study's GCI of the
+   named quantity into summary.json, and a quantity the study lacks is said so.
 """
 import json
 import math
@@ -97,4 +100,39 @@ want = {"upper": 1 + 5.0 * 2 * h / (n * h), "lower": 1 + 3.0 * 2 * h / (n * h)}
 print(f"filtered wall shear peaks {pk} (expected {want})")
 if any(abs(pk[k] - want[k]) > 1e-12 for k in want):
     print("FAIL: filtered wall shear peak"); ok = False
+res_dir = os.path.join(tmp, "results")
+os.makedirs(os.path.join(res_dir, "cmp"))
+json.dump({"wall_shear_stress": {"leaflets": {"upper": {"filtered": {"peak_rel_difference": -0.15}}}},
+           "errors": {"fluid": {"rel_l2": 0.01}},
+           "reference_uncertainty": {"scalars": {"peak [Pa]": {"gci_fine": 0.12, "reliable": False}}}},
+          open(os.path.join(res_dir, "cmp", "comparison.json"), "w"))
+spec = os.path.join(tmp, "thresholds.toml")
+open(spec, "w").write("""
+[[check]]
+name = "peak"
+case = "cmp"
+file = "comparison.json"
+metric = "wall_shear_stress.leaflets.upper.filtered.peak_rel_difference"
+max = 0.10
+reference_gci = "peak [Pa]"
+source = "test"
+[[check]]
+name = "l2"
+case = "cmp"
+file = "comparison.json"
+metric = "errors.fluid.rel_l2"
+max = 0.02
+reference_gci = "absent [Pa]"
+source = "test"
+""")
+summ = os.path.join(tmp, "summary.json")
+rc = subprocess.run([sys.executable, os.path.join(reports, "check_thresholds.py"), "--results", res_dir,
+                     "--thresholds", spec, "--summary", summ], capture_output=True, text=True).returncode
+rows = {r["name"]: r for r in json.load(open(summ))["checks"]}
+print(f"check_thresholds: exit {rc}; peak {rows['peak']['passed']} {rows['peak']['reference_gci']}; "
+      f"l2 {rows['l2']['passed']} {rows['l2']['reference_gci']}")
+if rc != 1 or rows["peak"]["passed"] or not rows["l2"]["passed"] or \
+        rows["peak"]["reference_gci"].get("gci_fine") != 0.12 or rows["peak"]["reference_gci"]["reliable"] or \
+        "no such quantity" not in rows["l2"]["reference_gci"].get("note", ""):
+    print("FAIL: check_thresholds verdicts or reference GCI"); ok = False
 sys.exit(0 if ok else 1)
