@@ -254,9 +254,11 @@ def main():
                                                                     info["probes_m"][2][0]]
     q = [case_quantities(c, stations, a.points, a.time)[0] for c in a.cases]
     sq = [status_quantities(c) if a.time is None else {} for c in a.cases]
-    width = a.filter_width or info.get("leaflet_thickness_m")
+    width = a.filter_width if a.filter_width is not None else info.get("leaflet_thickness_m")
     if info["geometry"] == "valve" and a.time is None:
-        if not width or width <= 0:
+        if a.filter_width is not None and not a.filter_width > 0:
+            raise SystemExit(f"grid_convergence.py: --filter-width must be > 0 m (got {a.filter_width})")
+        if not width:
             raise SystemExit(f"grid_convergence.py: {a.cases[0]}/dmhs_case.json has no leaflet_thickness_m (a case "
                              "generated before it was written): give --filter-width in m (> 0)")
         for c, i, d in zip(a.cases, infos, sq):
