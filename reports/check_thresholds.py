@@ -52,16 +52,20 @@ def evaluate(check, results):
 
 def reference_gci(check, results):
     """{gci_fine, reliable} of the check's reference_gci quantity in its comparison file,
-    or {note} where the comparison carries no mesh study or not that quantity."""
+    or {note} where the comparison carries no mesh study or not that quantity; with
+    "text", the one wording the console and the report show."""
     name = check["reference_gci"]
     try:
         j = json.loads((results / check["case"] / check.get("file", "comparison.json")).read_text())
     except (OSError, ValueError):
-        return {"quantity": name, "note": "no comparison file"}
+        return {"quantity": name, "note": "no comparison file", "text": "no comparison file"}
     q = ((j.get("reference_uncertainty") or {}).get("scalars") or {}).get(name)
     if q is None:
-        return {"quantity": name, "note": "the comparison's mesh study has no such quantity"}
-    return {"quantity": name, "gci_fine": q["gci_fine"], "reliable": bool(q.get("reliable"))}
+        note = "the comparison's mesh study has no such quantity"
+        return {"quantity": name, "note": note, "text": note}
+    reliable = bool(q.get("reliable"))
+    return {"quantity": name, "gci_fine": q["gci_fine"], "reliable": reliable,
+            "text": f"{q['gci_fine']:.3g}" + ("" if reliable else " (order not asymptotic)")}
 
 
 def main():
@@ -94,8 +98,7 @@ def main():
         limit = f"<= {r['max']:g}" if r.get("max") is not None else f">= {r['min']:g}"
         value = f"{r['value']:.4g}" if r["value"] is not None else "n/a"
         gci = r.get("reference_gci")
-        note = "" if gci is None else (f"  (reference GCI {gci['gci_fine']:.3g}{'' if gci['reliable'] else ', order not asymptotic'})"
-                                       if "gci_fine" in gci else f"  ({gci['note']})")
+        note = "" if gci is None else f"  (reference GCI: {gci['text']})"
         print(f"{r['name']:44s} {value:>12s} {limit:>14s}  {'pass' if r['passed'] else 'FAIL ' + r.get('error', '')}"
               f"{note}")
     print(f"\n{len(rows) - failed} passed, {failed} failed")

@@ -54,9 +54,7 @@ def checks_section(summary):
     for c in summary["checks"]:
         limit = f"&le; {c['max']:g}" if c.get("max") is not None else f"&ge; {c['min']:g}"
         verdict = '<b class="pass">pass</b>' if c["passed"] else f'<b class="fail">FAIL</b> {fmt(c.get("error", ""))}'
-        g = c.get("reference_gci")
-        gci = "" if g is None else (fmt(g["gci_fine"]) + ("" if g["reliable"] else " (order not asymptotic)")
-                                    if "gci_fine" in g else fmt(g.get("note")))
+        gci = fmt(c["reference_gci"]["text"]) if c.get("reference_gci") else ""
         rows.append([fmt(c["name"]), fmt(c["case"]), fmt(c.get("value")), limit, verdict, gci, fmt(c.get("source"))])
     n, failed = len(summary["checks"]), summary["failed"]
     head = f"<p>{n - failed} of {n} checks passed (level <code>{html.escape(summary['level'])}</code>). " \
