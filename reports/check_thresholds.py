@@ -64,8 +64,10 @@ def reference_gci(check, results):
         note = "the comparison's mesh study has no such quantity"
         return {"quantity": name, "note": note, "text": note}
     reliable = bool(q.get("reliable"))
-    return {"quantity": name, "gci_fine": q["gci_fine"], "reliable": reliable,
-            "text": f"{q['gci_fine']:.3g}" + ("" if reliable else " (order not asymptotic)")}
+    formal = q.get("formal_order", 2.0)
+    return {"quantity": name, "gci_fine": q["gci_fine"], "reliable": reliable, "formal_order": formal,
+            "text": f"{q['gci_fine']:.3g}" + ("" if reliable else " (order not asymptotic)") +
+            ("" if formal == 2.0 else f" (formal order {formal:.3g}: a corner singularity)")}
 
 
 def main():

@@ -9,8 +9,19 @@ al. 2008, J. Fluids Eng. 130):
   fine-grid GCI       GCI_12 = Fs |(f2 - f1) / f1| / (r^p - 1),  Fs = 1.25
   asymptotic check    GCI_23 / (r^p GCI_12), close to 1 in the asymptotic range.
 A sign change of (f3 - f2) / (f2 - f1) is oscillatory convergence: p is then taken
-from |ratio| and flagged. An order that is oscillatory or outside [1, 3] (formal
-order 2) is not trusted: the GCI then uses Fs = 3 and the order clamped to [0.5, 2].
+from |ratio| and flagged. An order that is oscillatory or outside [p_f / 2, 3 p_f / 2]
+(p_f the formal order: 2 for the schemes, [1, 3]) is not trusted: the GCI then uses
+Fs = 3 and the order clamped to [p_f / 4, p_f] ([0.5, 2]).
+
+The formal order of a filtered wall shear peak is not 2 where the averaging window
+holds a corner at which the wall shear stress is singular: with tau ~ s^(mu - 1) next
+to it (Stokes flow in a wedge, reports/wall_shear_corner.py) the average converges
+like h^mu. So for each filtered peak the finest case's time-mean field is searched
+for the corner at its per-face peak (boundary normals from the faces' point order:
+OpenFOAM's boundary faces point out of the domain); where that corner is convex
+with mu < 1 and the mesh's own local exponent there agrees with mu - 1 within 0.1
+(the singular mode dominates), p_f = mu, else 2. The quantity's "formal_order" and
+"formal_order_source" say which.
 
 Quantities from each case's last VTK step (UMean where fieldAverage wrote it, else U):
 velocity magnitude at profile stations (points across the channel at given x) and the
@@ -43,22 +54,23 @@ import re
 import numpy as np
 
 
-def observed_order(f1, f2, f3, r=2.0):
+def observed_order(f1, f2, f3, r=2.0, formal=2.0):
     """Observed order, extrapolated value, fine GCI, asymptotic ratio, flags.
 
-    The observed order is trusted when it lies within 1 of the schemes' formal order 2
-    and the convergence is monotone ("reliable"); then Fs = 1.25. Otherwise (oscillatory,
-    diverging or far from 2: the levels are not in the asymptotic range) the GCI uses
-    Fs = 3 (Roache's value for doubtful orders) with the order clamped to [0.5, 2], so
-    that a slowly converging quantity gets a wide band rather than a small one."""
+    The observed order is trusted when it lies within [formal / 2, 3 formal / 2] (the
+    schemes' formal order 2: [1, 3]) and the convergence is monotone ("reliable"); then
+    Fs = 1.25. Otherwise (oscillatory, diverging or far from the formal order: the
+    levels are not in the asymptotic range) the GCI uses Fs = 3 (Roache's value for
+    doubtful orders) with the order clamped to [formal / 4, formal] ([0.5, 2]), so that a
+    slowly converging quantity gets a wide band rather than a small one."""
     d21, d32 = f2 - f1, f3 - f2
     if d21 == 0 or d32 == 0:
         return {"order": float("nan"), "extrapolated": f1, "gci_fine": 0.0, "asymptotic_ratio": float("nan"),
                 "oscillatory": False, "reliable": False, "order_used": float("nan"), "safety_factor": 1.25}
     ratio = d32 / d21
     p = math.log(abs(ratio)) / math.log(r)
-    reliable = ratio > 0 and 1.0 <= p <= 3.0
-    p_used = p if reliable else min(max(p, 0.5), 2.0)
+    reliable = ratio > 0 and 0.5 * formal <= p <= 1.5 * formal
+    p_used = p if reliable else min(max(p, 0.25 * formal), formal)
     fs = 1.25 if reliable else 3.0
     rp = r ** p_used
     gci12 = fs * abs(d21 / f1) / (rp - 1) if f1 != 0 else float("inf")
@@ -133,10 +145,13 @@ def case_quantities(case, stations, npts, time=None):
     return out, info
 
 
-def patch_faces(vtp, density):
+def patch_faces(vtp, density, normals=False):
     """Centres (x, y), lengths and rho |wallShearStress| [Pa] of a boundary patch's
     faces: each face spans the mesh's thickness in z; its x-y trace is the segment
-    between its two most distant points (as the comparator's read_foam_patch)."""
+    between its two most distant points (as the comparator's read_foam_patch). With
+    normals=True also the unit x-y normal into the fluid: minus the faces' Newell
+    normal (OpenFOAM orders a boundary face's points so that it points out of the
+    domain)."""
     import vtk
     from vtk.util.numpy_support import vtk_to_numpy
     rb = vtk.vtkXMLPolyDataReader()
@@ -144,14 +159,22 @@ def patch_faces(vtp, density):
     rb.Update()
     poly = rb.GetOutput()
     tau = density * np.linalg.norm(vtk_to_numpy(poly.GetCellData().GetArray("wallShearStress")), axis=1)
-    xy, length = [], []
+    xy, length, nrm = [], [], []
     ids = vtk.vtkIdList()
     for c in range(poly.GetNumberOfCells()):
         poly.GetCellPoints(c, ids)
-        pts = np.array([poly.GetPoint(ids.GetId(k))[:2] for k in range(ids.GetNumberOfIds())])
+        p3 = np.array([poly.GetPoint(ids.GetId(k)) for k in range(ids.GetNumberOfIds())])
+        pts = p3[:, :2]
         d = np.linalg.norm(pts[:, None, :] - pts[None, :, :], axis=2)
         xy.append(pts.mean(axis=0))
         length.append(d.max())
+        if normals:
+            q = np.roll(p3, -1, axis=0)  # Newell: n_x = sum (y_k - y_k+1)(z_k + z_k+1), n_y = sum (z_k - z_k+1)(x_k + x_k+1)
+            n = -np.array([((p3[:, 1] - q[:, 1]) * (p3[:, 2] + q[:, 2])).sum(),
+                           ((p3[:, 2] - q[:, 2]) * (p3[:, 0] + q[:, 0])).sum()])
+            nrm.append(n / np.linalg.norm(n))
+    if normals:
+        return np.array(xy), np.array(length), tau, np.array(nrm)
     return np.array(xy), np.array(length), tau
 
 
@@ -170,11 +193,29 @@ def filtered_peaks(xy, length, tau, width):
             if np.any(sign * xy[:, 1] > 0)}
 
 
-def filtered_peak_quantities(case, info, width):
+def peak_formal_order(xy, length, normal, tau, side_sign, width):
+    """(formal order, source) of the filtered peak on one side (y of sign side_sign):
+    the Stokes corner exponent mu where the per-face peak sits at a convex corner with
+    mu < 1 whose singular mode the field shows (local exponent within 0.1 of mu - 1,
+    fitted over [1.5 h, width / 2]); else the schemes' 2."""
+    from wall_shear_corner import analyse_side
+    arr = {"mesh": tau, "normal": normal, "face_length_m": length}
+    r = analyse_side(xy, arr, side_sign * xy[:, 1] > 0, width, [0.0, width])
+    if r and "theory" in r and r["convex"] and "mesh_fit" in r and \
+            abs(r["mesh_fit"]["exponent"] - r["theory"]["shear_exponent"]) <= 0.1:
+        return r["theory"]["mu"], (f"Stokes corner at ({r['corner_m'][0]:.5g}, {r['corner_m'][1]:.5g}) m, fluid angle "
+                                   f"{r['fluid_angle_deg']:.1f} deg: tau ~ s^{r['theory']['shear_exponent']:.4f}, "
+                                   f"mesh fit s^{r['mesh_fit']['exponent']:.4f}")
+    return 2.0, "schemes (no dominant corner singularity at the peak)"
+
+
+def filtered_peak_quantities(case, info, width, formal_orders=None):
     """Filtered wall shear stress peaks (leaflets and walls, upper and lower) of the time
     average over the case's averaging window (every VTK step at t >= average_start,
     t > 0, as the comparator's steady mode), with a standard error from the spread of
-    the steps' own peaks: {name: (mean, standard error)}."""
+    the steps' own peaks: {name: (mean, standard error)}. With a dict formal_orders, it
+    is filled with {name: (formal order, source)} from this case's mean field
+    (peak_formal_order)."""
     series = glob.glob(os.path.join(case, "VTK", "*.vtm.series"))
     files = json.load(open(series[0]))["files"] if series else []
     t0 = info.get("average_start_s", 0.0)
@@ -187,8 +228,8 @@ def filtered_peak_quantities(case, info, width):
             vtp = os.path.join(st, "boundary", patch + ".vtp")
             if not os.path.exists(vtp):
                 continue
-            xy, length, tau = patch_faces(vtp, info["density_kg_per_m3"])
-            geom = (xy, length)
+            xy, length, tau, nrm = patch_faces(vtp, info["density_kg_per_m3"], normals=True)
+            geom = (xy, length, nrm)
             mean_tau = tau if mean_tau is None else mean_tau + tau
             per_step.append(filtered_peaks(xy, length, tau, width))
         if not per_step:
@@ -197,7 +238,11 @@ def filtered_peak_quantities(case, info, width):
         for side, v in peaks.items():
             spread = np.array([p[side] for p in per_step])
             se = float(np.std(spread, ddof=1) / math.sqrt(len(spread))) if len(spread) > 1 else float("nan")
-            out[f"{patch} {side} filtered wall shear peak [Pa]"] = (v, se)
+            name = f"{patch} {side} filtered wall shear peak [Pa]"
+            out[name] = (v, se)
+            if formal_orders is not None:
+                formal_orders[name] = peak_formal_order(geom[0], geom[1], geom[2], mean_tau / len(per_step),
+                                                        1 if side == "upper" else -1, width)
     return out
 
 
@@ -218,9 +263,13 @@ def status_quantities(case):
     return out
 
 
-def triplet(values, errors=None):
-    """observed_order of (fine, medium, coarse) plus the noise flag."""
-    r = observed_order(*values)
+def triplet(values, errors=None, formal=(2.0, None)):
+    """observed_order of (fine, medium, coarse) plus the noise flag; formal = (formal
+    order, where it comes from)."""
+    r = observed_order(*values, formal=formal[0])
+    r["formal_order"] = formal[0]
+    if formal[1]:
+        r["formal_order_source"] = formal[1]
     r["values_fine_to_coarse"] = list(values)
     if errors is not None:
         r["standard_errors_fine_to_coarse"] = list(errors)
@@ -254,6 +303,7 @@ def main():
                                                                     info["probes_m"][2][0]]
     q = [case_quantities(c, stations, a.points, a.time)[0] for c in a.cases]
     sq = [status_quantities(c) if a.time is None else {} for c in a.cases]
+    formal = {}  # formal orders other than the schemes' 2, from the finest case (filtered peaks)
     width = a.filter_width if a.filter_width is not None else info.get("leaflet_thickness_m")
     if info["geometry"] == "valve" and a.time is None:
         if a.filter_width is not None and not a.filter_width > 0:
@@ -261,8 +311,8 @@ def main():
         if not width:
             raise SystemExit(f"grid_convergence.py: {a.cases[0]}/dmhs_case.json has no leaflet_thickness_m (a case "
                              "generated before it was written): give --filter-width in m (> 0)")
-        for c, i, d in zip(a.cases, infos, sq):
-            d.update(filtered_peak_quantities(c, i, width))
+        for k, (c, i, d) in enumerate(zip(a.cases, infos, sq)):
+            d.update(filtered_peak_quantities(c, i, width, formal if k == 0 else None))
     result = {"cases": a.cases, "levels": levels, "cells": [i.get("cells") for i in infos],
               "time_s": a.time, "kind": "steady (time averages)" if a.time is None else "transient (same start)",
               "initial_states": [i.get("initial_velocity") for i in infos],
@@ -279,13 +329,15 @@ def main():
                 out[k] = triplet([q[i][k] for i in (j, j + 1, j + 2)])
         for k in sq[j]:
             if all(k in sq[i] for i in (j, j + 1, j + 2)):
-                out[k] = triplet([sq[i][k][0] for i in (j, j + 1, j + 2)], [sq[i][k][1] for i in (j, j + 1, j + 2)])
+                out[k] = triplet([sq[i][k][0] for i in (j, j + 1, j + 2)], [sq[i][k][1] for i in (j, j + 1, j + 2)],
+                                 formal.get(k, (2.0, None)))
         return out
 
     result["quantities"] = collect(0)
     for k, r in result["quantities"].items():
         flags = (" oscillatory" if r["oscillatory"] else "") + (" noise" if r.get("noise") else "") + \
-            ("" if r["reliable"] else " unreliable-order(Fs=3)")
+            ("" if r["reliable"] else " unreliable-order(Fs=3)") + \
+            (f" formal-order {r['formal_order']:.4f} (corner)" if r["formal_order"] != 2.0 else "")
         print(f"{k:52s} {r['values_fine_to_coarse'][0]:12.5g} {r['order']:7.2f} {100 * r['gci_fine']:8.3f}% "
               f"{r['asymptotic_ratio']:6.2f}{flags}")
     for j in range(1, len(a.cases) - 2):

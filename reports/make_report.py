@@ -63,6 +63,41 @@ def checks_section(summary):
     return head + table(["check", "case", "value", "limit", "result", "reference GCI", "source of the limit"], rows)
 
 
+def corner_section(comp_dir, fig_dir):
+    """The wall shear stress next to the leaflet corners (reports/wall_shear_corner.py):
+    the Stokes-wedge exponent, the mesh's fitted one, and particles against mesh by
+    distance from the corner."""
+    if not (comp_dir / "wall_shear.vtp").exists():
+        return ""
+    cj, png = fig_dir / "wall_shear_corner.json", fig_dir / "wall_shear_corner.png"
+    run = subprocess.run([sys.executable, str(HERE / "wall_shear_corner.py"), str(comp_dir), "--json", str(cj),
+                          "--figure", str(png)], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    if run.returncode != 0 or not cj.exists():
+        return ("<h3>Wall shear stress next to the leaflet corner</h3><p>Not analysed: " +
+                html.escape(run.stderr.strip().splitlines()[-1] if run.stderr.strip() else "no output") + "</p>")
+    c = json.loads(cj.read_text())
+    rows = []
+    for side, r in c["sides"].items():
+        if not r:
+            continue
+        for b in r["bands"]:
+            rows.append([side, f"{1e3 * b['s_m'][0]:.2f} - {1e3 * b['s_m'][1]:.2f}", fmt(b["faces"], "d"),
+                         fmt(b["mesh_pa"]), fmt(b.get("particle_mls_rel_difference")),
+                         fmt(b.get("particle_traction_rel_difference"))])
+    fits = "; ".join(f"{side}: corner at {fmt(r['corner_m'])} m, fluid angle {r['fluid_angle_deg']:.0f} deg, "
+                     f"Stokes exponent {fmt((r.get('theory') or {}).get('shear_exponent'))}, mesh fit "
+                     f"{fmt((r.get('mesh_fit') or {}).get('exponent'))}" for side, r in c["sides"].items() if r)
+    return ("<h3>Wall shear stress next to the leaflet corner</h3><p>At a square corner of a leaflet the "
+            "wall shear stress of Stokes flow grows like s^(mu - 1) with the distance s from the corner "
+            "(mu from sin(2 alpha mu) = -mu sin(2 alpha), fluid angle 2 alpha; Dean &amp; Montagnon 1949, "
+            "Moffatt 1964): the per-face peak grows without bound under refinement and a peak averaged over a "
+            "length that contains the corner converges only like h^mu, on both sides. Along the face that "
+            f"carries the mesh's peak: {fits}. Relative differences of the particles' values (per face, "
+            "not averaged) from the mesh's in bands of s:</p>" +
+            table(["side", "s [mm]", "faces", "mesh [Pa]", "MLS field rel. diff.", "traction rel. diff."], rows) +
+            (embed(png, "wall shear stress against the distance from the corner") if png.exists() else ""))
+
+
 def comparison_section(case, comp_dir, out_dir, checks):
     j = json.loads((comp_dir / "comparison.json").read_text())
     fig_dir = out_dir / case
@@ -129,6 +164,9 @@ def comparison_section(case, comp_dir, out_dir, checks):
                      "boundary and are compared with the mesh's average over the same length.</p>" +
                      table(["patch", "side", "peak", "particle peak [Pa]", "at [m]", "mesh peak [Pa]", "at [m]",
                             "peak rel. diff.", "peak distance [m]", "rel L2 along patch"], rows))
+    corner = corner_section(comp_dir, fig_dir)
+    if corner:
+        parts.append(corner)
     vc = j.get("vortex_centres") or {}
     rows = [[cap, fmt(c["particles_m"]), fmt(c["particles_swirl_m_per_s"]), fmt(c["mesh_m"]),
              fmt(c["mesh_swirl_m_per_s"]), fmt(c["distance_m"])] for cap, c in vc.items() if c]

@@ -17,6 +17,16 @@
    centred on a face): the face-centre sum of a piecewise-linear bump with nodes on
    the centres is its exact area A, so the filtered peak is 1 + A / (n h) with n the
    faces within half the width of the bump's face; the two sides must not mix.
+6. wall_shear_corner.py: the Stokes-wedge exponent of a 270-degree fluid angle (a
+   square plate corner) is mu = 0.5445 (Dean & Montagnon 1949, Moffatt 1964), of a
+   knife edge (360 degrees) exactly 1/2, and none below 1 for a flat wall or a concave
+   corner; on synthetic leaflets (square corner, tau = C s^-0.4555 along both faces,
+   particles set to known multiples of it in bands of s) the corner, the fluid angle,
+   the fitted exponent and each band's relative difference come out exactly, the two
+   leaflets not mixed. grid_convergence.py then takes mu as the formal order of a
+   filtered peak at such a corner (the schemes' 2 on a flat wall): on f0 + C h^mu its
+   GCI is trusted (Fs = 1.25) with order mu, while against the formal 2 the same
+   sequence is doubtful (Fs = 3).
 5. check_thresholds.py on a hand-made comparison.json: a check within its limit passes
    and one beyond fails (exit 1); `reference_gci` carries the mesh study's GCI of the
    named quantity into summary.json, and a quantity the study lacks is said so.
@@ -100,6 +110,57 @@ want = {"upper": 1 + 5.0 * 2 * h / (n * h), "lower": 1 + 3.0 * 2 * h / (n * h)}
 print(f"filtered wall shear peaks {pk} (expected {want})")
 if any(abs(pk[k] - want[k]) > 1e-12 for k in want):
     print("FAIL: filtered wall shear peak"); ok = False
+from wall_shear_corner import analyse, corner_exponent  # noqa: E402
+mu270, mu360 = corner_exponent(1.5 * math.pi), corner_exponent(2 * math.pi)
+print(f"Stokes corner exponents: 270 deg {mu270}, 360 deg {mu360}, 180 deg {corner_exponent(math.pi)}, "
+      f"90 deg {corner_exponent(0.5 * math.pi)}")
+if abs(mu270[0] - 0.5445) > 5e-5 or mu270[1] != "even" or abs(mu360[0] - 0.5) > 1e-9 or \
+        corner_exponent(math.pi) is not None or corner_exponent(0.5 * math.pi) is not None:
+    print("FAIL: Stokes corner exponents"); ok = False
+e, h, c0, yl = mu270[0] - 1.0, 1e-4, 0.02, 0.0115
+pts, nrm, tau_c, mls, trac, patch = [], [], [], [], [], []
+for side, f_mls in ((1, 0.1), (-1, 0.2)):
+    for k in range(160):  # the face towards the axis, from the corner downstream
+        s = (k + 0.5) * h
+        pts.append([c0 + s, side * yl]); nrm.append([0, -side]); tau_c.append(0.3 * s ** e)
+        mls.append(tau_c[-1] * (0.5 if s < 2e-4 else 1 + f_mls)); trac.append(tau_c[-1] * 0.9)
+    for k in range(10):  # the upstream face, from the corner out to the wall
+        s = (k + 0.5) * h
+        pts.append([c0, side * (yl + s)]); nrm.append([-1, 0]); tau_c.append(0.2 * s ** e)
+        mls.append(tau_c[-1]); trac.append(tau_c[-1])
+    patch += [1] * 170
+arr = {"mesh": np.array(tau_c), "normal": np.array(nrm, float), "patch": np.array(patch, float),
+       "face_length_m": np.full(len(tau_c), h), "particle_mls": np.array(mls), "particle_traction": np.array(trac)}
+cr = analyse(np.array(pts), arr, 1e-3)["sides"]
+for side, f_mls in (("upper", 0.1), ("lower", 0.2)):
+    r = cr[side]
+    b = {round(x["s_m"][0] * 1e4): x for x in r["bands"]}
+    print(f"corner {side}: at {r['corner_m']}, {r['fluid_angle_deg']:.3f} deg, fit {r['mesh_fit']['exponent']:.9f}, "
+          f"bands mls {[round(x['particle_mls_rel_difference'], 9) for x in r['bands']]}")
+    want_y = yl if side == "upper" else -yl
+    if abs(r["corner_m"][0] - c0) > 1e-12 or abs(r["corner_m"][1] - want_y) > 1e-12 or not r["convex"] or \
+            abs(r["fluid_angle_deg"] - 270) > 1e-9 or abs(r["mesh_fit"]["exponent"] - e) > 1e-9 or \
+            abs(b[0]["particle_mls_rel_difference"] + 0.5) > 1e-12 or \
+            abs(b[2]["particle_mls_rel_difference"] - f_mls) > 1e-12 or \
+            abs(b[10]["particle_traction_rel_difference"] + 0.1) > 1e-12 or b[0]["faces"] != 2:
+        print(f"FAIL: wall shear corner analysis ({side})"); ok = False
+from grid_convergence import peak_formal_order  # noqa: E402
+mu = mu270[0]
+sel_up = np.array(pts)[:, 1] > 0
+po, src = peak_formal_order(np.array(pts)[sel_up], arr["face_length_m"][sel_up], arr["normal"][sel_up],
+                            arr["mesh"][sel_up], 1, 1e-3)
+flat = peak_formal_order(xy, length, np.tile([0.0, -1.0], (len(xy), 1)) * np.sign(xy[:, 1:2]), tau, 1, width)
+print(f"formal order at the corner {po} ({src}); on a flat wall {flat}")
+if abs(po - mu) > 1e-12 or flat[0] != 2.0:
+    print("FAIL: formal order of a filtered peak"); ok = False
+c1, c2, c3 = (f0 + C * hh ** mu for hh in (0.01, 0.02, 0.04))
+gm, g2 = observed_order(c1, c2, c3, formal=mu), observed_order(c1, c2, c3)
+want = 1.25 * abs(c2 - c1) / (abs(c1) * (2 ** mu - 1))
+print(f"f0 + C h^mu: against mu order {gm['order']:.6f} reliable {gm['reliable']} GCI {gm['gci_fine']:.4e} "
+      f"(expected {want:.4e}); against 2 reliable {g2['reliable']} Fs {g2['safety_factor']}")
+if abs(gm["order"] - mu) > 1e-9 or not gm["reliable"] or abs(gm["gci_fine"] - want) > 1e-12 or \
+        g2["reliable"] or g2["safety_factor"] != 3.0 or abs(g2["order_used"] - mu) > 1e-9:
+    print("FAIL: GCI with a corner's formal order"); ok = False
 res_dir = os.path.join(tmp, "results")
 os.makedirs(os.path.join(res_dir, "cmp"))
 json.dump({"wall_shear_stress": {"leaflets": {"upper": {"filtered": {"peak_rel_difference": -0.15}}}},

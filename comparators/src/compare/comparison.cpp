@@ -137,7 +137,9 @@ json reference_uncertainty(const fs::path& file) {
     if (name.rfind("|U", 0) == 0) station.push_back(q.at("gci_fine").get<double>());
     else
       scalars[name] = {{"gci_fine", q.at("gci_fine")}, {"reliable", q.value("reliable", false)},
-                       {"extrapolated", q.value("extrapolated", nan)}};
+                       {"extrapolated", q.value("extrapolated", nan)},
+                       // (the order the GCI is judged against: 2, or a corner's Stokes exponent)
+                       {"formal_order", q.value("formal_order", 2.0)}};
   }
   std::sort(station.begin(), station.end());
   json out{{"file", file.string()},
