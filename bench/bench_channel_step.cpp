@@ -48,19 +48,21 @@ void run_steps(benchmark::State& state, const std::string& kernel, bool normaliz
   const ResolvedScene rs = bench_scene(kernel, normalized, plain);
   Simulation sim(rs, [&](double y) { return 0.01 * (1 - y * y / (0.0125 * 0.0125)); });
   for (int i = 0; i < 20; ++i) sim.step(rs.derived.dt);  // warm up
-  // Pairs within the support (not the skin) per step.
+  // Neighbours within the support (not the skin) of every fluid particle, summed: a
+  // fluid pair counts for both particles (its row lists it once, in the handler's
+  // segment), a wall neighbour for the fluid particle.
   const auto& ps = sim.particles();
   const auto& nl = sim.neighbors();
   double pairs = 0;
   const double rc2 = rs.derived.support * rs.derived.support, L = rs.derived.length;
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.phase[i] == Phase::fluid)
-      for (auto k = nl.begin(i); k < nl.end(i); ++k) {
+      for (auto k = nl.begin(i); k < nl.wall_end(i); ++k) {
         const auto j = nl.neighbors()[k];
         double dx = ps.x[i] - ps.x[j];
         dx -= L * std::round(dx / L);
         const double dy = ps.y[i] - ps.y[j];
-        pairs += dx * dx + dy * dy < rc2 ? 1 : 0;
+        pairs += dx * dx + dy * dy < rc2 ? (k < nl.ahead_end(i) ? 2 : 1) : 0;
       }
   for (auto _ : state) sim.step(rs.derived.dt);
   const double steps = static_cast<double>(state.iterations());

@@ -242,3 +242,36 @@ TEST(NeighborList, HalfSweepHandlesEveryFluidPairOnceWithinNeighbouringStrips) {
     for (const auto& [pair, times] : handled) ASSERT_EQ(times, 1) << pair.first << ", " << pair.second;
   }
 }
+
+// Half rows (NeighborList::set_full_rows(false), what a simulation uses unless a term
+// sums whole neighbourhoods): every row's handled and wall segments are exactly those
+// of the full list, the third segment is gone (end = wall_end for fluid), wall rows are
+// unchanged, and the list holds the full list's entries less one per fluid pair.
+TEST(NeighborList, HalfRowsKeepTheHandledAndWallSegmentsOnly) {
+  const double L = 1.0, ylo = -0.5, yhi = 0.5, rc = 0.07, skin = 0.01;
+  std::mt19937_64 rng(23);
+  ParticleSet ps = random_particles(700, rng, L, ylo + 1e-6, yhi - 1e-6, 6);
+  NeighborList full(L, ylo, yhi, rc, skin), half(L, ylo, yhi, rc, skin);
+  ps.permute(full.cell_order(ps));
+  full.build(ps);
+  half.set_full_rows(false);
+  half.build(ps);
+  EXPECT_TRUE(full.full_rows());
+  EXPECT_FALSE(half.full_rows());
+  std::size_t behind = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    auto seg = [&](const NeighborList& nl, std::uint32_t a, std::uint32_t b) {
+      return std::vector<std::uint32_t>(nl.neighbors() + a, nl.neighbors() + b);
+    };
+    ASSERT_EQ(seg(half, half.begin(i), half.ahead_end(i)), seg(full, full.begin(i), full.ahead_end(i))) << i;
+    ASSERT_EQ(seg(half, half.ahead_end(i), half.wall_end(i)), seg(full, full.ahead_end(i), full.wall_end(i))) << i;
+    if (ps.phase[i] == Phase::fluid) {
+      ASSERT_EQ(half.end(i), half.wall_end(i)) << i;
+      behind += full.end(i) - full.wall_end(i);
+    } else {
+      ASSERT_EQ(seg(half, half.begin(i), half.end(i)), seg(full, full.begin(i), full.end(i))) << i;
+    }
+  }
+  EXPECT_GT(behind, 300u);
+  EXPECT_EQ(half.pairs() + behind, full.pairs());
+}

@@ -20,8 +20,8 @@ std::vector<double> wall_viscous_force(const ResolvedScene& rs, const ParticleSe
     for (std::size_t i = 0; i < n; ++i) {
       if (ps.phase[i] != Phase::fluid) continue;
       double fx = 0, fy = 0;
-      for_each_in_support(ps, nl, i, rc2, [&](std::uint32_t w, double dx, double dy, double r2) {
-        if (ps.phase[w] != Phase::wall) return;
+      // The row's wall segment (neighbors/neighbor_list.hpp): every wall neighbour of i.
+      for_each_in_segment(ps, nl, i, nl.ahead_end(i), nl.wall_end(i), rc2, [&](std::uint32_t w, double dx, double dy, double r2) {
         const double F0 = k.F(std::sqrt(r2));
         const NormalisedPair F =
             normalize ? normalised_pair(F0, ps.norm_xx.data(), ps.norm_xy.data(), ps.norm_yy.data(), i, w, dx, dy, r2)

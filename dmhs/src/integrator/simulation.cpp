@@ -87,6 +87,8 @@ Simulation::Simulation(const ResolvedScene& rs, ParticleSet ps, std::optional<me
 void Simulation::start() {
   const TermRegistry registry = builtin_terms();
   for (const auto& name : terms_for(rs_)) terms_.push_back(registry.create(name, rs_));
+  // Half rows unless a term sums whole neighbourhoods (the outputs use half sweeps).
+  nl_.set_full_rows(std::any_of(terms_.begin(), terms_.end(), [](const auto& t) { return t->needs_full_rows(); }));
   update_neighbors(true);
   density_stage(rs_.derived.dt, false);
   force_stage(rs_.derived.dt);

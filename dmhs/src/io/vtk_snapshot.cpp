@@ -21,11 +21,15 @@
 namespace dmhs {
 
 namespace {
-vtkNew<vtkDoubleArray> scalar(const char* name, const std::vector<double>& v) {
-  vtkNew<vtkDoubleArray> a;
+// A VTK array over the particle set's own storage, not a copy (the writer only reads
+// it; save = 1: VTK never frees it). Saves the copy's memory at every snapshot.
+template <class VtkArray, class T>
+vtkNew<VtkArray> borrowed(const char* name, const std::vector<T>& v) {
+  static_assert(sizeof(T) == sizeof(typename VtkArray::ValueType));
+  vtkNew<VtkArray> a;
   a->SetName(name);
-  a->SetNumberOfTuples(static_cast<vtkIdType>(v.size()));
-  for (std::size_t i = 0; i < v.size(); ++i) a->SetValue(static_cast<vtkIdType>(i), v[i]);
+  a->SetArray(reinterpret_cast<typename VtkArray::ValueType*>(const_cast<T*>(v.data())),
+              static_cast<vtkIdType>(v.size()), 1);
   return a;
 }
 
@@ -85,22 +89,12 @@ void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& p
     vel->SetTuple3(i, ps.vx[static_cast<std::size_t>(i)], ps.vy[static_cast<std::size_t>(i)], 0.0);
   auto* pd = poly->GetPointData();
   pd->AddArray(vel);
-  pd->AddArray(scalar("density", ps.rho));
-  pd->AddArray(scalar("pressure", ps.p));
-  pd->AddArray(scalar("shear_stress", ps.tau));
-  pd->AddArray(scalar("mass", ps.m));
-  vtkNew<vtkUnsignedCharArray> phase;
-  phase->SetName("phase");
-  phase->SetNumberOfTuples(n);
-  vtkNew<vtkIntArray> id;
-  id->SetName("id");
-  id->SetNumberOfTuples(n);
-  for (vtkIdType i = 0; i < n; ++i) {
-    phase->SetValue(i, static_cast<unsigned char>(ps.phase[static_cast<std::size_t>(i)]));
-    id->SetValue(i, ps.id[static_cast<std::size_t>(i)]);
-  }
-  pd->AddArray(phase);
-  pd->AddArray(id);
+  pd->AddArray(borrowed<vtkDoubleArray>("density", ps.rho));
+  pd->AddArray(borrowed<vtkDoubleArray>("pressure", ps.p));
+  pd->AddArray(borrowed<vtkDoubleArray>("shear_stress", ps.tau));
+  pd->AddArray(borrowed<vtkDoubleArray>("mass", ps.m));
+  pd->AddArray(borrowed<vtkUnsignedCharArray>("phase", ps.phase));  // Phase is one byte (fluid 0, wall 1)
+  pd->AddArray(borrowed<vtkIntArray>("id", ps.id));
   add_point_fields(poly, extra);
   vtkNew<vtkDoubleArray> t;
   t->SetName("TimeValue");

@@ -1,6 +1,8 @@
 #include "neighbors/neighbor_list.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <numeric>
@@ -178,7 +180,7 @@ void NeighborList::build(const ParticleSet& ps) {
           visit(i, [&](std::uint32_t j) {
             if (ps.phase[j] != Phase::fluid) walls.push_back(j);
             else if (handles(i, j)) put(j);
-            else behind.push_back(j);
+            else if (full_rows_) behind.push_back(j);
           });
           ahead_end_[i] = static_cast<std::uint32_t>(pos - before);
           wall_end_[i] = static_cast<std::uint32_t>(walls.size());
@@ -221,6 +223,12 @@ void NeighborList::build(const ParticleSet& ps) {
   x0_ = ps.x;
   y0_ = ps.y;
   ++builds_;
+}
+
+void half_row_misuse(std::size_t i) {
+  std::fprintf(stderr, "dmhs: internal error: whole-neighbourhood visit of fluid particle %zu on a neighbour list "
+                       "with half rows (NeighborList::set_full_rows)\n", i);
+  std::abort();
 }
 
 bool NeighborList::needs_rebuild(const ParticleSet& ps) const {

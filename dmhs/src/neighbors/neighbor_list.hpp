@@ -24,6 +24,10 @@
 // so a term that visits [begin, wall_end) and writes to both particles of each pair
 // touches only particles of strips s and s + 1: all even strips can run at once, then
 // all odd ones, and every sum is accumulated in the same order for any thread count.
+// The third segment is needed only by a consumer that sums over a fluid particle's
+// whole neighbourhood from its own side (summation density); without one the list is
+// built with HALF ROWS (set_full_rows(false)): each fluid row ends at wall_end, every
+// fluid-fluid pair is listed once, and the list takes about 45 % less memory.
 // The cells are numbered column by column (x-major), and so is cell_order, so that a
 // strip's particles are one contiguous range once the set is sorted.
 #include <cstdint>
@@ -41,6 +45,10 @@ class NeighborList {
   NeighborList(double length, double y_min, double y_max, double radius, double skin,
                std::vector<LeafletFrame> leaflets = {});
 
+  /// Full rows (the default: all three segments) or half rows (no third segment:
+  /// end(i) = wall_end(i) for a fluid particle); used from the next build.
+  void set_full_rows(bool full) { full_rows_ = full; }
+  bool full_rows() const { return full_rows_; }
   /// Replace the leaflet frames (flexible leaflets move); used from the next build.
   void set_leaflets(std::vector<LeafletFrame> leaflets);
   const std::vector<LeafletFrame>& leaflets() const { return leaflets_; }
@@ -87,7 +95,12 @@ class NeighborList {
   std::vector<std::size_t> block_size_, region_begin_;  // per thread block of rows: entries last build, region in nbr_ (see build)
   std::vector<LeafletFrame> leaflets_;
   bool cut_through_ = false;  // some frame cuts fluid-fluid pairs
+  bool full_rows_ = true;     // fluid rows keep their third segment (see above)
   long long builds_ = 0;
 };
+
+/// A whole-neighbourhood visit of fluid particle i on a list built with half rows: a
+/// programming error (the visit would see half the neighbours); prints and aborts.
+[[noreturn]] void half_row_misuse(std::size_t i);
 
 }  // namespace dmhs

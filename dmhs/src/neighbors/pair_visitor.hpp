@@ -33,8 +33,11 @@ inline void for_each_in_segment(const ParticleSet& ps, const NeighborList& nl, s
   }
 }
 
+/// Every listed neighbour of i inside the support: the whole row. A fluid particle's
+/// row is whole only on a list with full rows (walls' rows always are).
 template <class F>
 inline void for_each_in_support(const ParticleSet& ps, const NeighborList& nl, std::size_t i, double rc2, F&& f) {
+  if (!nl.full_rows() && ps.phase[i] == Phase::fluid) half_row_misuse(i);
   for_each_in_segment(ps, nl, i, nl.begin(i), nl.end(i), rc2, static_cast<F&&>(f));
 }
 

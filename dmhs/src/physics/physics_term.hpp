@@ -37,6 +37,9 @@ class PhysicsTerm {
   virtual ~PhysicsTerm() = default;
   virtual std::string name() const = 0;
   virtual Stage stage() const { return Stage::force; }
+  /// True if the term visits fluid particles' whole neighbourhoods from their own side
+  /// (the neighbour list then keeps full rows; neighbors/neighbor_list.hpp).
+  virtual bool needs_full_rows() const { return false; }
   /// Accumulate into ax, ay, drho (zeroed by the integrator before the first term)
   /// or set auxiliary fields (pressure, wall state) that later terms read.
   virtual void apply(ParticleSet& ps, const StepContext& ctx) = 0;

@@ -343,7 +343,9 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   m["beyond_limits"] = s.numerics.beyond_limits;
   m["dt_limited_by"] = d.dt_limited_by;
   m["neighbor_list_builds"] = sim.neighbors().builds();
+  // Listed entries per particle (skin included); with half rows each fluid pair once.
   m["mean_neighbors_in_list"] = static_cast<double>(sim.neighbors().pairs()) / static_cast<double>(rs.n_particles());
+  m["neighbor_rows"] = sim.neighbors().full_rows() ? "full" : "half";
   m["physics_terms"] = sim.term_names();
   m["mass"] = {{"initial_kg_per_m", initial.mass},
                {"final_kg_per_m", final_state.mass},

@@ -159,6 +159,7 @@ class SummationDensity final : public PhysicsTerm {
   SummationDensity(Kernel k, bool normalize) : k_(k), normalize_(normalize) {}
   std::string name() const override { return "summation_density"; }
   Stage stage() const override { return Stage::density; }
+  bool needs_full_rows() const override { return true; }  // rho_i = sum_j m_j W_ij over i's row
   void apply(ParticleSet& ps, const StepContext& ctx) override {
     const double rc2 = k_.rc * k_.rc, w0 = k_.W(0.0);
     const std::size_t n = ps.size();
