@@ -40,6 +40,15 @@ assert set(j["vortex_centres"]) == {"upper", "lower"}
 html = (out / "report" / "index.html").read_text()
 assert "checks passed" in html and "data:image/png;base64" in html and "Interpolation error alone" in html
 assert "Wall shear stress on the walls and leaflets" in html
+# The corner analysis (reports/wall_shear_corner.py): each leaflet's peak sits on the
+# square corner of its root face, a 270-degree fluid angle with the Stokes exponent
+# -0.4555 (the fit needs finer faces than level 0's).
+assert "Wall shear stress next to the leaflet corner" in html and "Not analysed" not in html
+c = json.loads((out / "report" / "compare_valve_ci" / "wall_shear_corner.json").read_text())
+for side in ("upper", "lower"):
+    r = c["sides"][side]
+    assert r and abs(r["fluid_angle_deg"] - 270) < 1 and abs(r["theory"]["shear_exponent"] + 0.4555) < 1e-4, r
+    assert r["bands"], f"{side}: no bands"
 print(f"ok: {len(ci)} checks evaluated and passed; report {len(html)} bytes")
 PY
 # Phase matching: the samples at phase 1/2 of 0.2 s cycles in [0, 0.2] s are those at 0.1 s.
