@@ -10,7 +10,8 @@ figures embedded (base64 PNG) and copied beside it:
     with a difference panel, velocity profiles at the stations, the error table per
     region and station (relative L2 and maximum errors), the interpolation error alone
     for both methods on exact fields, the coverage, the reference's uncertainty (GCI)
-    and the run costs of both sides;
+    and the run costs of both sides; for a valve also the wall shear stress next to
+    the leaflet corners against the Stokes corner singularity (wall_shear_corner.py);
   * per particle run: status, simulated time, wall time, particle-steps per second;
   * with --similarity DIR (a `dmhs similarity` output folder): the N_R similarity
     verdict, its findings, the routes table and the distance-against-N_R figure,

@@ -1,10 +1,9 @@
 #pragma once
 // Verlet neighbour list in compressed-row form, built from a periodic cell grid,
-// with a skin so it can be reused for many steps. Fluid particles list every
-// neighbour (fluid and wall); wall particles list only fluid neighbours (all the
-// wall condition needs). Lists are full (each pair appears from both sides) so
-// that each particle accumulates only its own sums: no races, and results that
-// do not depend on the number of threads. A leaflet copy and a fluid particle are
+// with a skin so it can be reused for many steps. Fluid particles list their fluid
+// and wall neighbours (with full rows every fluid neighbour, with half rows each
+// fluid pair once, below); wall particles list only fluid neighbours (all the wall
+// condition needs), so a wall particle accumulates only its own sums. A leaflet copy and a fluid particle are
 // neighbours only if the copy's face is the one nearest to the fluid particle
 // (neighbors/leaflet_faces.hpp); two fluid particles on opposite sides of a flexible
 // leaflet's centre line are not neighbours (frames with cut_through).
