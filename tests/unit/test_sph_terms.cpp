@@ -2,7 +2,8 @@
 // the quadratic no-slip wall extension is exact for a parabolic profile, the mean
 // pressure gauge removes only the uniform level, and the transport-velocity
 // background force vanishes on a uniform lattice and repels a displaced particle
-// (and gives the same forces fused into the momentum sweep).
+// (and gives the same forces fused into the momentum sweep); summation density keeps
+// full neighbour rows and sums the whole lattice neighbourhood.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include "physics/physics_term.hpp"
 #include "scene/scene_error.hpp"
 #include "scene/scene_reader.hpp"
+#include "sph/with_kernel.hpp"
 
 using namespace dmhs;
 
@@ -200,4 +202,36 @@ TEST(TransportVelocity, FusedIntoTheMomentumSweepGivesTheSameForcesBitForBit) {
   }
   EXPECT_GT(largest_b, 0.0);  // the comparison is not between zeros
   EXPECT_EQ(terms_for(rs)[3], "sph_fluid_transport");
+}
+
+// Rows of the simulation's neighbour list: half (each fluid pair once) unless a term
+// sums a fluid particle's whole neighbourhood from its own side. Summation density is
+// such a term: on the initial square lattice, away from the walls, it must give
+// exactly rho_i = m sum_k W(|k| dx) over the lattice offsets k inside the support,
+// the particle itself included -- which only a full row can.
+TEST(NeighborRows, SummationDensityKeepsFullRowsAndSumsTheWholeNeighbourhood) {
+  const Simulation continuity(scene(), [](double) { return 0.0; });
+  EXPECT_FALSE(continuity.neighbors().full_rows());
+  const ResolvedScene rs = scene({"numerics.density=\"summation\""});
+  const Simulation sim(rs, [](double) { return 0.0; });
+  ASSERT_TRUE(sim.neighbors().full_rows());
+  const double dx = rs.derived.dx, rc = rs.derived.support, Z = rs.scene.channel.half_width;
+  const double lattice_sum = with_kernel(rs.scene.numerics.kernel, rc, [&](auto k) {
+    double s = 0;
+    const int n = static_cast<int>(std::ceil(rc / dx));
+    for (int a = -n; a <= n; ++a)
+      for (int b = -n; b <= n; ++b) {
+        const double r = std::hypot(a, b) * dx;
+        if (r < rc) s += k.W(r);
+      }
+    return s;
+  });
+  const ParticleSet& ps = sim.particles();
+  int interior = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.phase[i] != Phase::fluid || std::abs(ps.y[i]) > Z - 1.5 * rc) continue;
+    ++interior;
+    ASSERT_NEAR(ps.rho[i], ps.m[i] * lattice_sum, 1e-12 * ps.rho[i]) << "particle at y = " << ps.y[i];
+  }
+  EXPECT_GT(interior, 10);
 }
