@@ -85,6 +85,11 @@ def corner_section(comp_dir, fig_dir):
             rows.append([side, f"{1e3 * b['s_m'][0]:.2f} - {1e3 * b['s_m'][1]:.2f}", fmt(b["faces"], "d"),
                          fmt(b["mesh_pa"]), fmt(b.get("particle_mls_rel_difference")),
                          fmt(b.get("particle_traction_rel_difference"))])
+        far = r.get("beyond_one_spacing")
+        if far:
+            rows.append([side, f"{1e3 * far['s_m'][0]:.3f} - {1e3 * far['s_m'][1]:.2f} (one particle spacing on; "
+                         "relative L2 per face)", fmt(far["faces"], "d"), "",
+                         fmt(far.get("particle_mls_rel_l2")), fmt(far.get("particle_traction_rel_l2"))])
     fits = "; ".join(f"{side}: corner at {fmt(r['corner_m'])} m, fluid angle {r['fluid_angle_deg']:.0f} deg, "
                      f"Stokes exponent {fmt((r.get('theory') or {}).get('shear_exponent'))}, mesh fit "
                      f"{fmt((r.get('mesh_fit') or {}).get('exponent'))}" for side, r in c["sides"].items() if r)

@@ -23,8 +23,10 @@ nearest face of another direction), solves the eigenvalue equation above for the
 corner's fluid angle, fits the mesh's local exponent d ln tau / d ln s along the
 peak face's line (s = distance from the corner; the corner face itself, which carries
 a cell average, is left out) and compares the particles' values with the mesh's in
-bands of s. It writes DIR/wall_shear_corner.json (or --json) and, with --figure,
-a log-log figure of tau(s).
+bands of s, and over s from one particle spacing on (relative L2 and largest
+relative difference per face: where the particles can resolve the stress). It
+writes DIR/wall_shear_corner.json (or --json) and, with --figure, a log-log figure
+of tau(s).
 
 Example:
   reports/wall_shear_corner.py out/validate/compare_valve_0.2 --figure corner.png
@@ -80,8 +82,10 @@ def read_wall_shear(vtp):
     return xy, arr
 
 
-def analyse_side(xy, arr, sel, width, bands):
-    """Corner analysis of the faces `sel` (one leaflet side)."""
+def analyse_side(xy, arr, sel, width, bands, spacing=None):
+    """Corner analysis of the faces `sel` (one leaflet side); with the particle spacing,
+    also the agreement beyond one spacing from the corner (up to the last band edge),
+    where the particles can resolve the wall shear stress."""
     idx = np.where(sel)[0]
     if idx.size < 4:
         return None
@@ -140,19 +144,29 @@ def analyse_side(xy, arr, sel, width, bands):
                 row[name + "_rel_difference"] = v / row["mesh_pa"] - 1.0 if row["mesh_pa"] > 0 else None
         rows.append(row)
     out["bands"] = rows
+    if spacing:
+        k = (s >= spacing) & (s < bands[-1])
+        if k.any():
+            far = {"s_m": [float(spacing), float(bands[-1])], "faces": int(k.sum())}
+            for key in ("particle_mls", "particle_traction"):
+                if key in arr:
+                    d = arr[key][line][k] - mesh[k]
+                    far[key + "_rel_l2"] = float(np.linalg.norm(d) / np.linalg.norm(mesh[k]))
+                    far[key + "_max_rel"] = float(np.max(np.abs(d) / mesh[k]))
+            out["beyond_one_spacing"] = far
     out["profile"] = {"s_m": s.tolist(), "mesh_pa": mesh.tolist(),
                       **{k: arr[k][line].tolist() for k in ("particle_mls", "particle_traction") if k in arr}}
     return out
 
 
-def analyse(xy, arr, width):
+def analyse(xy, arr, width, spacing=None):
     """Both sides of the leaflets (patch 1): upper (y > 0) and lower (y < 0), bands of
-    s at width x (0, 1/5, 1/2, 1, 2, 4)."""
+    s at width x (0, 1/5, 1/2, 1, 2, 4); beyond one particle spacing if given."""
     bands = [width * f for f in (0.0, 0.2, 0.5, 1.0, 2.0, 4.0)]
     leaflet = arr["patch"] == 1
-    return {"width_m": width, "sides": {
-        "upper": analyse_side(xy, arr, leaflet & (xy[:, 1] > 0), width, bands),
-        "lower": analyse_side(xy, arr, leaflet & (xy[:, 1] < 0), width, bands)}}
+    return {"width_m": width, "particle_spacing_m": spacing, "sides": {
+        "upper": analyse_side(xy, arr, leaflet & (xy[:, 1] > 0), width, bands, spacing),
+        "lower": analyse_side(xy, arr, leaflet & (xy[:, 1] < 0), width, bands, spacing)}}
 
 
 def figure(result, path, label):
@@ -197,11 +211,13 @@ def main():
     ap.add_argument("--width", type=float,
                     help="the singular zone's scale w [m] (default: the comparator's filter width, the leaflet "
                          "thickness); bands of s at w x (0, 1/5, 1/2, 1, 2, 4), fit over [1.5 h, w/2]")
+    ap.add_argument("--spacing", type=float, help="particle spacing dx [m] (default: comparison.json's "
+                    "interpolation.particle_spacing_m): the agreement is also given over s in [dx, 4 w)")
     a = ap.parse_args()
     vtp = os.path.join(a.dir, "wall_shear.vtp")
     if not os.path.exists(vtp):
         sys.exit(f"wall_shear_corner: no {vtp} (a valve comparison writes it)")
-    width = a.width
+    width, spacing = a.width, a.spacing
     label = a.dir
     comp = os.path.join(a.dir, "comparison.json")
     if os.path.exists(comp):
@@ -209,6 +225,7 @@ def main():
             j = json.load(f)
         lf = (j.get("wall_shear_stress") or {}).get("leaflets") or {}
         width = width or lf.get("filter_width_m")
+        spacing = spacing or (j.get("interpolation") or {}).get("particle_spacing_m")
         label = j.get("particles", label) if isinstance(j.get("particles"), str) else label
     if not width or width <= 0:
         sys.exit("wall_shear_corner: no filter width in comparison.json; give --width (m, > 0)")
@@ -216,7 +233,7 @@ def main():
     for k in ("mesh", "normal", "patch", "face_length_m"):
         if k not in arr:
             sys.exit(f"wall_shear_corner: {vtp} has no '{k}' array")
-    result = {"source": vtp, **analyse(xy, arr, width)}
+    result = {"source": vtp, **analyse(xy, arr, width, spacing)}
     if not any(result["sides"].values()):
         sys.exit(f"wall_shear_corner: no leaflet corner found in {vtp}")
     out = a.json or os.path.join(a.dir, "wall_shear_corner.json")
@@ -233,6 +250,12 @@ def main():
             diffs = ", ".join(f"{k[:-len('_rel_difference')].replace('particle_', '')} {100 * v:+.1f} %"
                               for k, v in b.items() if k.endswith("_rel_difference") and v is not None)
             print(f"  s {1e3 * b['s_m'][0]:.2f}-{1e3 * b['s_m'][1]:.2f} mm: mesh {b['mesh_pa']:.4g} Pa; {diffs}")
+        far = r.get("beyond_one_spacing")
+        if far:
+            l2 = ", ".join(f"{k[len('particle_'):-len('_rel_l2')]} rel L2 {100 * v:.1f} %" for k, v in far.items()
+                           if k.endswith("_rel_l2"))
+            print(f"  beyond one particle spacing (s {1e3 * far['s_m'][0]:.3f}-{1e3 * far['s_m'][1]:.2f} mm, "
+                  f"{far['faces']} faces): {l2}")
     if a.figure:
         figure(result, a.figure, label)
     print(f"wall_shear_corner: {out}")

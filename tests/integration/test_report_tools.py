@@ -22,8 +22,8 @@
    knife edge (360 degrees) exactly 1/2, and none below 1 for a flat wall or a concave
    corner; on synthetic leaflets (square corner, tau = C s^-0.4555 along both faces,
    particles set to known multiples of it in bands of s) the corner, the fluid angle,
-   the fitted exponent and each band's relative difference come out exactly, the two
-   leaflets not mixed. grid_convergence.py then takes mu as the formal order of a
+   the fitted exponent, each band's relative difference and the relative L2 from one
+   particle spacing on come out exactly, the two leaflets not mixed. grid_convergence.py then takes mu as the formal order of a
    filtered peak at such a corner (the schemes' 2 on a flat wall): on f0 + C h^mu its
    GCI is trusted (Fs = 1.25) with order mu, while against the formal 2 the same
    sequence is doubtful (Fs = 3).
@@ -131,7 +131,7 @@ for side, f_mls in ((1, 0.1), (-1, 0.2)):
     patch += [1] * 170
 arr = {"mesh": np.array(tau_c), "normal": np.array(nrm, float), "patch": np.array(patch, float),
        "face_length_m": np.full(len(tau_c), h), "particle_mls": np.array(mls), "particle_traction": np.array(trac)}
-cr = analyse(np.array(pts), arr, 1e-3)["sides"]
+cr = analyse(np.array(pts), arr, 1e-3, spacing=2e-4)["sides"]
 for side, f_mls in (("upper", 0.1), ("lower", 0.2)):
     r = cr[side]
     b = {round(x["s_m"][0] * 1e4): x for x in r["bands"]}
@@ -142,7 +142,9 @@ for side, f_mls in (("upper", 0.1), ("lower", 0.2)):
             abs(r["fluid_angle_deg"] - 270) > 1e-9 or abs(r["mesh_fit"]["exponent"] - e) > 1e-9 or \
             abs(b[0]["particle_mls_rel_difference"] + 0.5) > 1e-12 or \
             abs(b[2]["particle_mls_rel_difference"] - f_mls) > 1e-12 or \
-            abs(b[10]["particle_traction_rel_difference"] + 0.1) > 1e-12 or b[0]["faces"] != 2:
+            abs(b[10]["particle_traction_rel_difference"] + 0.1) > 1e-12 or b[0]["faces"] != 2 or \
+            abs(r["beyond_one_spacing"]["particle_mls_rel_l2"] - f_mls) > 1e-12 or \
+            abs(r["beyond_one_spacing"]["particle_traction_max_rel"] - 0.1) > 1e-12:
         print(f"FAIL: wall shear corner analysis ({side})"); ok = False
 from grid_convergence import peak_formal_order  # noqa: E402
 mu = mu270[0]
