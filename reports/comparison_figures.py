@@ -143,13 +143,8 @@ def wall_shear_figure(comp_dir, path, label):
     vtp = os.path.join(comp_dir, "wall_shear.vtp")
     if not os.path.exists(vtp):
         return False
-    r = vtk.vtkXMLPolyDataReader()
-    r.SetFileName(vtp)
-    r.Update()
-    pd = r.GetOutput()
-    xy = vtk_to_numpy(pd.GetPoints().GetData())[:, :2]
-    arr = {pd.GetPointData().GetArrayName(i): vtk_to_numpy(pd.GetPointData().GetArray(i))
-           for i in range(pd.GetPointData().GetNumberOfArrays())}
+    from wall_shear_corner import read_wall_shear
+    xy, arr = read_wall_shear(vtp)
     n = arr["normal"]
     panels = [("upper leaflet, axis-side face", (arr["patch"] == 1) & (xy[:, 1] > 0) & (n[:, 1] < -0.9)),
               ("upper wall", (arr["patch"] == 0) & (xy[:, 1] > 0))]
