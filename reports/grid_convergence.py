@@ -228,7 +228,10 @@ def filtered_peak_quantities(case, info, width, formal_orders=None):
             vtp = os.path.join(st, "boundary", patch + ".vtp")
             if not os.path.exists(vtp):
                 continue
-            xy, length, tau, nrm = patch_faces(vtp, info["density_kg_per_m3"], normals=True)
+            if formal_orders is not None:  # normals only where the corner search needs them
+                xy, length, tau, nrm = patch_faces(vtp, info["density_kg_per_m3"], normals=True)
+            else:
+                (xy, length, tau), nrm = patch_faces(vtp, info["density_kg_per_m3"]), None
             geom = (xy, length, nrm)
             mean_tau = tau if mean_tau is None else mean_tau + tau
             per_step.append(filtered_peaks(xy, length, tau, width))
