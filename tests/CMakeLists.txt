@@ -17,6 +17,7 @@ dmhs_gtest(dmhs_unit_tests
   unit/test_kernels.cpp
   unit/test_moment_tensor.cpp
   unit/test_neighbor_list.cpp
+  unit/test_particle_set.cpp
   unit/test_harmonic_fit.cpp
   unit/test_sph_terms.cpp
   unit/test_wall_viscous_force.cpp

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include "io/checkpoint.hpp"
 #include "run/run_scene.hpp"
@@ -45,5 +48,40 @@ TEST(Checkpoint, StopAndResumeReproducesUninterruptedRun) {
   // A checkpoint of another scene is refused.
   const ResolvedScene other = load_scene("poiseuille.toml", {"run.end_time=0.5", "reference.times=[0.5]"});
   EXPECT_THROW(run_scene(other, o), std::runtime_error);
+  fs::remove_all(dir);
+}
+
+// A checkpoint of another format version (or a damaged one) is refused with a message
+// that says what to do, not read as garbage.
+TEST(Checkpoint, OtherFormatVersionAndDamageAreRefused) {
+  const fs::path dir = fs::temp_directory_path() / "dmhs_checkpoint_format_test";
+  fs::remove_all(dir);
+  const ResolvedScene rs = load_scene("poiseuille.toml", {"run.end_time=0.2", "reference.times=[0.2]", "run.checkpoint_interval=0.1"});
+  RunOptions o;
+  o.out_dir = dir;
+  ASSERT_TRUE(run_scene(rs, o).ok);
+  const fs::path ck = dir / "checkpoint.bin";
+  const CheckpointData good = read_checkpoint(ck);
+  ASSERT_GT(good.particles.wall.size(), 0u);
+  ASSERT_EQ(good.particles.wall_slot.size(), good.particles.size());
+
+  auto bytes = [&] {
+    std::ifstream in(ck, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  auto write = [&](const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; };
+  const std::string original = bytes();
+  std::string older = original;
+  older[7] = '5';
+  write(dir / "older.bin", older);
+  try {
+    read_checkpoint(dir / "older.bin");
+    FAIL() << "an older checkpoint format was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("checkpoint format 5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("without --resume"), std::string::npos) << e.what();
+  }
+  write(dir / "cut.bin", original.substr(0, original.size() / 2));
+  EXPECT_THROW(read_checkpoint(dir / "cut.bin"), std::runtime_error);
   fs::remove_all(dir);
 }

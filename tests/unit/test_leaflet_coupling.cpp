@@ -64,10 +64,7 @@ ParticleSet box_with_plate(double dx, double Lx, double H, double a0, double Lp,
     ps.rho[k] = rho0;
     ps.set_isotropic_norm(k, 1.0);
     ps.phase[k] = ph;
-    ps.face[k] = face;
-    ps.wall_nx[k] = nx;
-    ps.wall_ny[k] = ny;
-    ps.wall_depth[k] = depth;
+    if (ph == Phase::wall) ps.set_wall_fields(k, nx, ny, depth, face);
     ps.id[k] = static_cast<std::int32_t>(k);
   };
   const int nx = static_cast<int>(std::lround(Lx / dx)), ny = static_cast<int>(std::lround(2 * H / dx));
@@ -160,7 +157,7 @@ TEST(LeafletCoupling, CopiesKeepTheirOffsetAlongTheNormalOfABentChain) {
     ps.x[k] = (i / 2 + 0.5) * l;
     ps.y[k] = (i % 2 ? -s : s);
     ps.phase[k] = Phase::wall;
-    ps.face[k] = leaflet_face_code(0, i % 2 ? LeafletFace::lower : LeafletFace::upper);
+    ps.set_wall_fields(k, 0, 0, 0, leaflet_face_code(0, i % 2 ? LeafletFace::lower : LeafletFace::upper));
     ps.id[k] = static_cast<std::int32_t>(k);
   }
   LeafletCouplingParams p;
@@ -183,7 +180,7 @@ TEST(LeafletCoupling, CopiesKeepTheirOffsetAlongTheNormalOfABentChain) {
   const double phi = l / R;
   for (std::size_t k = 0; k < ps.size(); ++k) {
     const double r = std::hypot(ps.x[k], ps.y[k] - R);
-    const double off = ps.face[k] == leaflet_face_code(0, LeafletFace::upper) ? -s : s;
+    const double off = ps.face(k) == leaflet_face_code(0, LeafletFace::upper) ? -s : s;
     const std::size_t pair = k / 2;
     const bool interior = pair >= 1 && pair + 2 < static_cast<std::size_t>(beads);
     EXPECT_NEAR(r, (R + off) * std::cos(0.5 * phi), interior ? 1e-12 * R : 0.5 * s * phi) << "copy " << k;

@@ -37,7 +37,7 @@ TEST(GeneralizedWall, QuadraticExtensionIsExactForTheSteadyPoiseuilleProfile) {
   int walls = 0;
   for (std::size_t w = 0; w < ps.size(); ++w) {
     // Wall particles with no fluid inside their support interact with nothing.
-    if (ps.phase[w] != Phase::wall || ps.wall_depth[w] + 0.5 * rs.derived.dx >= rs.derived.support) continue;
+    if (ps.phase[w] != Phase::wall || ps.wall_depth(w) + 0.5 * rs.derived.dx >= rs.derived.support) continue;
     ++walls;
     EXPECT_NEAR(ps.ux[w], u(ps.y[w]), 1e-9 * U) << "wall particle at y = " << ps.y[w];
     EXPECT_NEAR(ps.uy[w], 0.0, 1e-12 * U);

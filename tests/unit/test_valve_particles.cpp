@@ -49,8 +49,8 @@ TEST(ValveParticles, FirstWallLayerLiesHalfASpacingBehindTheExportedCurves) {
   const auto curves = g.boundary_curves(dx / 20);  // polyline chords sag < dx/1000 on the arcs
   int checked = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (ps.phase[i] != Phase::wall || ps.wall_depth[i] < 0 || ps.wall_depth[i] > 0.75 * dx) continue;
-    if (ps.face[i] != 0) continue;  // leaflet copies: see the next test
+    if (ps.phase[i] != Phase::wall || ps.wall_depth(i) < 0 || ps.wall_depth(i) > 0.75 * dx) continue;
+    if (ps.face(i) != 0) continue;  // leaflet copies: see the next test
     // Skip the junction corners, where the nearest curve point is the corner itself.
     if (std::abs(std::abs(ps.x[i] - g.chamber_x()) - g.junction_half_span()) < 2 * dx) continue;
     ++checked;
@@ -77,7 +77,7 @@ struct LayerGap {
 LayerGap first_layer_gap(const ValveGeometry& geo, const ParticleSet& ps, double dxf) {
   std::vector<Vec2> walls;
   for (std::size_t i = 0; i < ps.size(); ++i)
-    if (ps.phase[i] == Phase::wall && ps.face[i] == 0) walls.push_back({ps.x[i], ps.y[i]});
+    if (ps.phase[i] == Phase::wall && ps.face(i) == 0) walls.push_back({ps.x[i], ps.y[i]});
   LayerGap gap;
   auto probe = [&](double x, double y) {
     const auto q = geo.query(x, y);
@@ -122,17 +122,17 @@ TEST(ValveParticles, LeafletFaceCopiesLieTheirDepthBehindTheExportedOutline) {
   const double h = 0.5 * g.spec().leaflet_thickness;
   int checked = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (ps.face[i] == 0 || ps.wall_depth[i] < 0 || ps.wall_depth[i] > h) continue;  // face copies, own half
+    if (ps.face(i) == 0 || ps.wall_depth(i) < 0 || ps.wall_depth(i) > h) continue;  // face copies, own half
     // Away from the caps, where the nearest outline point is on the rounded end.
-    const int k = static_cast<int>(ps.face[i] - 1) / 4;
+    const int k = static_cast<int>(ps.face(i) - 1) / 4;
     const Vec2 r0 = g.leaflet_root(k), r1 = g.leaflet_tip(k);
     const double a = ((ps.x[i] - r0.x) * (r1.x - r0.x) + (ps.y[i] - r0.y) * (r1.y - r0.y)) / 0.016;
     if (a < 2 * h || a > 0.016 - 2 * h) continue;
     ++checked;
-    EXPECT_NEAR(distance_to_curves(curves, ps.x[i], ps.y[i]), ps.wall_depth[i], 0.1 * dx);
+    EXPECT_NEAR(distance_to_curves(curves, ps.x[i], ps.y[i]), ps.wall_depth(i), 0.1 * dx);
     // The copy's normal points out of its own face.
-    const double side = ps.face[i] - 1 - 4 * k;  // 0 upper, 1 lower
-    EXPECT_NEAR(ps.wall_ny[i], side == 0 ? 1.0 : -1.0, 1e-12);
+    const double side = ps.face(i) - 1 - 4 * k;  // 0 upper, 1 lower
+    EXPECT_NEAR(ps.wall_ny(i), side == 0 ? 1.0 : -1.0, 1e-12);
   }
   EXPECT_GT(checked, 100);
 }

@@ -122,7 +122,12 @@ std::vector<std::string> Simulation::term_names() const {
 void Simulation::update_neighbors(bool force) {
   if (!force && !nl_.needs_rebuild(ps_)) return;
   if (leaflets_) nl_.set_leaflets(leaflets_->frames());
-  ps_.permute(nl_.cell_order(ps_));
+  // Re-sort by cell through the step's scratch (idle between steps): n doubles for the
+  // copy, then the order.
+  const std::size_t n = ps_.size();
+  std::uint32_t* order = scratch_.indices_after(n, n);
+  nl_.cell_order(ps_, order);
+  ps_.permute(order, scratch_.doubles(n));
   nl_.build(ps_);
 }
 

@@ -28,11 +28,11 @@ StabilityGuard::StabilityGuard(const ResolvedScene& rs, DomainShape g)
 std::optional<Diagnosis> StabilityGuard::check_leaflets(const ParticleSet& ps, const std::string& when) const {
   if (!flexible_leaflets_) return std::nullopt;
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (ps.phase[i] != Phase::wall || ps.face[i] == 0.0) continue;  // leaflet copies only
+    if (ps.phase[i] != Phase::wall || ps.face(i) == 0.0) continue;  // leaflet copies only
     const double speed = std::hypot(ps.vx[i], ps.vy[i]);
     const bool finite = std::isfinite(ps.x[i]) && std::isfinite(ps.y[i]) && std::isfinite(speed);
     if (finite && speed <= c0_) continue;
-    const int leaflet = (static_cast<int>(ps.face[i]) - 1) / 4;
+    const int leaflet = (static_cast<int>(ps.face(i)) - 1) / 4;
     return Diagnosis{
         finite ? fmt::format("leaflet blow-up: a leaflet particle moves at {:.3g} m/s, faster than the sound speed "
                              "c0 = {:.4g} m/s",
@@ -67,7 +67,7 @@ StabilityGuard::Cause StabilityGuard::likely_cause(const ParticleSet& ps, const 
   if (flexible_leaflets_) {
     double vleaf = 0;
     for (std::size_t i = 0; i < ps.size(); ++i)
-      if (ps.phase[i] == Phase::wall && ps.face[i] != 0.0 && std::isfinite(ps.vx[i]) && std::isfinite(ps.vy[i]))
+      if (ps.phase[i] == Phase::wall && ps.face(i) != 0.0 && std::isfinite(ps.vx[i]) && std::isfinite(ps.vy[i]))
         vleaf = std::max(vleaf, std::hypot(ps.vx[i], ps.vy[i]));
     if (vleaf > std::max(2.0 * vmax, u_max_))
       return {"added mass",

@@ -12,7 +12,9 @@ namespace dmhs {
 
 namespace {
 
-constexpr char kMagic[8] = {'D', 'M', 'H', 'S', 'C', 'K', 'P', '5'};
+// Format version in the last byte: 6 since the wall-only fields moved to the wall
+// table (ParticleSet::wall_slot, wall).
+constexpr char kMagic[8] = {'D', 'M', 'H', 'S', 'C', 'K', 'P', '6'};
 
 struct Writer {
   std::ofstream& o;
@@ -85,6 +87,8 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointData& c
     ps.for_each_real_array([&](std::vector<double>& v) { w.vec(v); });
     w.vec(ps.phase);
     w.vec(ps.id);
+    w.vec(ps.wall_slot);
+    for (const auto* v : {&ps.wall.nx, &ps.wall.ny, &ps.wall.depth, &ps.wall.face}) w.vec(*v);
     w.vec(c.leaflet_state);
     if (!o) throw std::runtime_error(fmt::format("error while writing {}", tmp.string()));
   }
@@ -96,8 +100,12 @@ CheckpointData read_checkpoint(const std::filesystem::path& path) {
   if (!in) throw std::runtime_error(fmt::format("{}: no checkpoint to resume from", path.string()));
   char magic[8];
   in.read(magic, sizeof magic);
-  if (!in || std::memcmp(magic, kMagic, sizeof magic) != 0)
+  if (!in || std::memcmp(magic, kMagic, sizeof magic - 1) != 0)
     throw std::runtime_error(fmt::format("{}: not a dmhs checkpoint", path.string()));
+  if (magic[7] != kMagic[7])
+    throw std::runtime_error(fmt::format("{}: checkpoint format {} written by another dmhs version; this one reads "
+                                         "format {} -- run the scene again from its start (without --resume)",
+                                         path.string(), magic[7], kMagic[7]));
   Reader r{in, path.string()};
   CheckpointData c;
   c.scene_fingerprint = r.str();
@@ -121,6 +129,16 @@ CheckpointData read_checkpoint(const std::filesystem::path& path) {
   c.particles.for_each_real_array([&](std::vector<double>& v) { v = r.vec<double>(); });
   c.particles.phase = r.vec<Phase>();
   c.particles.id = r.vec<std::int32_t>();
+  c.particles.wall_slot = r.vec<std::int32_t>();
+  for (auto* v : {&c.particles.wall.nx, &c.particles.wall.ny, &c.particles.wall.depth, &c.particles.wall.face})
+    *v = r.vec<double>();
+  const ParticleSet& ps = c.particles;
+  const std::size_t nw = ps.wall.size();
+  bool consistent = ps.wall_slot.size() == ps.size() && ps.phase.size() == ps.size() && ps.id.size() == ps.size() &&
+                    ps.wall.ny.size() == nw && ps.wall.depth.size() == nw && ps.wall.face.size() == nw;
+  for (std::size_t i = 0; consistent && i < ps.size(); ++i)
+    consistent = ps.wall_slot[i] < static_cast<std::int64_t>(nw) && (ps.phase[i] != Phase::wall || ps.wall_slot[i] >= 0);
+  if (!consistent) throw std::runtime_error(fmt::format("{}: corrupt checkpoint (particle arrays of different sizes)", path.string()));
   c.leaflet_state = r.vec<double>();
   return c;
 }

@@ -39,7 +39,7 @@ std::string setup_svg(const ParticleSet& ps, const std::vector<BoundaryCurve>& c
   for (int kind = 0; kind < 3; ++kind) {
     o += fmt::format("<g fill=\"{}\">\n", colour[kind]);
     for (std::size_t i = 0; i < ps.size(); ++i) {
-      const int k = ps.phase[i] == Phase::fluid ? 0 : ps.face[i] != 0.0 ? 2 : 1;
+      const int k = ps.phase[i] == Phase::fluid ? 0 : ps.face(i) != 0.0 ? 2 : 1;
       if (k == kind) o += fmt::format("<circle cx=\"{:.2f}\" cy=\"{:.2f}\" r=\"{:.2f}\"/>\n", X(ps.x[i]), Y(ps.y[i]), r);
     }
     o += "</g>\n";

@@ -67,8 +67,8 @@ LeafletCoupling::LeafletCoupling(std::vector<MassSpringChain> chains, const std:
   for (auto id : ps.id) max_id = std::max(max_id, static_cast<int>(id));
   anchor_.assign(static_cast<std::size_t>(max_id + 1), Anchor{});
   for (std::size_t q = 0; q < ps.size(); ++q) {
-    if (ps.phase[q] != Phase::wall || ps.face[q] == 0.0) continue;
-    const int k = (static_cast<int>(ps.face[q]) - 1) / 4;
+    if (ps.phase[q] != Phase::wall || ps.face(q) == 0.0) continue;
+    const int k = (static_cast<int>(ps.face(q)) - 1) / 4;
     if (k < 0 || k >= static_cast<int>(chains_.size())) continue;
     const auto& f = rest_[static_cast<std::size_t>(k)];
     const auto& a_b = bead_a[static_cast<std::size_t>(k)];
@@ -157,7 +157,7 @@ void LeafletCoupling::place_copies(ParticleSet& ps, double dt) const {
   const double L = p_.period;
 #pragma omp parallel for schedule(static)
   for (std::size_t q = 0; q < n; ++q) {
-    if (ps.phase[q] != Phase::wall || ps.face[q] == 0.0) continue;
+    if (ps.phase[q] != Phase::wall || ps.face(q) == 0.0) continue;
     const Anchor& an = anchor_[static_cast<std::size_t>(ps.id[q])];
     if (an.leaflet < 0) continue;
     const std::size_t k = static_cast<std::size_t>(an.leaflet);
@@ -191,7 +191,7 @@ void LeafletCoupling::gather_fluid_forces(const ParticleSet& ps) {
     std::fill(ffy_[k].begin(), ffy_[k].end(), 0.0);
   }
   for (std::size_t q = 0; q < ps.size(); ++q) {
-    if (ps.phase[q] != Phase::wall || ps.face[q] == 0.0) continue;
+    if (ps.phase[q] != Phase::wall || ps.face(q) == 0.0) continue;
     const Anchor& an = anchor_[static_cast<std::size_t>(ps.id[q])];
     if (an.leaflet < 0) continue;
     const std::size_t k = static_cast<std::size_t>(an.leaflet), i = static_cast<std::size_t>(an.bead);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <numeric>
@@ -32,15 +33,19 @@ void NeighborList::set_leaflets(std::vector<LeafletFrame> leaflets) {
   cut_through_ = std::any_of(leaflets_.begin(), leaflets_.end(), [](const LeafletFrame& f) { return f.cut_through; });
 }
 
-std::vector<std::uint32_t> NeighborList::cell_order(const ParticleSet& ps) const {
+void NeighborList::cell_order(const ParticleSet& ps, std::uint32_t* order) const {
+  // Counting sort; each particle's cell is computed twice (a few flops) instead of
+  // being stored (4 bytes per particle at the moment of peak memory).
   const std::size_t n = ps.size();
-  std::vector<std::uint32_t> cell(n), count(grid_.cells() + 1, 0), order(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell[i] = column_major_cell(ps.x[i], ps.y[i]);
-    ++count[cell[i] + 1];
-  }
+  std::vector<std::uint32_t> count(grid_.cells() + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++count[column_major_cell(ps.x[i], ps.y[i]) + 1];
   std::partial_sum(count.begin(), count.end(), count.begin());
-  for (std::size_t i = 0; i < n; ++i) order[count[cell[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i) order[count[column_major_cell(ps.x[i], ps.y[i])]++] = static_cast<std::uint32_t>(i);
+}
+
+std::vector<std::uint32_t> NeighborList::cell_order(const ParticleSet& ps) const {
+  std::vector<std::uint32_t> order(ps.size());
+  cell_order(ps, order.data());
   return order;
 }
 
@@ -52,22 +57,18 @@ void NeighborList::build(const ParticleSet& ps) {
   const std::size_t n = ps.size();
   const std::uint32_t nc = grid_.cells();
   // Bin particles into cells (counting sort).
+  // (cells computed twice rather than stored, as in cell_order)
   cell_start_.assign(nc + 1, 0);
-  std::vector<std::uint32_t> cell(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    cell[i] = column_major_cell(ps.x[i], ps.y[i]);
-    ++cell_start_[cell[i] + 1];
-  }
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[column_major_cell(ps.x[i], ps.y[i]) + 1];
   std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
   cell_items_.resize(n);
   {
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i) cell_items_[fill[column_major_cell(ps.x[i], ps.y[i])]++] = static_cast<std::uint32_t>(i);
   }
   const double r2max = search_radius_ * search_radius_;
   const double L = grid_.length, halfL = 0.5 * L;
   const int ncx = grid_.ncx, ncy = grid_.ncy;
-  const double* face = ps.face.data();
   // True if the segment from particle i at (xi, yi) to the neighbour at r_i - (dx, dy)
   // crosses a cutting leaflet's centre line.
   auto cut_by_leaflet = [&](double xi, double yi, double dx, double dy) {
@@ -81,6 +82,7 @@ void NeighborList::build(const ParticleSet& ps) {
   auto visit = [&](std::size_t i, auto&& f) {
     const int cxi = grid_.cx(ps.x[i]), cyi = grid_.cy(ps.y[i]);
     const bool wall_i = ps.phase[i] == Phase::wall;
+    const double face_i = ps.face(i);
     const int nx = ncx >= 3 ? 3 : ncx;
     for (int oy = -1; oy <= 1; ++oy) {
       const int cyj = cyi + oy;
@@ -99,8 +101,11 @@ void NeighborList::build(const ParticleSet& ps) {
           const double dy = ps.y[i] - ps.y[j];
           if (dx * dx + dy * dy >= r2max) continue;
           // A leaflet copy sees only the fluid nearest to its face.
-          if (wall_i && face[i] != 0.0 && !sees_leaflet_copy(leaflets_, face[i], ps.x[j], ps.y[j], L)) continue;
-          if (!wall_i && face[j] != 0.0 && !sees_leaflet_copy(leaflets_, face[j], ps.x[i], ps.y[i], L)) continue;
+          if (wall_i && face_i != 0.0 && !sees_leaflet_copy(leaflets_, face_i, ps.x[j], ps.y[j], L)) continue;
+          if (!wall_i && ps.wall_slot[j] >= 0) {
+            const double face_j = ps.face(j);
+            if (face_j != 0.0 && !sees_leaflet_copy(leaflets_, face_j, ps.x[i], ps.y[i], L)) continue;
+          }
           // Fluid on the two sides of a thin flexible leaflet do not see each other.
           if (cut_through_ && !wall_i && ps.phase[j] == Phase::fluid && cut_by_leaflet(ps.x[i], ps.y[i], dx, dy)) continue;
           f(j);
@@ -132,7 +137,7 @@ void NeighborList::build(const ParticleSet& ps) {
   };
   // Per row: the number of listed neighbours, of handled fluid neighbours and of
   // walls; turned into offsets below.
-  counts_.resize(n);
+  offsets_.resize(n + 1);  // row i's entry count in offsets_[i + 1] until the prefix sum below
   ahead_end_.resize(n);
   wall_end_.resize(n);
   bool overflow = false, count_first = false;
@@ -190,7 +195,7 @@ void NeighborList::build(const ParticleSet& ps) {
           visit(i, put);
           ahead_end_[i] = wall_end_[i] = 0;
         }
-        counts_[i] = static_cast<std::uint32_t>(pos - before);
+        offsets_[i + 1] = static_cast<std::uint32_t>(pos - before);
       }
       block_size_[t] = pos - region_begin_[t];
       if (pos > lim) {
@@ -205,10 +210,9 @@ void NeighborList::build(const ParticleSet& ps) {
     }
 #pragma omp single
     {
-      offsets_.resize(n + 1);
       offsets_[0] = 0;
       for (std::size_t i = 0; i < n; ++i) {
-        offsets_[i + 1] = offsets_[i] + counts_[i];
+        offsets_[i + 1] += offsets_[i];
         ahead_end_[i] += offsets_[i];
         wall_end_[i] += ahead_end_[i];
       }
@@ -220,8 +224,18 @@ void NeighborList::build(const ParticleSet& ps) {
       }
     }
   }
-  x0_ = ps.x;
-  y0_ = ps.y;
+  // The positions of this build, in single precision: rounding moves them by at most
+  // half a unit in the last place, 2^-24 |x| (needs_rebuild allows for it).
+  x0_.resize(n);
+  y0_.resize(n);
+  double extent = 0;
+#pragma omp parallel for schedule(static) reduction(max : extent)
+  for (std::size_t i = 0; i < n; ++i) {
+    x0_[i] = static_cast<float>(ps.x[i]);
+    y0_[i] = static_cast<float>(ps.y[i]);
+    extent = std::max({extent, std::abs(ps.x[i]), std::abs(ps.y[i])});
+  }
+  rounding_ = std::ldexp(extent, -24);
   ++builds_;
 }
 
@@ -240,7 +254,11 @@ bool NeighborList::needs_rebuild(const ParticleSet& ps) const {
   // whole flow moves one way (walls at rest, the bulk flowing: a channel rebuilds half
   // as often).
   if (x0_.size() != ps.size()) return true;
-  const double lim2 = 0.25 * skin_ * skin_;
+  // Each displacement is known to within the rounding of the stored positions, up to
+  // sqrt(2) r per particle: the test below keeps 2 (max_k |d_k - s| + sqrt(2) r) <= skin.
+  const double reach = 0.5 * skin_ - std::sqrt(2.0) * rounding_;
+  if (reach <= 0) return true;
+  const double lim2 = reach * reach;
   const double L = grid_.length, halfL = 0.5 * L;
   const std::size_t n = ps.size();
   auto displacement_x = [&](std::size_t i) {

@@ -52,7 +52,9 @@ class NeighborList {
   void set_leaflets(std::vector<LeafletFrame> leaflets);
   const std::vector<LeafletFrame>& leaflets() const { return leaflets_; }
 
-  /// Permutation that sorts particles by cell (stable, so deterministic).
+  /// Permutation that sorts particles by cell (stable, so deterministic), into
+  /// order[0, ps.size()).
+  void cell_order(const ParticleSet& ps, std::uint32_t* order) const;
   std::vector<std::uint32_t> cell_order(const ParticleSet& ps) const;
   /// Build the list for the current positions and remember them for the skin test.
   void build(const ParticleSet& ps);
@@ -82,7 +84,7 @@ class NeighborList {
   std::uint32_t column_major_cell(double x, double y) const;  // cx * ncy + cy
   CellGrid grid_;
   double search_radius_, skin_;
-  std::vector<std::uint32_t> offsets_, cell_start_, cell_items_, counts_;
+  std::vector<std::uint32_t> offsets_, cell_start_, cell_items_;
   // The rows: allocated without initialisation, so the unused margin is never touched
   // (not resident); nbr_size_ entries.
   std::unique_ptr<std::uint32_t[]> nbr_;
@@ -90,7 +92,8 @@ class NeighborList {
   std::vector<std::uint32_t> ahead_end_, wall_end_;  // row segments (see above), as offsets into nbr_
   std::vector<std::uint32_t> strip_cell_;  // first cell (x-major) of each strip, and ncx * ncy at the end
   int strips_ = 1;
-  std::vector<double> x0_, y0_;
+  std::vector<float> x0_, y0_;  // positions at the last build (single precision: the skin test only)
+  double rounding_ = 0;         // their rounding bound [m]
   std::vector<std::size_t> block_size_, region_begin_;  // per thread block of rows: entries last build, region in nbr_ (see build)
   std::vector<LeafletFrame> leaflets_;
   bool cut_through_ = false;  // some frame cuts fluid-fluid pairs

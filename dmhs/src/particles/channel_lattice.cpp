@@ -34,8 +34,9 @@ ParticleSet make_channel_lattice(const ResolvedScene& rs, const std::function<do
       const double y = side == 0 ? -Z - (l + 0.5) * d.dx : Z + (l + 0.5) * d.dx;
       for (int i = 0; i < d.columns; ++i) {
         const double x = (i + 0.5) * d.dx;
-        ps.wall_depth[k] = -geom.signed_distance(x, y);
-        geom.wall_normal(x, y, ps.wall_nx[k], ps.wall_ny[k]);
+        double nx, ny;
+        geom.wall_normal(x, y, nx, ny);
+        ps.set_wall_fields(k, nx, ny, -geom.signed_distance(x, y));
         add(x, y, Phase::wall, 0.0);
       }
     }

@@ -29,14 +29,23 @@ struct ParticleSet {
   // acceleration b [m/s^2] measured in the force stage; the particle drifts with
   // v + dt/2 b during the next step.
   std::vector<double> bx, by;
-  // Wall particles: unit normal of the wall surface pointing into the fluid, and the
-  // particle's depth below that surface [m] (set from the geometry when generated).
-  std::vector<double> wall_nx, wall_ny, wall_depth;
-  // Leaflet copies: face code 1 + 4 k + face (see neighbors/leaflet_faces.hpp): the
-  // particle interacts only with fluid nearest to that face of leaflet k; 0 otherwise.
-  std::vector<double> face;
   std::vector<Phase> phase;
   std::vector<std::int32_t> id;  // stable identity across re-sorting
+
+  // Wall-only fields live in the wall table, one entry per wall particle, reached
+  // through wall_slot (-1 for a fluid particle): fluid particles carry no wall fields,
+  // and re-sorting moves only the slot (4 bytes instead of 32 per particle).
+  //   nx, ny  unit normal of the wall surface pointing into the fluid
+  //   depth   the particle's depth below that surface [m] (set from the geometry)
+  //   face    leaflet copies: face code 1 + 4 k + face (see neighbors/leaflet_faces.hpp),
+  //           the particle interacts only with fluid nearest to that face of leaflet k;
+  //           0 for the other walls
+  struct WallTable {
+    std::vector<double> nx, ny, depth, face;
+    std::size_t size() const { return nx.size(); }
+  };
+  std::vector<std::int32_t> wall_slot;
+  WallTable wall;
 
   std::size_t size() const { return x.size(); }
   /// The isotropic normalisation A_k = I / C (C = lattice moment C0, or 1 for none).
@@ -47,14 +56,31 @@ struct ParticleSet {
   /// Visit every per-particle real array (one list for resize, permute and checkpoints).
   template <class F>
   void for_each_real_array(F&& f) {
-    for (auto* v : {&x, &y, &vx, &vy, &ax, &ay, &ux, &uy, &wx, &wy, &rho, &drho, &p, &m, &tau, &norm_xx, &norm_xy, &norm_yy, &bx, &by,
-                    &wall_nx, &wall_ny, &wall_depth, &face})
+    for (auto* v : {&x, &y, &vx, &vy, &ax, &ay, &ux, &uy, &wx, &wy, &rho, &drho, &p, &m, &tau, &norm_xx, &norm_xy, &norm_yy, &bx, &by})
       f(*v);
   }
+  /// Leaflet face code of particle i (0 for fluid and for the walls that are not leaflet copies).
+  double face(std::size_t i) const {
+    const std::int32_t s = wall_slot[i];
+    return s < 0 ? 0.0 : wall.face[static_cast<std::size_t>(s)];
+  }
+  /// Wall fields of wall particle i (its slot must exist: set_wall_fields).
+  double wall_nx(std::size_t i) const { return wall.nx[slot(i)]; }
+  double wall_ny(std::size_t i) const { return wall.ny[slot(i)]; }
+  double wall_depth(std::size_t i) const { return wall.depth[slot(i)]; }
+  /// Give particle i wall fields (a new table entry the first time, else overwritten).
+  void set_wall_fields(std::size_t i, double nx, double ny, double depth, double face_code = 0.0);
+  void set_face(std::size_t i, double face_code) { wall.face[slot(i)] = face_code; }
   void resize(std::size_t n);
-  /// Reorder every array: new[i] = old[order[i]].
+  /// Reorder every array: new[i] = old[order[i]], through `buffer` (at least size()
+  /// doubles; the caller's scratch, so that the sort needs no memory of its own).
+  void permute(const std::uint32_t* order, double* buffer);
+  /// The same with a buffer of its own.
   void permute(const std::vector<std::uint32_t>& order);
   std::size_t count(Phase ph) const;
+
+ private:
+  std::size_t slot(std::size_t i) const { return static_cast<std::size_t>(wall_slot[i]); }
 };
 
 }  // namespace dmhs

@@ -26,9 +26,7 @@ struct Builder {
     ps.set_isotropic_norm(k, 1.0);
     ps.phase[k] = ph;
     ps.id[k] = static_cast<std::int32_t>(k);
-    ps.wall_depth[k] = depth;
-    ps.wall_nx[k] = n.x;
-    ps.wall_ny[k] = n.y;
+    if (ph == Phase::wall) ps.set_wall_fields(k, n.x, n.y, depth);
   }
 };
 
@@ -191,7 +189,7 @@ long long fill_chamber_gaps(Builder& b, const ValveGeometry& g, double dx, doubl
       rho[p] += mass * k.W(r);
     });
   };
-  for (std::size_t j = 0; j < b.ps.size(); ++j) deposit(b.ps.x[j], b.ps.y[j], b.ps.m[j], b.ps.face[j]);
+  for (std::size_t j = 0; j < b.ps.size(); ++j) deposit(b.ps.x[j], b.ps.y[j], b.ps.m[j], b.ps.face(j));
   const double min_gap = 0.6 * dx;
   long long inserted = 0;
   for (;;) {
@@ -323,7 +321,7 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
   for (const Vec2& p : arc_wall) add_wall(p.x, p.y);
   for (const SeamPoint& p : fillet_seam) {
     b.add(p.at.x, p.at.y, Phase::wall, p.depth, p.normal);
-    b.ps.face.back() = p.face;
+    b.ps.set_face(b.ps.size() - 1, p.face);
     ++c.wall;
   }
   // Elsewhere the lattice continued into the walls, `layers` spacings deep: the
@@ -384,7 +382,7 @@ ParticleSet make_valve_particles(const ValveGeometry& g, double dx, int layers, 
       if (g.wall_distance(x, y) <= 0) continue;  // the root inside the wall is wall already
       auto add_copy = [&](LeafletFace f, Vec2 nrm, double depth) {
         b.add(g.wrap_x(x), y, Phase::wall, depth, nrm, st.area);  // mass of the area it stands for
-        b.ps.face.back() = leaflet_face_code(k, f);
+        b.ps.set_face(b.ps.size() - 1, leaflet_face_code(k, f));
         ++c.leaflet;
         ++c.wall;
       };

@@ -51,7 +51,7 @@ class GeneralizedWall final : public PhysicsTerm {
       if (ps.phase[w] != Phase::wall) continue;
       double sw = 0, sp = 0, svx = 0, svy = 0, srx = 0, sry = 0;
       // Quadratic extension: wall normal, depth, B = -g_t / (2 nu), and the A sums.
-      const double nx = ps.wall_nx[w], ny = ps.wall_ny[w], depth = ps.wall_depth[w];
+      const double nx = ps.wall_nx(w), ny = ps.wall_ny(w), depth = ps.wall_depth(w);
       const double vwx = ps.vx[w], vwy = ps.vy[w];                    // wall velocity
       const double gx = ctx.gx - ps.bx[w], gy = ctx.gy - ps.by[w];    // g - a_w
       const double gn = gx * nx + gy * ny;

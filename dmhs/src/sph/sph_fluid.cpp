@@ -141,7 +141,7 @@ class SphFluid final : public PhysicsTerm {
     if (!moving_leaflets_) return;
 #pragma omp parallel for schedule(static)
     for (std::size_t w = 0; w < n; ++w) {
-      if (ps.phase[w] != Phase::wall || ps.face[w] == 0.0) continue;
+      if (ps.phase[w] != Phase::wall || ps.face(w) == 0.0) continue;
       const double p_rho2_w = P[w];
       double fx = 0, fy = 0;
       for_each_in_support(ps, ctx.neighbors, w, rc2, [&](std::uint32_t f, double dx, double dy, double r2) {
