@@ -72,6 +72,18 @@ TEST(NeighborList, MatchesBruteForceWithPeriodicX) {
   ParticleSet shifted = ps;
   for (auto& x : shifted.x) x = std::fmod(x + 3 * skin, L);
   EXPECT_FALSE(nl.needs_rebuild(shifted));
+
+  // The same on a set not sorted by cell (the build keeps its own table of the
+  // particles cell by cell then): the rows, and every particle in exactly one strip.
+  std::mt19937_64 rng2(42);
+  const ParticleSet raw = random_particles(600, rng2, L, ylo + 1e-6, yhi - 1e-6, 7);
+  NeighborList unsorted(L, ylo, yhi, rc, skin);
+  unsorted.build(raw);
+  expect_brute_force_rows(raw, unsorted, L, rc + skin);
+  std::vector<int> seen(raw.size(), 0);
+  for (int st = 0; st < unsorted.strips(); ++st)
+    for (std::uint32_t k = unsorted.strip_first(st); k < unsorted.strip_last(st); ++k) ++seen[unsorted.cell_item(k)];
+  for (int c : seen) ASSERT_EQ(c, 1);
 }
 
 // The rebuild test is exact about what matters: whenever it says the list can be
@@ -207,9 +219,10 @@ TEST(NeighborList, HalfSweepHandlesEveryFluidPairOnceWithinNeighbouringStrips) {
     EXPECT_EQ(S == 1, L < 0.3) << S;
     std::vector<int> strip_of(ps.size(), -1);
     for (int s = 0; s < S; ++s)
-      for (const std::uint32_t* it = nl.strip_begin(s); it != nl.strip_end(s); ++it) {
-        ASSERT_EQ(strip_of[*it], -1) << "particle " << *it << " in two strips";
-        strip_of[*it] = s;
+      for (std::uint32_t k = nl.strip_first(s); k < nl.strip_last(s); ++k) {
+        const std::uint32_t i = nl.cell_item(k);
+        ASSERT_EQ(strip_of[i], -1) << "particle " << i << " in two strips";
+        strip_of[i] = s;
       }
     for (int s : strip_of) ASSERT_GE(s, 0);
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> handled;

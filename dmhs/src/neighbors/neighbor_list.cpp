@@ -1,5 +1,7 @@
 #include "neighbors/neighbor_list.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -7,6 +9,7 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
 #include <omp.h>
 #include <utility>
 
@@ -61,8 +64,15 @@ void NeighborList::build(const ParticleSet& ps) {
   cell_start_.assign(nc + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[column_major_cell(ps.x[i], ps.y[i]) + 1];
   std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
-  cell_items_.resize(n);
-  {
+  // A set sorted by cell (Simulation re-sorts before every build) is its own cell
+  // order: no table of the particles cell by cell is kept then (cell_item(k) = k).
+  sorted_ = true;
+  for (std::size_t i = 1; i < n && sorted_; ++i)
+    sorted_ = column_major_cell(ps.x[i - 1], ps.y[i - 1]) <= column_major_cell(ps.x[i], ps.y[i]);
+  if (sorted_) {
+    std::vector<std::uint32_t>().swap(cell_items_);
+  } else {
+    cell_items_.resize(n);
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) cell_items_[fill[column_major_cell(ps.x[i], ps.y[i])]++] = static_cast<std::uint32_t>(i);
   }
@@ -92,7 +102,7 @@ void NeighborList::build(const ParticleSet& ps) {
         const int cxj = ((cxi + ox) % ncx + ncx) % ncx;
         const std::uint32_t c = static_cast<std::uint32_t>(cxj * ncy + cyj);
         for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
-          const std::uint32_t j = cell_items_[s];
+          const std::uint32_t j = cell_item(s);
           if (j == i) continue;
           if (wall_i && ps.phase[j] == Phase::wall) continue;
           double dx = ps.x[i] - ps.x[j];
@@ -138,8 +148,9 @@ void NeighborList::build(const ParticleSet& ps) {
   // Per row: the number of listed neighbours, of handled fluid neighbours and of
   // walls; turned into offsets below.
   offsets_.resize(n + 1);  // row i's entry count in offsets_[i + 1] until the prefix sum below
-  ahead_end_.resize(n);
-  wall_end_.resize(n);
+  ahead_len_.resize(n);
+  wall_len_.resize(n);
+  bool row_too_long = false;
   bool overflow = false, count_first = false;
 #pragma omp parallel
   {
@@ -152,7 +163,15 @@ void NeighborList::build(const ParticleSet& ps) {
     }
     if (count_first) {
       std::size_t c = 0;
-      for (std::size_t i = a; i < b; ++i) visit(i, [&c](std::uint32_t) { ++c; });
+      // Exactly the entries the rows will hold (a half row leaves out the fluid that
+      // handles i): regions sized for whole rows would leave the pages between one
+      // block's rows and the next block's region touched, half a list per thread.
+      for (std::size_t i = a; i < b; ++i) {
+        const bool fluid_i = ps.phase[i] == Phase::fluid;
+        visit(i, [&](std::uint32_t j) {
+          if (!fluid_i || full_rows_ || ps.phase[j] != Phase::fluid || handles(i, j)) ++c;
+        });
+      }
       block_size_[t] = c;
     }
     std::vector<std::uint32_t> walls, behind;
@@ -187,13 +206,17 @@ void NeighborList::build(const ParticleSet& ps) {
             else if (handles(i, j)) put(j);
             else if (full_rows_) behind.push_back(j);
           });
-          ahead_end_[i] = static_cast<std::uint32_t>(pos - before);
-          wall_end_[i] = static_cast<std::uint32_t>(walls.size());
+          if (pos - before > kMaxSegment || walls.size() > kMaxSegment) {
+#pragma omp atomic write
+            row_too_long = true;
+          }
+          ahead_len_[i] = static_cast<std::uint16_t>(pos - before);
+          wall_len_[i] = static_cast<std::uint16_t>(walls.size());
           for (const std::uint32_t j : walls) put(j);
           for (const std::uint32_t j : behind) put(j);
         } else {
           visit(i, put);
-          ahead_end_[i] = wall_end_[i] = 0;
+          ahead_len_[i] = wall_len_[i] = 0;
         }
         offsets_[i + 1] = static_cast<std::uint32_t>(pos - before);
       }
@@ -211,11 +234,7 @@ void NeighborList::build(const ParticleSet& ps) {
 #pragma omp single
     {
       offsets_[0] = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        offsets_[i + 1] += offsets_[i];
-        ahead_end_[i] += offsets_[i];
-        wall_end_[i] += ahead_end_[i];
-      }
+      for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
       // Close up the regions (block 0 is in place).
       std::size_t to = block_size_[0];
       for (std::size_t s = 1; s < nt; ++s) {
@@ -224,6 +243,10 @@ void NeighborList::build(const ParticleSet& ps) {
       }
     }
   }
+  if (row_too_long)
+    throw std::runtime_error(fmt::format("a neighbour row segment holds more than {} particles (the support spans "
+                                         "hundreds of spacings): numerics.support_factor is far too large",
+                                         kMaxSegment));
   // The positions of this build, in single precision: rounding moves them by at most
   // half a unit in the last place, 2^-24 |x| (needs_rebuild allows for it).
   x0_.resize(n);

@@ -65,14 +65,18 @@ class NeighborList {
   std::uint32_t begin(std::size_t i) const { return offsets_[i]; }
   std::uint32_t end(std::size_t i) const { return offsets_[i + 1]; }
   /// End of the fluid neighbours particle i handles (see above; = begin(i) for a wall particle).
-  std::uint32_t ahead_end(std::size_t i) const { return ahead_end_[i]; }
+  std::uint32_t ahead_end(std::size_t i) const { return offsets_[i] + ahead_len_[i]; }
   /// End of the wall neighbours of fluid particle i (= begin(i) for a wall particle).
-  std::uint32_t wall_end(std::size_t i) const { return wall_end_[i]; }
+  std::uint32_t wall_end(std::size_t i) const { return ahead_end(i) + wall_len_[i]; }
   /// Number of strips S (1 or even) and the particles of strip s, in index order of the
   /// build (cell by cell).
   int strips() const { return strips_; }
-  const std::uint32_t* strip_begin(int s) const { return cell_items_.data() + cell_start_[strip_cell_[static_cast<std::size_t>(s)]]; }
-  const std::uint32_t* strip_end(int s) const { return cell_items_.data() + cell_start_[strip_cell_[static_cast<std::size_t>(s) + 1]]; }
+  /// Strip s is the positions [strip_first(s), strip_last(s)) of the build's cell
+  /// order, position k holding particle cell_item(k) (k itself when the set was sorted
+  /// by cell at the build, as Simulation keeps it: then no table is stored).
+  std::uint32_t strip_first(int s) const { return cell_start_[strip_cell_[static_cast<std::size_t>(s)]]; }
+  std::uint32_t strip_last(int s) const { return cell_start_[strip_cell_[static_cast<std::size_t>(s) + 1]]; }
+  std::uint32_t cell_item(std::uint32_t k) const { return sorted_ ? k : cell_items_[k]; }
   /// The rows, back to back: row i is [begin(i), end(i)).
   const std::uint32_t* neighbors() const { return nbr_.get(); }
   /// Listed entries (all rows); the storage behind neighbors() is longer by the margin of the build.
@@ -89,7 +93,11 @@ class NeighborList {
   // (not resident); nbr_size_ entries.
   std::unique_ptr<std::uint32_t[]> nbr_;
   std::size_t nbr_size_ = 0;
-  std::vector<std::uint32_t> ahead_end_, wall_end_;  // row segments (see above), as offsets into nbr_
+  // Row segments (see above) as lengths: [begin, begin + ahead_len) handled fluid, then
+  // wall_len walls (2 bytes each: a row has tens of entries; build() refuses more than kMaxSegment).
+  static constexpr std::size_t kMaxSegment = 65535;
+  std::vector<std::uint16_t> ahead_len_, wall_len_;
+  bool sorted_ = false;  // the set was sorted by cell at the last build (cell_items_ not kept)
   std::vector<std::uint32_t> strip_cell_;  // first cell (x-major) of each strip, and ncx * ncy at the end
   int strips_ = 1;
   std::vector<float> x0_, y0_;  // positions at the last build (single precision: the skin test only)

@@ -19,14 +19,14 @@ template <class F>
 inline void sweep_strips(const NeighborList& nl, F&& f) {
   const int S = nl.strips();
   if (S == 1) {
-    for (const std::uint32_t* it = nl.strip_begin(0); it != nl.strip_end(0); ++it) f(*it);
+    for (std::uint32_t k = nl.strip_first(0); k < nl.strip_last(0); ++k) f(nl.cell_item(k));
     return;
   }
   for (int colour = 0; colour < 2; ++colour) {
 #pragma omp parallel for schedule(static)
     for (int h = 0; h < S / 2; ++h) {
       const int s = 2 * h + colour;
-      for (const std::uint32_t* it = nl.strip_begin(s); it != nl.strip_end(s); ++it) f(*it);
+      for (std::uint32_t k = nl.strip_first(s); k < nl.strip_last(s); ++k) f(nl.cell_item(k));
     }
   }
 }
