@@ -8,26 +8,39 @@ namespace dmhs {
 
 namespace {
 
-/// Squared distance of (x, y) from the centre line of f (curved or straight); points
-/// farther than `reach` from a curved line's bounding box are rejected first (infinity).
-double centre_line_distance2(const LeafletFrame& f, double x, double y, double period, double reach) {
+/// Where a particle stands with respect to one leaflet: squared distance from the
+/// centre line, nearest face, and (computed on demand) the arc position a of the
+/// nearest centre-line point from the root. A curved line is scanned once for all
+/// three; points farther than `reach` from its bounding box are rejected first
+/// (distance infinity).
+struct LeafletPlace {
+  double distance2 = std::numeric_limits<double>::infinity();
+  LeafletFace face = LeafletFace::upper;
+  CentreLinePoint nearest;  // curved lines only
+};
+
+LeafletPlace place_of(const LeafletFrame& f, double x, double y, double period, double reach) {
+  LeafletPlace p;
   if (!f.px.empty()) {
     const double ux = f.px[0] + periodic_dx(x, f.px[0], period);
-    if (ux < f.xmin - reach || ux > f.xmax + reach || y < f.ymin - reach || y > f.ymax + reach)
-      return std::numeric_limits<double>::infinity();
-    return nearest_on_centre_line(f, ux, y).distance2;
+    if (ux < f.xmin - reach || ux > f.xmax + reach || y < f.ymin - reach || y > f.ymax + reach) return p;
+    p.nearest = nearest_on_centre_line(f, ux, y);
+    p.distance2 = p.nearest.distance2;
+    p.face = face_at(f, p.nearest);
+    return p;
   }
   const double dx = periodic_dx(x, f.x0, period), dy = y - f.y0;
   const double a = std::clamp(dx * f.ex + dy * f.ey, 0.0, f.length);
   const double rx = dx - a * f.ex, ry = dy - a * f.ey;
-  return rx * rx + ry * ry;
+  p.distance2 = rx * rx + ry * ry;
+  p.face = nearest_leaflet_face(f, x, y, period);
+  return p;
 }
 
 /// Arc position a (from the root along the centre line) of the point nearest to (x, y).
-double arc_position(const LeafletFrame& f, double x, double y, double period) {
+double arc_position(const LeafletFrame& f, const LeafletPlace& p, double x, double y, double period) {
   if (f.px.empty()) return periodic_dx(x, f.x0, period) * f.ex + (y - f.y0) * f.ey;
-  const double ux = f.px[0] + periodic_dx(x, f.px[0], period);
-  const CentreLinePoint c = nearest_on_centre_line(f, ux, y);
+  const CentreLinePoint& c = p.nearest;
   double a = 0;
   for (std::size_t k = 0; k < c.segment; ++k) a += std::hypot(f.px[k + 1] - f.px[k], f.py[k + 1] - f.py[k]);
   const double len = std::hypot(f.px[c.segment + 1] - f.px[c.segment], f.py[c.segment + 1] - f.py[c.segment]);
@@ -54,18 +67,19 @@ long long LeafletCrossings::update(const ParticleSet& ps, const std::vector<Leaf
     for (std::size_t i = 0; i < n; ++i) {
       if (ps.phase[i] != Phase::fluid) continue;
       auto& s = side[static_cast<std::size_t>(ps.id[i])];
-      const double d2 = centre_line_distance2(f, ps.x[i], ps.y[i], period_, reach);
+      const LeafletPlace place = place_of(f, ps.x[i], ps.y[i], period_, reach);
+      const double d2 = place.distance2;
       if (d2 > reach2_) {
         s = -1;
         continue;
       }
-      const auto face = static_cast<std::int8_t>(nearest_leaflet_face(f, ps.x[i], ps.y[i], period_));
+      const auto face = static_cast<std::int8_t>(place.face);
       constexpr auto upper = static_cast<std::int8_t>(LeafletFace::upper), lower = static_cast<std::int8_t>(LeafletFace::lower);
       const bool plate = face == upper || face == lower;
       const double d = std::sqrt(d2);
       const bool inside = plate && d < h_;
       // Depth behind the nearest surface: a face (h - d) or the root face (a).
-      const bool deep = inside && std::min(h_ - d, arc_position(f, ps.x[i], ps.y[i], period_)) > tolerance_;
+      const bool deep = inside && std::min(h_ - d, arc_position(f, place, ps.x[i], ps.y[i], period_)) > tolerance_;
       const bool through = deep || (!inside && ((s == upper && face == lower) || (s == lower && face == upper)));
       if (through) {
         ++found_k;

@@ -111,13 +111,17 @@ inline CentreLinePoint nearest_on_centre_line(const LeafletFrame& f, double x, d
 
 /// The face of `frame` nearest to the point (x, y); `period` is the periodic length
 /// along x (minimum image).
+/// The face of a curved centre line `frame` that its nearest point c belongs to.
+inline LeafletFace face_at(const LeafletFrame& frame, const CentreLinePoint& c) {
+  if (c.segment + 2 == frame.px.size() && c.t > 1) return LeafletFace::tip;
+  if (c.segment == 0 && c.t < 0) return LeafletFace::root;
+  return c.side >= 0 ? LeafletFace::upper : LeafletFace::lower;
+}
+
 inline LeafletFace nearest_leaflet_face(const LeafletFrame& frame, double x, double y, double period) {
   if (!frame.px.empty()) {
     const double ux = frame.px[0] + periodic_dx(x, frame.px[0], period);
-    const CentreLinePoint c = nearest_on_centre_line(frame, ux, y);
-    if (c.segment + 2 == frame.px.size() && c.t > 1) return LeafletFace::tip;
-    if (c.segment == 0 && c.t < 0) return LeafletFace::root;
-    return c.side >= 0 ? LeafletFace::upper : LeafletFace::lower;
+    return face_at(frame, nearest_on_centre_line(frame, ux, y));
   }
   const double dx = periodic_dx(x, frame.x0, period);
   const double dy = y - frame.y0;
@@ -149,8 +153,14 @@ inline bool crosses_centre_line(const LeafletFrame& f, double xa, double ya, dou
   if (std::max(xa, xb) < bx0 || std::min(xa, xb) > bx1 || std::max(ya, yb) < by0 || std::min(ya, yb) > by1)
     return false;
   const double dx = xb - xa, dy = yb - ya;
-  // Solve a + u d = p + v e for u, v in [0, 1] (segment p -> p + e of the centre line).
+  const double lox = std::min(xa, xb), hix = std::max(xa, xb), loy = std::min(ya, yb), hiy = std::max(ya, yb);
+  // Solve a + u d = p + v e for u, v in [0, 1] (segment p -> p + e of the centre line);
+  // a centre-line segment whose bounding box is apart from the pair's cannot cross it
+  // (most of a polyline's segments: no division for them).
   auto crosses = [&](double px, double py, double ex, double ey) {
+    if (std::max(px, px + ex) < lox || std::min(px, px + ex) > hix || std::max(py, py + ey) < loy ||
+        std::min(py, py + ey) > hiy)
+      return false;
     const double den = dx * ey - dy * ex;
     if (den == 0) return false;
     const double qx = px - xa, qy = py - ya;
