@@ -138,7 +138,7 @@ CheckpointData read_checkpoint(const std::filesystem::path& path) {
                     ps.wall.ny.size() == nw && ps.wall.depth.size() == nw && ps.wall.face.size() == nw;
   for (std::size_t i = 0; consistent && i < ps.size(); ++i)
     consistent = ps.wall_slot[i] < static_cast<std::int64_t>(nw) && (ps.phase[i] != Phase::wall || ps.wall_slot[i] >= 0);
-  if (!consistent) throw std::runtime_error(fmt::format("{}: corrupt checkpoint (particle arrays of different sizes)", path.string()));
+  if (!consistent) throw std::runtime_error(fmt::format("{}: corrupt checkpoint (particle arrays of different sizes, or a wall without its wall fields)", path.string()));
   c.leaflet_state = r.vec<double>();
   return c;
 }

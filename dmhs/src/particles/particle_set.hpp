@@ -70,7 +70,11 @@ struct ParticleSet {
   double wall_depth(std::size_t i) const { return wall.depth[slot(i)]; }
   /// Give particle i wall fields (a new table entry the first time, else overwritten).
   void set_wall_fields(std::size_t i, double nx, double ny, double depth, double face_code = 0.0);
-  void set_face(std::size_t i, double face_code) { wall.face[slot(i)] = face_code; }
+  /// Set the leaflet face code of wall particle i (a new table entry if it has none).
+  void set_face(std::size_t i, double face_code) {
+    if (wall_slot[i] < 0) set_wall_fields(i, 0.0, 0.0, 0.0, face_code);
+    else wall.face[slot(i)] = face_code;
+  }
   void resize(std::size_t n);
   /// Reorder every array: new[i] = old[order[i]], through `buffer` (at least size()
   /// doubles; the caller's scratch, so that the sort needs no memory of its own).

@@ -17,7 +17,7 @@ class StepScratch {
   StepScratch() = default;
   StepScratch(const StepScratch&) = delete;
   StepScratch& operator=(const StepScratch&) = delete;
-  StepScratch(StepScratch&& o) noexcept : buf_(o.buf_), size_(o.size_) { o.buf_ = nullptr, o.size_ = 0; }
+  StepScratch(StepScratch&& o) noexcept : buf_(std::exchange(o.buf_, nullptr)), size_(std::exchange(o.size_, 0)) {}
   StepScratch& operator=(StepScratch&& o) noexcept {
     std::swap(buf_, o.buf_);
     std::swap(size_, o.size_);
