@@ -59,8 +59,8 @@ std::uint32_t NeighborList::column_major_cell(double x, double y) const {
 void NeighborList::build(const ParticleSet& ps) {
   const std::size_t n = ps.size();
   const std::uint32_t nc = grid_.cells();
-  // Bin particles into cells (counting sort).
-  // (cells computed twice rather than stored, as in cell_order)
+  // Bin particles into cells (counting sort; cells computed twice rather than stored,
+  // as in cell_order).
   cell_start_.assign(nc + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[column_major_cell(ps.x[i], ps.y[i]) + 1];
   std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
