@@ -109,8 +109,6 @@ inline CentreLinePoint nearest_on_centre_line(const LeafletFrame& f, double x, d
   return best;
 }
 
-/// The face of `frame` nearest to the point (x, y); `period` is the periodic length
-/// along x (minimum image).
 /// The face of a curved centre line `frame` that its nearest point c belongs to.
 inline LeafletFace face_at(const LeafletFrame& frame, const CentreLinePoint& c) {
   if (c.segment + 2 == frame.px.size() && c.t > 1) return LeafletFace::tip;
@@ -118,6 +116,8 @@ inline LeafletFace face_at(const LeafletFrame& frame, const CentreLinePoint& c) 
   return c.side >= 0 ? LeafletFace::upper : LeafletFace::lower;
 }
 
+/// The face of `frame` nearest to the point (x, y); `period` is the periodic length
+/// along x (minimum image).
 inline LeafletFace nearest_leaflet_face(const LeafletFrame& frame, double x, double y, double period) {
   if (!frame.px.empty()) {
     const double ux = frame.px[0] + periodic_dx(x, frame.px[0], period);
@@ -150,10 +150,9 @@ inline bool crosses_centre_line(const LeafletFrame& f, double xa, double ya, dou
   const double bx1 = curved ? f.xmax : std::max(f.x0, f.x0 + f.length * f.ex);
   const double by0 = curved ? f.ymin : std::min(f.y0, f.y0 + f.length * f.ey);
   const double by1 = curved ? f.ymax : std::max(f.y0, f.y0 + f.length * f.ey);
-  if (std::max(xa, xb) < bx0 || std::min(xa, xb) > bx1 || std::max(ya, yb) < by0 || std::min(ya, yb) > by1)
-    return false;
-  const double dx = xb - xa, dy = yb - ya;
   const double lox = std::min(xa, xb), hix = std::max(xa, xb), loy = std::min(ya, yb), hiy = std::max(ya, yb);
+  if (hix < bx0 || lox > bx1 || hiy < by0 || loy > by1) return false;
+  const double dx = xb - xa, dy = yb - ya;
   // Solve a + u d = p + v e for u, v in [0, 1] (segment p -> p + e of the centre line);
   // a centre-line segment whose bounding box is apart from the pair's cannot cross it
   // (most of a polyline's segments: no division for them).

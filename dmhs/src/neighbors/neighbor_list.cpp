@@ -67,8 +67,11 @@ void NeighborList::build(const ParticleSet& ps) {
   // A set sorted by cell (Simulation re-sorts before every build) is its own cell
   // order: no table of the particles cell by cell is kept then (cell_item(k) = k).
   sorted_ = true;
-  for (std::size_t i = 1; i < n && sorted_; ++i)
-    sorted_ = column_major_cell(ps.x[i - 1], ps.y[i - 1]) <= column_major_cell(ps.x[i], ps.y[i]);
+  for (std::uint32_t i = 0, previous = 0; i < n && sorted_; ++i) {
+    const std::uint32_t c = column_major_cell(ps.x[i], ps.y[i]);
+    sorted_ = c >= previous;
+    previous = c;
+  }
   if (sorted_) {
     std::vector<std::uint32_t>().swap(cell_items_);
   } else {
