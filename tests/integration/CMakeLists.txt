@@ -33,14 +33,15 @@ add_test(NAME cli_unstable_scene_diagnosed COMMAND ${EXPECT} 3 "sound speed too 
 # Failure modes of the stability map (issue 8), each a small scene that must stop with
 # the right diagnosis: a leaflet far lighter than the fluid it moves blows up (added
 # mass of the explicit coupling) -- caught as such at once (rho_s 1 kg/m^3: faster than
-# sound at step 10) and, when the fluid fails first (rho_s 100: density deviation at
-# step 135), named as the likely cause.
+# sound at step 10) and, when the fluid fails first (rho_s 150: density deviation at
+# step 58; 100 has failed as a leaflet blow-up first since the acoustic step is half
+# its Verlet bound), named as the likely cause.
 add_test(NAME failure_light_leaflet_blows_up COMMAND ${EXPECT} 3 "leaflet blow-up: a leaflet particle moves at .* m/s, faster than the sound speed"
   ${OUT}/light_leaflet ${DMHS_BIN} run ${SC}/valve_mass_spring.toml --out ${OUT}/light_leaflet --quiet
   --set membrane.density=1.0 --set run.end_time=0.02)
 add_test(NAME failure_light_leaflet_named_as_cause COMMAND ${EXPECT} 3 "likely cause: the leaflets move at .* a leaflet blow-up -- the explicitly coupled leaflet is unstable"
-  ${OUT}/light_leaflet_100 ${DMHS_BIN} run ${SC}/valve_mass_spring.toml --out ${OUT}/light_leaflet_100 --quiet
-  --set membrane.density=100.0 --set run.end_time=0.02)
+  ${OUT}/light_leaflet_150 ${DMHS_BIN} run ${SC}/valve_mass_spring.toml --out ${OUT}/light_leaflet_150 --quiet
+  --set membrane.density=150.0 --set run.end_time=0.02)
 set_tests_properties(failure_light_leaflet_blows_up failure_light_leaflet_named_as_cause PROPERTIES LABELS cli)
 add_test(NAME cli_run_writes_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_run_outputs.sh ${DMHS_BIN} ${SC}/base.toml ${OUT}/outputs)
 # Valve scenes: impossible shapes and under-resolved leaflets are refused by name.

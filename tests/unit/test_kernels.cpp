@@ -1,8 +1,11 @@
 // Kernel normalisation, derivative consistency and the lattice second moment.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
+#include <vector>
 
 #include "sph/kernels.hpp"
 #include "sph/lattice_moment.hpp"
@@ -93,5 +96,80 @@ TYPED_TEST(KernelTest, LaplacianEigenvalueBoundsExplicitDiffusion) {
     return m;
   };
   EXPECT_LT(grow(0.95 * 2.0), 1.0);  // stays bounded (initial |f| <= 0.5)
+  EXPECT_GT(grow(1.05 * 2.0), 1e3);  // blows up
+}
+
+TYPED_TEST(KernelTest, GradientSymbolBoundsVerletAcoustics) {
+  // The acoustic time-step limit rests on S_max, the largest |symbol| of the normalised
+  // SPH gradient: the linearised continuity and pressure terms (rho0 = c0 = 1)
+  //   drho_i/dt = (1 / C0) sum_j V_j (u_i - u_j) . r_ij F(r_ij),
+  //   du_i/dt   = -(1 / C0) sum_j V_j (rho_i + rho_j) r_ij F(r_ij),
+  // advanced by velocity Verlet with the density as a position (the integrator's
+  // order), oscillate boundedly for dt S_max <= 2 and grow above. Iterate a random
+  // state on a periodic 24 x 24 lattice, 5 % either side of the bound.
+  const double dx = 1.0, rc = 2.6;
+  const TypeParam k(rc);
+  const double C0 = lattice_moment(k, dx);
+  const double S = lattice_gradient_max_symbol(k, dx, C0);
+  ASSERT_GT(S, 0.0);
+  const int n = 24, reach = 3;
+  struct Pair {
+    int di, dj;
+    double fx, fy;  // V_j r_ij F(r_ij) / C0 with r_ij = x_i - x_j = -(di, dj) dx
+  };
+  std::vector<Pair> pairs;
+  for (int i = -reach; i <= reach; ++i)
+    for (int j = -reach; j <= reach; ++j) {
+      const double r = dx * std::hypot(i, j);
+      if ((i == 0 && j == 0) || r >= rc) continue;
+      const double w = dx * dx * k.F(r) / C0;
+      pairs.push_back({i, j, -w * i * dx, -w * j * dx});
+    }
+  const auto at = [&](int a, int b) { return ((a + n) % n) * n + (b + n) % n; };
+  auto grow = [&](double dt_S) {
+    const double dt = dt_S / S;
+    std::vector<double> rho(n * n), ux(n * n), uy(n * n), ax(n * n), ay(n * n);
+    std::uint64_t s = 987654321;
+    auto uniform = [&] {
+      return static_cast<double>((s = s * 6364136223846793005ULL + 1442695040888963407ULL) >> 11) * 0x1.0p-53 - 0.5;
+    };
+    for (int c = 0; c < n * n; ++c) rho[c] = uniform(), ux[c] = uniform(), uy[c] = uniform();
+    auto force = [&] {
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b) {
+          double fx = 0, fy = 0;
+          for (const Pair& p : pairs) {
+            const double sum = rho[at(a, b)] + rho[at(a + p.di, b + p.dj)];
+            fx -= sum * p.fx;
+            fy -= sum * p.fy;
+          }
+          ax[at(a, b)] = fx, ay[at(a, b)] = fy;
+        }
+    };
+    force();
+    std::vector<double> drho(n * n);
+    for (int step = 0; step < 2000; ++step) {
+      for (int c = 0; c < n * n; ++c) ux[c] += 0.5 * dt * ax[c], uy[c] += 0.5 * dt * ay[c];
+      for (int a = 0; a < n; ++a)
+        for (int b = 0; b < n; ++b) {
+          double d = 0;
+          for (const Pair& p : pairs) {
+            const int j = at(a + p.di, b + p.dj);
+            d += (ux[at(a, b)] - ux[j]) * p.fx + (uy[at(a, b)] - uy[j]) * p.fy;
+          }
+          drho[at(a, b)] = d;
+        }
+      for (int c = 0; c < n * n; ++c) rho[c] += dt * drho[c];
+      force();
+      for (int c = 0; c < n * n; ++c) ux[c] += 0.5 * dt * ax[c], uy[c] += 0.5 * dt * ay[c];
+      if (std::abs(rho[0]) > 1e100) break;  // grown beyond doubt, before it overflows
+    }
+    double e = 0;  // root mean square of the state
+    for (int c = 0; c < n * n; ++c) e += rho[c] * rho[c] + ux[c] * ux[c] + uy[c] * uy[c];
+    return std::sqrt(e / (3 * n * n));
+  };
+  // Initially 0.29 (uniform in [-0.5, 0.5]); below the bound Verlet conserves a modified
+  // energy, which lets a mode at dt omega = 1.9 swing up to 1 / sqrt(1 - 0.95^2) = 3.2 x.
+  EXPECT_LT(grow(0.95 * 2.0), 1.0);
   EXPECT_GT(grow(1.05 * 2.0), 1e3);  // blows up
 }

@@ -87,10 +87,12 @@ ParticleSet box_with_plate(double dx, double Lx, double H, double a0, double Lp,
 }
 
 ResolvedScene box_scene() {
-  // The plane channel's numbers at 0.2 m/s (Womersley-free), no forcing.
+  // The plane channel's numbers at 0.2 m/s (Womersley-free), no forcing. The step is
+  // Monaghan's acoustic 0.25 h / (c0 + u_max): the hand-made chain below keeps its two
+  // sub-steps (resolve_membrane is not asked) and the 300 steps their time span.
   ResolvedScene rs = resolve(read_scene_file(std::string(DMHS_SCENES) + "/poiseuille.toml",
                                              {"forcing.acceleration=0", "resolution.particles_across=20",
-                                              "numerics.max_velocity=0.3"}));
+                                              "numerics.max_velocity=0.3", "numerics.cfl_acoustic=0.25"}));
   rs.scene.membrane.model = MembraneModel::mass_spring;  // the fluid term gives the copies their reaction
   return rs;
 }

@@ -98,6 +98,21 @@ TEST(SceneReader, ExplicitTimeStepAboveStabilityLimit) {
   EXPECT_NO_THROW(resolve(read_scene_string(kValid, {"numerics.dt=" + std::to_string(rs.derived.dt_limit * 0.999)})));
 }
 
+TEST(SceneReader, AcousticStepIsHalfTheVerletBoundAndRefusedBeyondIt) {
+  // Default: half the Verlet bound 2 / (h S_max) of the lattice's acoustic modes.
+  const ResolvedScene rs = resolve(read_scene_string(kValid));
+  const double bound = 2.0 / (rs.derived.h * rs.derived.gradient_symbol);
+  EXPECT_NEAR(rs.derived.cfl_acoustic, 0.5 * bound, 1e-12 * bound);
+  EXPECT_NEAR(rs.derived.dt_acoustic, rs.derived.cfl_acoustic * rs.derived.h / (rs.derived.sound_speed + rs.derived.u_max),
+              1e-12 * rs.derived.dt_acoustic);
+  const std::string e = error_of(kValid, {"numerics.cfl_acoustic=" + std::to_string(1.01 * bound)});
+  EXPECT_NE(e.find("numerics.cfl_acoustic"), std::string::npos) << e;
+  EXPECT_NE(e.find("Verlet bound"), std::string::npos) << e;
+  EXPECT_NE(e.find("allowed (0, "), std::string::npos) << e;
+  EXPECT_EQ(error_of(kValid, {"numerics.cfl_acoustic=" + std::to_string(0.99 * bound)}), "");
+  EXPECT_NE(error_of(kValid, {"numerics.cfl_acoustic=0"}).find("numerics.cfl_acoustic"), std::string::npos);
+}
+
 TEST(SceneReader, SinusoidalNeedsExactlyOneAmplitude) {
   std::string t = kValid;
   t.replace(t.find("type = \"constant\""), 17, "type = \"sinusoidal\"\nfrequency = 1.0");

@@ -51,7 +51,7 @@ std::optional<Diagnosis> StabilityGuard::check_leaflets(const ParticleSet& ps, c
 std::string StabilityGuard::leaflet_cause() const {
   return fmt::format("the explicitly coupled leaflet is unstable when it is light against the fluid it moves (added "
                      "mass): its mass per length rho_s d is {:.3g} x rho_f L here (measured on tests/integration/scenes/"
-                     "valve_mass_spring.toml: 0.018 ran, 0.0059 and lighter failed) -- raise membrane.density, or "
+                     "valve_mass_spring.toml: 0.018 ran, 0.015 and lighter failed) -- raise membrane.density, or "
                      "check the chain's sub-steps and dashpots in `dmhs check`",
                      leaflet_mass_ratio_);
 }

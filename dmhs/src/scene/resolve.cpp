@@ -354,10 +354,30 @@ ResolvedScene resolve(const Scene& scene) {
   });
   const double diffusivity = d.density_diffusion * d.h * d.sound_speed;  // D [m^2/s]
 
-  // Time step limits (Morris, Fox & Zhu 1997), and for the explicit density diffusion
+  // Acoustic limit. The linearised SPH acoustic system oscillates at omega(k) = c0 |S(k)|
+  // (S the symbol of the normalised SPH gradient, sph/lattice_moment.hpp), and velocity
+  // Verlet keeps it bounded for dt omega_max <= 2, with advection: dt <= 2 / ((c0 +
+  // u_max) S_max) = 1.76 h / (c0 + u_max) for Wendland C2 at 2.6 dx. The step is half
+  // of that by default, cfl_acoustic = 1 / (h S_max) (0.881 there; Monaghan's usual
+  // 0.25 is 0.14 of the bound). Measured in the benchmark channel (4 Z box, 50 across,
+  // Mach 0.1, 20 s from the exact profile): steady error 0.020 % at 0.25, the same at
+  // 0.75, 1.0 and 1.25 h / (c0 + u_max) (with the transport velocity's rate held, below),
+  // density blow-up at 1.5 -- 0.71-0.85 of the linear bound, the particle disorder and
+  // the walls take the rest; half the bound leaves a margin of 1.4 to 1.7 on that.
+  d.gradient_symbol = with_kernel(num.kernel, d.support, [&](auto k) {
+    return lattice_gradient_max_symbol(k, d.dx, num.gradient_normalization ? d.lattice_moment : 1.0);
+  });
+  const double cfl_verlet = 2.0 / (d.h * d.gradient_symbol);  // the linear bound as h / (c0 + u_max)
+  d.cfl_acoustic = num.cfl_acoustic.value_or(0.5 * cfl_verlet);
+  if (d.cfl_acoustic > cfl_verlet && !num.beyond_limits)
+    throw SceneError(fmt::format("numerics.cfl_acoustic = {:g} exceeds the Verlet bound {:.4g} of the acoustic "
+                                 "modes for this kernel and support; allowed (0, {:.4g}]",
+                                 d.cfl_acoustic, cfl_verlet, cfl_verlet));
+  d.dt_acoustic = d.cfl_acoustic * d.h / (d.sound_speed + d.u_max);
+
+  // The other limits (Morris, Fox & Zhu 1997), and for the explicit density diffusion
   // 80 % of the forward-Euler bound dt <= 2 / (D lambda_max) of the lattice Laplacian
-  // (for delta = 1, Wendland C2 at 2.6 dx: 0.25 h / c0, just above the acoustic limit).
-  d.dt_acoustic = num.cfl_acoustic * d.h / (d.sound_speed + d.u_max);
+  // (for delta = 1, Wendland C2 at 2.6 dx: 0.25 h / c0).
   d.dt_viscous = num.cfl_viscous * d.h * d.h / d.nu;
   d.dt_force = d.max_acceleration > 0 ? num.cfl_force * std::sqrt(d.h / d.max_acceleration) : kInf;
   d.dt_diffusion = diffusivity > 0 ? 1.6 / (diffusivity * d.laplacian_eigenvalue) : kInf;
@@ -376,12 +396,15 @@ ResolvedScene resolve(const Scene& scene) {
     d.dt = num.dt_factor * d.dt_limit;
   }
   // The transport velocity shifts a particle by dt^2/2 b per step, i.e. it regularises
-  // at a rate proportional to dt: scale its background pressure by dt_acoustic / dt so
-  // that a smaller step (dt_factor, or the density-diffusion bound) does not weaken it
-  // (measured: halving dt at the same p_b made the Womersley start from rest stop at
-  // 0.41 s instead of 0.53 s, like halving p_b).
-  d.transport_pressure = d.transport_factor * s.fluid.density * d.sound_speed * d.sound_speed *
-                         std::max(1.0, d.dt_acoustic / d.dt);
+  // at a rate proportional to p_b dt. Its background pressure rho0 c0^2 (Adami et al.)
+  // was calibrated at the step dt_ref = 0.25 h / (c0 + u_max); scale it by dt_ref / dt
+  // so that neither a smaller step (dt_factor, or the density-diffusion bound) weakens
+  // it nor a larger one strengthens it (measured: halving dt at the same p_b made the
+  // Womersley start from rest stop at 0.41 s instead of 0.53 s, like halving p_b; in the
+  // benchmark channel at 3 dt_ref the unscaled p_b raised the steady error from 0.020 %
+  // to 0.29 %, the scaled one kept 0.020 %).
+  const double dt_ref = 0.25 * d.h / (d.sound_speed + d.u_max);
+  d.transport_pressure = d.transport_factor * s.fluid.density * d.sound_speed * d.sound_speed * (dt_ref / d.dt);
   if (s.geometry == GeometryKind::valve && s.membrane.model == MembraneModel::mass_spring)
     d.membrane = resolve_membrane(s, d.dx, d.dt, d.u_max);
   d.steps = static_cast<long long>(std::ceil(s.run.end_time / d.dt - 1e-9));

@@ -100,6 +100,8 @@ struct DerivedParameters {
   double laplacian_eigenvalue = 0; // largest eigenvalue of the normalised Morris Laplacian on the lattice [1/m^2]
 
   // Time step
+  double gradient_symbol = 0;    // largest |symbol| of the normalised SPH gradient on the lattice [1/m]
+  double cfl_acoustic = 0;       // dt_acoustic (c0 + u_max) / h (half the Verlet bound 2 / (h S_max) by default)
   double dt_acoustic = 0, dt_viscous = 0, dt_force = 0;  // [s]
   double dt_diffusion = 0;       // explicit density-diffusion limit [s] (inf when delta = 0)
   double dt_limit = 0;           // min of the four [s]

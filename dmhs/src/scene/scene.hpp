@@ -93,7 +93,7 @@ struct NumericsSpec {
   double mach = 0.1;                     // target Mach number u_max / c0
   std::optional<double> dt;              // explicit time step [s]; must not exceed the stability limit
   double dt_factor = 1.0;                // multiplies the stability-limited time step
-  double cfl_acoustic = 0.25;            // dt <= cfl_acoustic h / (c0 + u_max)
+  std::optional<double> cfl_acoustic;    // dt <= cfl_acoustic h / (c0 + u_max); derived (half the Verlet bound) when absent
   double cfl_viscous = 0.125;            // dt <= cfl_viscous h^2 / nu
   double cfl_force = 0.25;               // dt <= cfl_force sqrt(h / |g|max)
   std::optional<double> background_pressure;  // p_b [Pa] added to the Tait equation; derived when absent

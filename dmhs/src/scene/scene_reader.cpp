@@ -196,7 +196,9 @@ void read_numerics(const toml::table& root, Scene& s) {
   n.mach = sec.number("mach", Range::open_closed(0, n.beyond_limits ? 1.0 : 0.3), "", 0.1);
   n.dt = sec.optional_number("dt", Range::positive(), "s");
   n.dt_factor = sec.number("dt_factor", Range::open_closed(0, n.beyond_limits ? 8.0 : 1.0), "", 1.0);
-  n.cfl_acoustic = sec.number("cfl_acoustic", Range::open_closed(0, 0.4), "", 0.25);
+  // cfl_acoustic: the scene check below it refuses values over the kernel's Verlet bound
+  // (1.76 for Wendland C2 at 2.6 dx; scene/resolve.cpp).
+  n.cfl_acoustic = sec.optional_number("cfl_acoustic", Range::open_closed(0, 4.0), "(dt (c0 + u_max) / h)");
   n.cfl_viscous = sec.number("cfl_viscous", Range::open_closed(0, 0.125), "", 0.125);
   n.cfl_force = sec.number("cfl_force", Range::open_closed(0, 0.25), "", 0.25);
   n.background_pressure = sec.optional_number("background_pressure", Range::non_negative(), "Pa");

@@ -55,7 +55,7 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                       {"max_velocity", d.u_max},
                                       {"mach", n.mach},
                                       {"dt", d.dt},
-                                      {"cfl_acoustic", n.cfl_acoustic},
+                                      {"cfl_acoustic", d.cfl_acoustic},
                                       {"cfl_viscous", n.cfl_viscous},
                                       {"cfl_force", n.cfl_force},
                                       {"background_pressure", d.background_pressure},
@@ -139,6 +139,7 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                      {"dt_force", std::isinf(d.dt_force) ? -1.0 : d.dt_force},
                                      {"dt_density_diffusion", std::isinf(d.dt_diffusion) ? -1.0 : d.dt_diffusion},
                                      {"laplacian_max_eigenvalue", d.laplacian_eigenvalue},
+                                     {"gradient_max_symbol", d.gradient_symbol},
                                      {"dt_limit", d.dt_limit},
                                      {"dt_limited_by", d.dt_limited_by},
                                      {"steps", d.steps},
@@ -204,8 +205,9 @@ std::string describe(const ResolvedScene& rs) {
     line(fmt::format("  regularisation  transport velocity (Adami et al. 2013), background pressure {:.6g} Pa "
                      "= {:g} rho0 c0^2{}; cell Reynolds number u_max dx/nu = {:.3g}",
                      d.transport_pressure, d.transport_factor,
-                     d.dt < d.dt_acoustic ? fmt::format(" x dt_acoustic/dt = {:.3g}", d.dt_acoustic / d.dt)
-                                          : std::string(),
+                     fmt::format(" x dt_ref/dt = {:.3g}, dt_ref = 0.25 h/(c0 + u_max)",
+                                 d.transport_pressure / (d.transport_factor * s.fluid.density * d.sound_speed *
+                                                         d.sound_speed)),
                      d.cell_reynolds));
   else
     line(fmt::format("  regularisation  none (cell Reynolds number u_max dx/nu = {:.3g} <= 1)", d.cell_reynolds));
@@ -220,6 +222,10 @@ std::string describe(const ResolvedScene& rs) {
   const auto finite = [](double v) { return std::isinf(v) ? std::string("inf") : fmt::format("{:.4g}", v); };
   line(fmt::format("                  acoustic {:.4g} s, viscous {:.4g} s, force {} s, density diffusion {} s",
                    d.dt_acoustic, d.dt_viscous, finite(d.dt_force), finite(d.dt_diffusion)));
+  line(fmt::format("                  acoustic = {:.3g} h/(c0 + u_max) ({}), the Verlet bound of the lattice's "
+                   "acoustic modes {:.3g} h/(c0 + u_max)",
+                   d.cfl_acoustic, s.numerics.cfl_acoustic ? "numerics.cfl_acoustic" : "half",
+                   2.0 / (d.h * d.gradient_symbol)));
   line(fmt::format("  particles       {} fluid + {} wall ({} layers{}) = {}{}", d.n_fluid, d.n_wall, d.wall_layers,
                    d.n_leaflet > 0 ? fmt::format(", {} in the leaflets", d.n_leaflet) : std::string(),
                    d.n_fluid + d.n_wall, d.exact_counts ? "" : " (estimated from the areas)"));

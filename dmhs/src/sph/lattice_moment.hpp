@@ -50,4 +50,36 @@ double lattice_laplacian_max_eigenvalue(const Kernel& k, double dx, double C0) {
   return best;
 }
 
+/// Largest magnitude [1/m] of the symbol of the (normalised) SPH gradient on the full
+/// square lattice, the operator of both the continuity equation and the pressure force:
+///   G f_i = (1 / C0) sum_j V_j (f_j - f_i) grad_i W_ij,  grad W = r F(r),
+/// has for a Fourier mode f = exp(i k.r) the symbol i S(k) with
+///   S(k) = (1 / C0) sum_j dx^2 F(r_j) r_j sin(k . r_j),
+/// and the linearised acoustic system drho/dt = -rho0 G.u, du/dt = -(c0^2 / rho0) G rho
+/// oscillates at omega(k) = c0 |S(k)|. Velocity Verlet (density advanced like a
+/// position) keeps such an oscillation bounded for dt omega_max <= 2. Maximised over the
+/// Brillouin zone |k_x|, |k_y| <= pi / dx.
+template <class Kernel>
+double lattice_gradient_max_symbol(const Kernel& k, double dx, double C0) {
+  const int n = static_cast<int>(std::ceil(k.rc / dx)) + 1;
+  constexpr int kSamples = 64;
+  double best = 0;
+  for (int a = 0; a <= kSamples; ++a)
+    for (int b = 0; b <= a; ++b) {  // |S| is symmetric in k_x <-> k_y
+      const double kx = std::numbers::pi * a / kSamples, ky = std::numbers::pi * b / kSamples;  // times 1/dx
+      double sx = 0, sy = 0;
+      for (int i = -n; i <= n; ++i)
+        for (int j = -n; j <= n; ++j) {
+          if (i == 0 && j == 0) continue;
+          const double r = dx * std::hypot(i, j);
+          if (r >= k.rc) continue;
+          const double w = dx * dx * k.F(r) * std::sin(kx * i + ky * j);
+          sx += w * dx * i;
+          sy += w * dx * j;
+        }
+      best = std::max(best, std::hypot(sx, sy) / C0);
+    }
+  return best;
+}
+
 }  // namespace dmhs

@@ -18,7 +18,7 @@
 // G_i = sum_j V_j grad_i W_ij (zero on a full uniform support, not near a wall),
 // while its shift is v~ - v = dt/2 b_i = -(dt p_b / rho) G_i; the term then gives
 //   dd/dt = (dt p_b / rho) |G_i|^2 d,
-// growth at a rate c0^2 dt_acoustic |G_i|^2 that no step size removes (p_b dt is
+// growth at a rate c0^2 dt_ref |G_i|^2 that no step size removes (p_b dt is
 // fixed below). Measured at 0.9 m/s in the valve (50 across, no background
 // pressure): a fluid particle at the downstream junction corner gained velocity
 // x1.3 per ms while the shift held it in place, and went into the wall at 0.064 s
