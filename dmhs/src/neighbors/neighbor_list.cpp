@@ -62,7 +62,12 @@ void NeighborList::build(const ParticleSet& ps) {
   // Bin particles into cells (counting sort; cells computed twice rather than stored,
   // as in cell_order).
   cell_start_.assign(nc + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) ++cell_start_[column_major_cell(ps.x[i], ps.y[i]) + 1];
+  cell_has_wall_.assign(nc, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t c = column_major_cell(ps.x[i], ps.y[i]);
+    ++cell_start_[c + 1];
+    if (ps.phase[i] == Phase::wall) cell_has_wall_[c] = 1;
+  }
   std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
   // A set sorted by cell (Simulation re-sorts before every build) is its own cell
   // order: no table of the particles cell by cell is kept then (cell_item(k) = k).
@@ -90,11 +95,27 @@ void NeighborList::build(const ParticleSet& ps) {
     return false;
   };
 
+  // Handler of a fluid-fluid pair (strip_sweep.hpp): the lower index within a strip,
+  // else the particle whose strip is the other's left neighbour.
+  const int S = strips_;
+  auto strip = [&](std::size_t k) { return std::min(grid_.cx(ps.x[k]), S - 1); };
+  auto handles = [&](std::size_t i, std::uint32_t j) {
+    const int si = strip(i), sj = strip(j);
+    if (si == sj) return j > i;
+    return sj == (si + 1) % S;
+  };
+
   // Visit the 3x3 block of cells around particle i, x periodic; call f(j) for each
-  // candidate within the search radius.
+  // candidate within the search radius. A fluid particle's half row (full_rows_ off)
+  // keeps only the fluid it handles and its walls: a cell without walls none of whose
+  // particles i handles is skipped unread -- one of a lower index range in i's strip
+  // (the set sorted by cell), or one in a strip other than i's and the next (about
+  // half of the 3x3 block; the rows come out the same, entry for entry).
   auto visit = [&](std::size_t i, auto&& f) {
     const int cxi = grid_.cx(ps.x[i]), cyi = grid_.cy(ps.y[i]);
     const bool wall_i = ps.phase[i] == Phase::wall;
+    const bool half_row = !wall_i && !full_rows_;
+    const int si = half_row ? strip(i) : 0;
     const double face_i = ps.face(i);
     const int nx = ncx >= 3 ? 3 : ncx;
     for (int oy = -1; oy <= 1; ++oy) {
@@ -104,6 +125,10 @@ void NeighborList::build(const ParticleSet& ps) {
         const int ox = ncx >= 3 ? k - 1 : k - cxi;
         const int cxj = ((cxi + ox) % ncx + ncx) % ncx;
         const std::uint32_t c = static_cast<std::uint32_t>(cxj * ncy + cyj);
+        if (half_row && !cell_has_wall_[c]) {
+          const int sj = std::min(cxj, S - 1);
+          if (sj == si ? sorted_ && cell_start_[c + 1] <= i + 1 : sj != (si + 1) % S) continue;
+        }
         for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
           const std::uint32_t j = cell_item(s);
           if (j == i) continue;
@@ -141,13 +166,6 @@ void NeighborList::build(const ParticleSet& ps) {
   // Each row is written in its three segments (header): the candidates are visited
   // once, the fluid neighbours i handles go straight into the row, the walls and the
   // fluid that handles i into two small buffers appended behind them.
-  const int S = strips_;
-  auto strip = [&](std::size_t k) { return std::min(grid_.cx(ps.x[k]), S - 1); };
-  auto handles = [&](std::size_t i, std::uint32_t j) {
-    const int si = strip(i), sj = strip(j);
-    if (si == sj) return j > i;
-    return sj == (si + 1) % S;
-  };
   // Per row: the number of listed neighbours, of handled fluid neighbours and of
   // walls; turned into offsets below.
   offsets_.resize(n + 1);  // row i's entry count in offsets_[i + 1] until the prefix sum below

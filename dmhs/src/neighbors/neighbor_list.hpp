@@ -89,6 +89,7 @@ class NeighborList {
   CellGrid grid_;
   double search_radius_, skin_;
   std::vector<std::uint32_t> offsets_, cell_start_, cell_items_;
+  std::vector<std::uint8_t> cell_has_wall_;  // 1 for a cell holding a wall particle (build only)
   // The rows: allocated without initialisation, so the unused margin is never touched
   // (not resident); nbr_size_ entries.
   std::unique_ptr<std::uint32_t[]> nbr_;
