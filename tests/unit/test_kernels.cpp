@@ -12,6 +12,18 @@
 
 using namespace dmhs;
 
+namespace {
+// Uniform numbers in [-0.5, 0.5) from a 64-bit linear congruential generator (seeded,
+// reproducible).
+struct Uniform {
+  std::uint64_t s;
+  double operator()() {
+    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(s >> 11) * 0x1.0p-53 - 0.5;
+  }
+};
+}  // namespace
+
 template <class K>
 class KernelTest : public ::testing::Test {};
 using Kernels = ::testing::Types<WendlandC2, LucyKernel>;
@@ -74,8 +86,8 @@ TYPED_TEST(KernelTest, LaplacianEigenvalueBoundsExplicitDiffusion) {
   const int n = 24, reach = 3;
   auto grow = [&](double dt_lambda) {
     std::vector<double> f(n * n), g(n * n);
-    std::uint64_t s = 12345;
-    for (auto& v : f) v = static_cast<double>((s = s * 6364136223846793005ULL + 1442695040888963407ULL) >> 11) * 0x1.0p-53 - 0.5;
+    Uniform uniform{12345};
+    for (auto& v : f) v = uniform();
     const double dt = dt_lambda / lambda;  // D = 1
     for (int step = 0; step < 3000; ++step) {
       for (int a = 0; a < n; ++a)
@@ -129,10 +141,7 @@ TYPED_TEST(KernelTest, GradientSymbolBoundsVerletAcoustics) {
   auto grow = [&](double dt_S) {
     const double dt = dt_S / S;
     std::vector<double> rho(n * n), ux(n * n), uy(n * n), ax(n * n), ay(n * n);
-    std::uint64_t s = 987654321;
-    auto uniform = [&] {
-      return static_cast<double>((s = s * 6364136223846793005ULL + 1442695040888963407ULL) >> 11) * 0x1.0p-53 - 0.5;
-    };
+    Uniform uniform{987654321};
     for (int c = 0; c < n * n; ++c) rho[c] = uniform(), ux[c] = uniform(), uy[c] = uniform();
     auto force = [&] {
       for (int a = 0; a < n; ++a)
