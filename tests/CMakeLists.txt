@@ -15,6 +15,7 @@ dmhs_gtest(dmhs_unit_tests
   unit/test_scene_reader.cpp
   unit/test_exact_solutions.cpp
   unit/test_kernels.cpp
+  unit/test_rkl_stages.cpp
   unit/test_moment_tensor.cpp
   unit/test_neighbor_list.cpp
   unit/test_particle_set.cpp

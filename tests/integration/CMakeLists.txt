@@ -31,17 +31,29 @@ add_test(NAME cli_unstable_scene_diagnosed COMMAND ${EXPECT} 3 "sound speed too 
   ${OUT}/unstable ${DMHS_BIN} run ${SC}/base.toml --out ${OUT}/unstable --quiet
   --set numerics.sound_speed=6.25e-7 --set run.end_time=1.0)
 # Failure modes of the stability map (issue 8), each a small scene that must stop with
-# the right diagnosis: a leaflet far lighter than the fluid it moves blows up (added
-# mass of the explicit coupling) -- caught as such at once (rho_s 1 kg/m^3: faster than
-# sound at step 10) and, when the fluid fails first (rho_s 150: density deviation at
-# step 58; 100 has failed as a leaflet blow-up first since the acoustic step is half
-# its Verlet bound), named as the likely cause.
+# the right diagnosis. The explicit fluid-leaflet coupling limits the step (added
+# mass: dt omega <= 0.25, omega = c0 sqrt(rho_f / (dx rho_s d)); runs failed from 0.48,
+# scene/resolve.cpp): a light leaflet (150 kg/m^3) runs at its derived step and fails
+# at 3 x it (dt omega = 0.75) as a leaflet blow-up, named with its dt omega. Forced
+# past it (beyond_limits) to the step derived for rho_s = rho_f (5.42e-5 s): a
+# 1 kg/m^3 leaflet (dt omega = 8) blows up at once (faster than sound at step 10); at
+# 100 kg/m^3 (dt omega = 0.81) the fluid fails first (density deviation at step 60)
+# with the leaflets named as the cause.
+set(LIGHT ${SC}/valve_mass_spring.toml --quiet --set run.end_time=0.02)
+add_test(NAME added_mass_limit_runs_a_light_leaflet COMMAND ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet_limit
+  --overwrite --set membrane.density=150.0)
+add_test(NAME failure_time_step_beyond_added_mass_limit COMMAND ${EXPECT} 3
+  "a leaflet blow-up -- the explicitly coupled leaflet is unstable .* \\(added mass\\): dt omega = 0.75 here"
+  ${OUT}/light_leaflet_3x ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet_3x --set membrane.density=150.0
+  --set numerics.beyond_limits=true --set numerics.dt_factor=3)
 add_test(NAME failure_light_leaflet_blows_up COMMAND ${EXPECT} 3 "leaflet blow-up: a leaflet particle moves at .* m/s, faster than the sound speed"
-  ${OUT}/light_leaflet ${DMHS_BIN} run ${SC}/valve_mass_spring.toml --out ${OUT}/light_leaflet --quiet
-  --set membrane.density=1.0 --set run.end_time=0.02)
+  ${OUT}/light_leaflet ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet
+  --set membrane.density=1.0 --set numerics.beyond_limits=true --set numerics.dt=5.42e-5)
 add_test(NAME failure_light_leaflet_named_as_cause COMMAND ${EXPECT} 3 "likely cause: the leaflets move at .* a leaflet blow-up -- the explicitly coupled leaflet is unstable"
-  ${OUT}/light_leaflet_150 ${DMHS_BIN} run ${SC}/valve_mass_spring.toml --out ${OUT}/light_leaflet_150 --quiet
-  --set membrane.density=150.0 --set run.end_time=0.02)
+  ${OUT}/light_leaflet_100 ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet_100
+  --set membrane.density=100.0 --set numerics.beyond_limits=true --set numerics.dt=5.42e-5)
+set_tests_properties(added_mass_limit_runs_a_light_leaflet failure_time_step_beyond_added_mass_limit
+  PROPERTIES LABELS cli)
 set_tests_properties(failure_light_leaflet_blows_up failure_light_leaflet_named_as_cause PROPERTIES LABELS cli)
 add_test(NAME cli_run_writes_outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_run_outputs.sh ${DMHS_BIN} ${SC}/base.toml ${OUT}/outputs)
 # Valve scenes: impossible shapes and under-resolved leaflets are refused by name.
@@ -185,12 +197,23 @@ add_test(NAME cli_stability_bad_manifest COMMAND ${EXPECT} 1 "map channel.thresh
 set_tests_properties(cli_stability_bad_manifest PROPERTIES LABELS cli)
 # The explicit density diffusion's forward-Euler bound (the derived limit is 0.8 of
 # it): 1.3 x the limit is 1.04 x the bound and must stop with the time step named.
+# The same with the diffusion in 2 Runge-Kutta-Legendre stages, whose bound is 3 x
+# the forward-Euler one (sph/rkl_stages.hpp): 1.2 x its limit runs, 1.3 x fails.
 add_test(NAME failure_time_step_beyond_diffusion_bound COMMAND ${EXPECT} 3
   "likely cause: the time step is 1.3 x its stability limit"
   ${OUT}/dt_beyond ${DMHS_BIN} run ${DMHS_SCENES}/poiseuille_valve_reynolds.toml --out ${OUT}/dt_beyond
   --quiet --set resolution.particles_across=25 --set numerics.beyond_limits=true --set numerics.dt_factor=1.3
-  --set run.end_time=0.1 --set "reference.times=[0.1]")
-set_tests_properties(failure_time_step_beyond_diffusion_bound PROPERTIES LABELS cli)
+  --set numerics.diffusion_stages=1 --set run.end_time=0.1 --set "reference.times=[0.1]")
+add_test(NAME failure_time_step_beyond_rkl_diffusion_bound COMMAND ${EXPECT} 3
+  "likely cause: the time step is 1.3 x its stability limit"
+  ${OUT}/dt_beyond_rkl ${DMHS_BIN} run ${DMHS_SCENES}/poiseuille_valve_reynolds.toml --out ${OUT}/dt_beyond_rkl
+  --quiet --set resolution.particles_across=25 --set numerics.beyond_limits=true --set numerics.dt_factor=1.3
+  --set numerics.diffusion_stages=2 --set run.end_time=0.1 --set "reference.times=[0.1]")
+add_test(NAME rkl_diffusion_inside_its_bound_runs COMMAND ${DMHS_BIN} run ${DMHS_SCENES}/poiseuille_valve_reynolds.toml
+  --out ${OUT}/dt_inside_rkl --overwrite --quiet --set resolution.particles_across=25 --set numerics.beyond_limits=true
+  --set numerics.dt_factor=1.2 --set numerics.diffusion_stages=2 --set run.end_time=0.1 --set "reference.times=[0.1]")
+set_tests_properties(failure_time_step_beyond_diffusion_bound failure_time_step_beyond_rkl_diffusion_bound
+  rkl_diffusion_inside_its_bound_runs PROPERTIES LABELS cli)
 # Another failure mode of the time-step map (reference_cases/stability, map
 # timestep_mach at 25 across): at twice the limit and Mach 0.3 a particle is pushed
 # through the wall by step 30, named as the time step's doing. (Mach 0.02 went
@@ -198,8 +221,8 @@ set_tests_properties(failure_time_step_beyond_diffusion_bound PROPERTIES LABELS 
 # fails by wall penetration too, and the NaN diagnosis is tested directly:
 # StabilityGuard.NonFiniteStateIsNamedAsNaN.)
 set(CHANNEL_BEYOND ${DMHS_SCENES}/poiseuille_valve_reynolds.toml --quiet --set resolution.particles_across=25
-  --set numerics.beyond_limits=true --set numerics.dt_factor=2 --set run.end_time=0.05 --set "reference.times=[0.05]"
-  --set output.snapshots=1)
+  --set numerics.beyond_limits=true --set numerics.dt_factor=2 --set numerics.diffusion_stages=1 --set run.end_time=0.05
+  --set "reference.times=[0.05]" --set output.snapshots=1)
 add_test(NAME failure_wall_penetration_diagnosed COMMAND ${EXPECT} 3 "left the fluid domain through a wall"
   ${OUT}/dt_wall ${DMHS_BIN} run ${CHANNEL_BEYOND} --out ${OUT}/dt_wall --set numerics.mach=0.3)
 set_tests_properties(failure_wall_penetration_diagnosed PROPERTIES LABELS cli)

@@ -50,18 +50,44 @@ TEST(MembraneScenes, EachCarriesTheSimilarityNumberOfItsExperiment) {
 }
 
 TEST(MembraneScenes, HardMembraneSubCyclesItsChainAndReportsIt) {
-  // At the scenes' own numerics (c0 = 20 m/s) the hard chain's limit (its fastest
-  // mode, omega_max^2 = 8 k_b / M with Gershgorin's bound) is below the fluid step:
-  // it is sub-cycled and says so; the soft chain (95 times less rigid) is not.
+  // At the scenes' own numerics (c0 = 20 m/s) the chain's limit (half of 2 / omega_max,
+  // omega_max^2 = 8 k_b / M with Gershgorin's bound) is below the fluid step: the chain
+  // is sub-cycled, with the fewest sub-steps that respect its limit, and says so. The
+  // limit scales as 1 / sqrt(k_b) at the same bead mass, so the hard chain (95 times
+  // the soft one's rigidity) takes sqrt(95) = 9.7 times as many.
   const ResolvedScene hard = load("valve_hard.toml");
-  EXPECT_GT(hard.derived.membrane.substeps, 1);
-  EXPECT_EQ(hard.derived.membrane.step_limited_by, "chain");
-  EXPECT_LE(hard.derived.dt / hard.derived.membrane.substeps, hard.derived.membrane.dt_limit * (1 + 1e-12));
-  EXPECT_GT(hard.derived.dt / (hard.derived.membrane.substeps - 1), hard.derived.membrane.dt_limit);  // no more than needed
   const ResolvedScene soft = load("valve_soft.toml");
-  EXPECT_EQ(soft.derived.membrane.substeps, 1);
-  EXPECT_EQ(soft.derived.membrane.step_limited_by, "fluid");
-  EXPECT_LE(soft.derived.dt, soft.derived.membrane.dt_limit);
+  for (const ResolvedScene* rs : {&hard, &soft}) {
+    const auto& m = rs->derived.membrane;
+    EXPECT_LE(rs->derived.dt / m.substeps, m.dt_limit * (1 + 1e-12)) << rs->scene.name;
+    if (m.substeps > 1) {
+      EXPECT_EQ(m.step_limited_by, "chain") << rs->scene.name;
+      EXPECT_GT(rs->derived.dt / (m.substeps - 1), m.dt_limit) << rs->scene.name;  // no more than needed
+    } else {
+      EXPECT_EQ(m.step_limited_by, "fluid") << rs->scene.name;
+    }
+  }
+  EXPECT_GT(hard.derived.membrane.substeps, 1);
+  ASSERT_NEAR(hard.derived.membrane.mass_per_length / soft.derived.membrane.mass_per_length, 1.0, 1e-12);
+  EXPECT_NEAR(soft.derived.membrane.dt_limit / hard.derived.membrane.dt_limit,
+              std::sqrt(hard.derived.membrane.k_bond / soft.derived.membrane.k_bond), 1e-9);
+  EXPECT_GT(hard.derived.membrane.substeps, 5 * soft.derived.membrane.substeps);
+}
+
+TEST(MembraneScenes, ExplicitCouplingLimitsTheStepOfALightLeaflet) {
+  // The explicit fluid-leaflet coupling's step (added mass, scene/resolve.cpp):
+  // dt omega <= 0.25 with omega = c0 sqrt(rho_f / (dx rho_s d)). A quarter of the
+  // leaflet mass halves it; for a light leaflet it is the active limit; a rigid valve
+  // has none.
+  const ResolvedScene heavy = load("valve_hard.toml", {"membrane.density=1000.0"});
+  const ResolvedScene light = load("valve_hard.toml", {"membrane.density=250.0"});
+  EXPECT_NEAR(light.derived.dt_added_mass / heavy.derived.dt_added_mass, 0.5, 1e-12);
+  const DerivedParameters& d = light.derived;
+  const double omega = d.sound_speed * std::sqrt(light.scene.fluid.density / (d.dx * d.membrane.mass_per_length));
+  EXPECT_NEAR(d.dt_added_mass * omega, 0.25, 1e-12);
+  EXPECT_EQ(d.dt_limited_by, "added mass");
+  EXPECT_DOUBLE_EQ(d.dt, d.dt_added_mass);
+  EXPECT_TRUE(std::isinf(load("valve_fixed_0.2.toml").derived.dt_added_mass));
 }
 
 TEST(MembraneScenes, MembraneThicknessIsCheckedAgainstTheOtherInputs) {

@@ -18,11 +18,10 @@ StabilityGuard::StabilityGuard(const ResolvedScene& rs, DomainShape g)
       mach_design_(rs.derived.u_max / rs.derived.sound_speed),
       u_max_(rs.derived.u_max),
       flexible_leaflets_(rs.scene.membrane.model == MembraneModel::mass_spring),
-      leaflet_mass_ratio_(flexible_leaflets_ ? rs.derived.membrane.mass_per_length /
-                                                   (rs.scene.fluid.density * rs.scene.valve.leaflet_length)
-                                             : 0.0),
+      coupling_dt_omega_(flexible_leaflets_ ? kAddedMassStepFactor * rs.derived.dt / rs.derived.dt_added_mass : 0.0),
       penetration_tolerance_(0.25 * rs.derived.dx),
       dt_over_limit_(rs.derived.dt / rs.derived.dt_limit),
+      dt_limited_by_(rs.derived.dt_limited_by),
       geom_(std::move(g)) {}
 
 std::optional<Diagnosis> StabilityGuard::check_leaflets(const ParticleSet& ps, const std::string& when) const {
@@ -50,10 +49,10 @@ std::optional<Diagnosis> StabilityGuard::check_leaflets(const ParticleSet& ps, c
 
 std::string StabilityGuard::leaflet_cause() const {
   return fmt::format("the explicitly coupled leaflet is unstable when it is light against the fluid it moves (added "
-                     "mass): its mass per length rho_s d is {:.3g} x rho_f L here (measured on tests/integration/scenes/"
-                     "valve_mass_spring.toml: 0.018 ran, 0.015 and lighter failed) -- raise membrane.density, or "
-                     "check the chain's sub-steps and dashpots in `dmhs check`",
-                     leaflet_mass_ratio_);
+                     "mass): dt omega = {:.3g} here, omega = c0 sqrt(rho_f / (dx rho_s d)) (the derived step keeps it "
+                     "at {:g}; runs failed from 0.48) -- lower numerics.dt_factor, raise membrane.density, or check "
+                     "the chain's sub-steps and dashpots in `dmhs check`",
+                     coupling_dt_omega_, kAddedMassStepFactor);
 }
 
 StabilityGuard::Cause StabilityGuard::likely_cause(const ParticleSet& ps, const std::string& kind) const {
@@ -76,9 +75,9 @@ StabilityGuard::Cause StabilityGuard::likely_cause(const ParticleSet& ps, const 
                           vleaf, vmax > 0 ? vleaf / vmax : 0.0, u_max_, leaflet_cause())};
   }
   if (dt_over_limit_ > 1.0 + 1e-9)
-    return {"time step", fmt::format("the time step is {:.3g} x its stability limit (numerics.beyond_limits): "
-                                     "lower numerics.dt_factor to 1 or less",
-                                     dt_over_limit_)};
+    return {"time step", fmt::format("the time step is {:.3g} x its stability limit, the {} criterion's "
+                                     "(numerics.beyond_limits): lower numerics.dt_factor to 1 or less",
+                                     dt_over_limit_, dt_limited_by_)};
   if (mach > 0.2 || mach_design_ > 0.2)
     return {"Mach", fmt::format("sound speed too low for the observed velocity: max |v| = {:.4g} m/s gives Mach "
                                 "{:.3g} with c0 = {:.4g} m/s (design Mach {:.3g}); weak compressibility needs Mach "

@@ -14,6 +14,7 @@
 #include "scene/scene_error.hpp"
 #include "scene/valve_spec.hpp"
 #include "sph/lattice_moment.hpp"
+#include "sph/rkl_stages.hpp"
 #include "sph/with_kernel.hpp"
 
 namespace dmhs {
@@ -377,15 +378,56 @@ ResolvedScene resolve(const Scene& scene) {
 
   // The other limits (Morris, Fox & Zhu 1997), and for the explicit density diffusion
   // 80 % of the forward-Euler bound dt <= 2 / (D lambda_max) of the lattice Laplacian
-  // (for delta = 1, Wendland C2 at 2.6 dx: 0.25 h / c0).
+  // (for delta = 1, Wendland C2 at 2.6 dx: 0.25 h / c0), times (s^2 + s) / 2 for the
+  // diffusion advanced in s Runge-Kutta-Legendre stages (sph/rkl_stages.hpp). Where
+  // the forward-Euler bound is below the other limits, s is the fewest stages that
+  // lift it to them, but at most kMaxDerivedDiffusionStages = 2: every stage is one
+  // more sweep of the diffusion alone (the whole step costs one sweep each of
+  // continuity and momentum and the rest), and what limits s is accuracy, not cost.
+  // The diffusion's job is to damp the lattice-scale density modes; per unit time
+  // a mode z = dt D lambda is damped by -ln|P_s(1 - w_1 z)| / dt. Over the upper
+  // spectrum (dt_FE D lambda >= 1, dt_FE the forward-Euler limit) the weakest damping
+  // is, in units of 1 / dt_FE:
+  // forward Euler 0.51 (at its top mode), s = 2 at 3 dt_FE 0.23 (|P_2| = 0.5 at
+  // x = 0), s = 3 at 6 dt_FE 0.13 (|P_3| = 0.45 at x = +-0.45), s = 4 at 6.4 dt_FE
+  // 0.13. Measured, Womersley from rest (98 across, cell Reynolds number 139, 2
+  // cycles): forward Euler wall-shear amplitude +0.10 %, profiles <= 0.35 %; s = 2
+  // +0.34 %, <= 0.36 % (3.0x faster); s = 3 +4.6 %, 1.8 %; s = 4 +5.5 %, 2.0 % -- the
+  // weaker damping acts like a smaller delta (delta 0.3 forward Euler: +5.3 %).
   d.dt_viscous = num.cfl_viscous * d.h * d.h / d.nu;
   d.dt_force = d.max_acceleration > 0 ? num.cfl_force * std::sqrt(d.h / d.max_acceleration) : kInf;
-  d.dt_diffusion = diffusivity > 0 ? 1.6 / (diffusivity * d.laplacian_eigenvalue) : kInf;
-  d.dt_limit = std::min({d.dt_acoustic, d.dt_viscous, d.dt_force, d.dt_diffusion});
-  d.dt_limited_by = d.dt_limit == d.dt_acoustic   ? "acoustic"
-                    : d.dt_limit == d.dt_viscous  ? "viscous"
-                    : d.dt_limit == d.dt_force    ? "force"
-                                                  : "density diffusion";
+  const double dt_diffusion_euler = diffusivity > 0 ? 1.6 / (diffusivity * d.laplacian_eigenvalue) : kInf;
+  const double dt_other = std::min({d.dt_acoustic, d.dt_viscous, d.dt_force});
+  d.diffusion_stages = num.diffusion_stages ? *num.diffusion_stages
+                       : dt_diffusion_euler < dt_other
+                           ? std::min(Rkl1::stages_for(dt_other / dt_diffusion_euler), kMaxDerivedDiffusionStages)
+                           : 1;
+  d.dt_diffusion = dt_diffusion_euler * Rkl1{d.diffusion_stages}.gain();
+
+  // The explicit fluid-leaflet coupling (added mass). A leaflet of mass m_s = rho_s d
+  // per area pushed by delta into the fluid meets a pressure ~ rho_f c0^2 delta / dx
+  // from the particles within reach (the fluid's lattice-scale acoustic stiffness): a
+  // mode omega = c0 sqrt(rho_f / (dx m_s)) that the once-per-step fluid force on the
+  // chain must resolve. Measured (dt omega at the failure / where it ran through):
+  // tests/integration/scenes/valve_mass_spring.toml (c0 = 3.26 m/s, dx = 0.5 mm,
+  // 0.02 s) failed at 0.55 / 0.67 / 0.76 (rho_s 150 at 4.5e-5 s, 250 at 7.0e-5 s, 1000
+  // at 1.6e-4 s) and ran at 0.48 / 0.61 / 0.38 (200, 300, 1000 at 8e-5 s); the hard
+  // valve at 25 across (c0 = 20 m/s, dx = 1 mm, two cycles) failed at 0.48 (t = 1.45 s,
+  // closed) and ran at 0.30. The failing m_s grows with dt roughly as this mode says
+  // (as dt^2), from about a quarter of its Verlet bound dt omega = 2 (the leaflet's
+  // wall layers and both faces add to the stiffness). The limit is half the lowest
+  // failure: dt <= 0.25 / omega.
+  d.dt_added_mass = kInf;
+  if (s.geometry == GeometryKind::valve && s.membrane.model == MembraneModel::mass_spring) {
+    const double m_s = resolve_membrane(s, d.dx, d.dt_acoustic, d.u_max).mass_per_length;  // [kg/m^2]
+    d.dt_added_mass = kAddedMassStepFactor * std::sqrt(d.dx * m_s / s.fluid.density) / d.sound_speed;
+  }
+  d.dt_limit = std::min({d.dt_acoustic, d.dt_viscous, d.dt_force, d.dt_diffusion, d.dt_added_mass});
+  d.dt_limited_by = d.dt_limit == d.dt_acoustic    ? "acoustic"
+                    : d.dt_limit == d.dt_viscous   ? "viscous"
+                    : d.dt_limit == d.dt_force     ? "force"
+                    : d.dt_limit == d.dt_diffusion ? "density diffusion"
+                                                   : "added mass";
   if (num.dt) {
     if (*num.dt > d.dt_limit * (1.0 + 1e-12) && !num.beyond_limits)
       throw SceneError(fmt::format("numerics.dt = {:g} s exceeds the stability limit {:g} s set by the {} "

@@ -53,6 +53,10 @@ struct MembraneDerived {
   std::string stiffness_source;  // which input gave the stiffness
 };
 
+/// The explicit fluid-leaflet coupling's step: dt omega with omega = c0 sqrt(rho_f /
+/// (dx rho_s d)), half the lowest measured failure (scene/resolve.cpp).
+inline constexpr double kAddedMassStepFactor = 0.25;
+
 struct DerivedParameters {
   // Lattice and kernel
   double dx = 0;             // particle spacing [m]
@@ -103,9 +107,11 @@ struct DerivedParameters {
   double gradient_symbol = 0;    // largest |symbol| of the normalised SPH gradient on the lattice [1/m]
   double cfl_acoustic = 0;       // dt_acoustic (c0 + u_max) / h (half the Verlet bound 2 / (h S_max) by default)
   double dt_acoustic = 0, dt_viscous = 0, dt_force = 0;  // [s]
-  double dt_diffusion = 0;       // explicit density-diffusion limit [s] (inf when delta = 0)
-  double dt_limit = 0;           // min of the four [s]
-  std::string dt_limited_by;     // "acoustic", "viscous", "force" or "density diffusion"
+  int diffusion_stages = 1;      // Runge-Kutta-Legendre stages of the density diffusion (1 = forward Euler)
+  double dt_diffusion = 0;       // explicit density-diffusion limit with those stages [s] (inf when delta = 0)
+  double dt_added_mass = 0;      // explicit fluid-leaflet coupling limit [s] (inf without flexible leaflets)
+  double dt_limit = 0;           // min of the five [s]
+  std::string dt_limited_by;     // "acoustic", "viscous", "force", "density diffusion" or "added mass"
   double dt = 0;                 // time step used [s]
   long long steps = 0;
   long long n_fluid = 0, n_wall = 0;

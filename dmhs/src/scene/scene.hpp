@@ -82,12 +82,19 @@ enum class WallVelocity { adami, quadratic };
 /// SPH's zero-order error turns any uniform level into lattice-scale forces).
 enum class PressureGauge { absolute, mean };
 
+/// Most Runge-Kutta-Legendre stages of the density diffusion a scene may ask for (a
+/// step 136 x the forward-Euler one; for stability maps), and the most the scene
+/// resolution derives (3 x: more loses accuracy, scene/resolve.cpp).
+inline constexpr int kMaxDiffusionStages = 16;
+inline constexpr int kMaxDerivedDiffusionStages = 2;
+
 struct NumericsSpec {
   KernelKind kernel = KernelKind::wendland_c2;
   double support_factor = 2.6;           // kernel support radius / dx
   bool gradient_normalization = true;    // normalise operators by the local kernel moments (sph/moment_tensor.hpp)
   DensityMethod density = DensityMethod::continuity;
   std::optional<double> density_diffusion;  // delta-SPH coefficient delta (0 = off); derived when absent
+  std::optional<int> diffusion_stages;   // RKL stages of the density diffusion (1 = forward Euler); derived when absent
   std::optional<double> sound_speed;     // c0 [m/s]; derived when absent
   std::optional<double> max_velocity;    // expected |u|max [m/s]; derived when absent
   double mach = 0.1;                     // target Mach number u_max / c0

@@ -189,6 +189,7 @@ void read_numerics(const toml::table& root, Scene& s) {
                   ? DensityMethod::summation
                   : DensityMethod::continuity;
   n.density_diffusion = sec.optional_number("density_diffusion", Range::closed(0, 2), "(delta-SPH delta)");
+  if (auto st = sec.optional_integer("diffusion_stages", 1, kMaxDiffusionStages)) n.diffusion_stages = static_cast<int>(*st);
   n.sound_speed = sec.optional_number("sound_speed", Range::positive(), "m/s");
   n.max_velocity = sec.optional_number("max_velocity", Range::positive(), "m/s");
   // numerics.beyond_limits (stability maps) widens the ranges of Mach and dt_factor.

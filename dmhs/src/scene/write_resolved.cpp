@@ -51,6 +51,7 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                       {"gradient_normalization", n.gradient_normalization},
                                       {"density", to_string(n.density)},
                                       {"density_diffusion", d.density_diffusion},
+                                      {"diffusion_stages", d.diffusion_stages},
                                       {"sound_speed", d.sound_speed},
                                       {"max_velocity", d.u_max},
                                       {"mach", n.mach},
@@ -138,6 +139,7 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                      {"dt_viscous", d.dt_viscous},
                                      {"dt_force", std::isinf(d.dt_force) ? -1.0 : d.dt_force},
                                      {"dt_density_diffusion", std::isinf(d.dt_diffusion) ? -1.0 : d.dt_diffusion},
+                                     {"dt_added_mass", std::isinf(d.dt_added_mass) ? -1.0 : d.dt_added_mass},
                                      {"laplacian_max_eigenvalue", d.laplacian_eigenvalue},
                                      {"gradient_max_symbol", d.gradient_symbol},
                                      {"dt_limit", d.dt_limit},
@@ -220,8 +222,16 @@ std::string describe(const ResolvedScene& rs) {
                      "Mach {:.3g}; the run may fail by design",
                      d.dt / d.dt_limit, d.u_max / d.sound_speed));
   const auto finite = [](double v) { return std::isinf(v) ? std::string("inf") : fmt::format("{:.4g}", v); };
-  line(fmt::format("                  acoustic {:.4g} s, viscous {:.4g} s, force {} s, density diffusion {} s",
-                   d.dt_acoustic, d.dt_viscous, finite(d.dt_force), finite(d.dt_diffusion)));
+  line(fmt::format("                  acoustic {:.4g} s, viscous {:.4g} s, force {} s, density diffusion {} s{}",
+                   d.dt_acoustic, d.dt_viscous, finite(d.dt_force), finite(d.dt_diffusion),
+                   d.diffusion_stages > 1
+                       ? fmt::format(" ({} Runge-Kutta-Legendre stages: {:g} x the forward-Euler bound)",
+                                     d.diffusion_stages, 0.5 * (d.diffusion_stages * d.diffusion_stages + d.diffusion_stages))
+                       : std::string()));
+  if (!std::isinf(d.dt_added_mass))
+    line(fmt::format("                  added mass (explicit leaflet coupling) {:.4g} s = {:g} sqrt(dx rho_s d / "
+                     "rho_f) / c0",
+                     d.dt_added_mass, kAddedMassStepFactor));
   line(fmt::format("                  acoustic = {:.3g} h/(c0 + u_max) ({}), the Verlet bound of the lattice's "
                    "acoustic modes {:.3g} h/(c0 + u_max)",
                    d.cfl_acoustic, s.numerics.cfl_acoustic ? "numerics.cfl_acoustic" : "half",

@@ -26,6 +26,7 @@
 #include "neighbors/pair_visitor.hpp"
 #include "neighbors/strip_sweep.hpp"
 #include "sph/moment_tensor.hpp"
+#include "sph/rkl_stages.hpp"
 #include "sph/tait_eos.hpp"
 #include "sph/terms.hpp"
 #include "sph/with_kernel.hpp"
@@ -61,7 +62,7 @@ void commit_norm(ParticleSet& ps, const std::vector<NormTensor>& next) {
 template <class Kernel, bool Normalize, bool Diffuse>
 class Continuity final : public PhysicsTerm {
  public:
-  Continuity(Kernel k, double diffusivity) : k_(k), diffusivity_(diffusivity) {}
+  Continuity(Kernel k, double diffusivity, int stages) : k_(k), diffusivity_(diffusivity), stages_(stages) {}
   std::string name() const override { return "continuity"; }
   Stage stage() const override { return Stage::density; }
   void apply(ParticleSet& ps, const StepContext& ctx) override {
@@ -78,8 +79,17 @@ class Continuity final : public PhysicsTerm {
     // V_j = m_j / rho_j, once per particle; only the moments and the diffusion use it.
     // Scratch shared with the other terms: V (n doubles), then the moments T_i (5 n).
     static_assert(sizeof(FourthMoment) == 5 * sizeof(double) && std::is_trivially_copyable_v<FourthMoment>);
+    // With the diffusion in Runge-Kutta-Legendre stages (split) three more: L rho from
+    // the sweep, then the stage values Y.
+    const bool split = Diffuse && stages_ > 1;
+    const std::size_t per_particle = (Normalize ? 6 : 1) + (split ? 3 : 0);
     double* scratch = nullptr;
-    if constexpr (Normalize || Diffuse) scratch = ctx.scratch_doubles(own_scratch_, (Normalize ? 6 : 1) * n);
+    if constexpr (Normalize || Diffuse) scratch = ctx.scratch_doubles(own_scratch_, per_particle * n);
+    double* Lrho = split ? scratch + (Normalize ? 6 : 1) * n : nullptr;
+    if (split) {
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) Lrho[i] = 0.0;
+    }
     double* V = nullptr;
     if constexpr (Normalize || Diffuse) {
       V = scratch;
@@ -96,7 +106,7 @@ class Continuity final : public PhysicsTerm {
     const double two_D = 2.0 * diffusivity_;
     sweep_strips(nl, [&](std::uint32_t i) {
       if (phase[i] != Phase::fluid) return;
-      double drho_i = 0;
+      double drho_i = 0, Lrho_i = 0;
       FourthMoment T_i;
       const double wxi = wx[i], wyi = wy[i], rhoi = rho[i], Axxi = Axx[i], Ayyi = Ayy[i], mi = m[i];
       const double Vi = (Normalize || Diffuse) ? V[i] : 0.0;
@@ -114,8 +124,13 @@ class Continuity final : public PhysicsTerm {
                             drho[j] += mi * wr;
                             if constexpr (Diffuse) {  // density diffusion, D = delta h c0
                               const double dr = two_D * (rhoi - rho[j]) * F;
-                              drho_i += V[j] * dr;
-                              drho[j] -= Vi * dr;
+                              if (split) {
+                                Lrho_i += V[j] * dr;
+                                Lrho[j] -= Vi * dr;
+                              } else {
+                                drho_i += V[j] * dr;
+                                drho[j] -= Vi * dr;
+                              }
                             }
                             if constexpr (Normalize) {
                               const double F_r2 = -F0 / r2;
@@ -131,8 +146,11 @@ class Continuity final : public PhysicsTerm {
                             if constexpr (Normalize) T_i.add(V[j] * F0, dx, dy, r2);
                           });
       drho[i] += drho_i;
+      if (split) Lrho[i] += Lrho_i;
       if constexpr (Normalize) T[i] += T_i;
     });
+    if constexpr (Diffuse)
+      if (split) diffusion_stages(ps, nl, ctx.dt, V, Lrho, Lrho + n, Lrho + 2 * n);
     if constexpr (Normalize) {
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
@@ -146,8 +164,64 @@ class Continuity final : public PhysicsTerm {
   }
 
  private:
+  // The density diffusion over the step tau in s = stages_ Runge-Kutta-Legendre stages
+  // (sph/rkl_stages.hpp), L the same operator as in the sweep (positions, volumes V and
+  // normalisation of this step's sweep), from Y_0 = rho and L Y_0 = Lrho (the sweep's);
+  // adds (Y_s - rho) / tau to drho, so that the integrator's rho + tau drho carries
+  // the continuity term and the diffused density. A, B: stage values.
+  void diffusion_stages(ParticleSet& ps, const NeighborList& nl, double tau, const double* V, double* L, double* A,
+                        double* B) const {
+    const std::size_t n = ps.size();
+    const double rc2 = k_.rc * k_.rc, two_D = 2.0 * diffusivity_;
+    const Phase* phase = ps.phase.data();
+    const double* rho = ps.rho.data();
+    const double* Axx = ps.norm_xx.data();
+    const double* Ayy = ps.norm_yy.data();
+    const Rkl1 rkl{stages_};
+    // L Y over the fluid-fluid pairs, each once (L is zero on walls).
+    auto apply_L = [&](const double* Y) {
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) L[i] = 0.0;
+      sweep_strips(nl, [&](std::uint32_t i) {
+        if (phase[i] != Phase::fluid) return;
+        const double Yi = Y[i], Vi = V[i], Axxi = Axx[i], Ayyi = Ayy[i];
+        double L_i = 0;
+        for_each_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
+                            [&](std::uint32_t j, double, double, double r2) {
+                              double F = k_.F(std::sqrt(r2));
+                              if constexpr (Normalize) F *= pair_scalar_normalisation(Axxi + Axx[j], Ayyi + Ayy[j]);
+                              const double dr = two_D * (Yi - Y[j]) * F;
+                              L_i += V[j] * dr;
+                              L[j] -= Vi * dr;
+                            });
+        L[i] += L_i;
+      });
+    };
+    // Y_1 = Y_0 + mu~_1 tau L Y_0
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) A[i] = rho[i] + rkl.mu_tilde(1) * tau * L[i];
+    const double* older = rho;  // Y_{j-2}
+    double* last = A;           // Y_{j-1}
+    for (int j = 2; j <= stages_; ++j) {
+      apply_L(last);
+      // Y_j = mu_j Y_{j-1} + nu_j Y_{j-2} + mu~_j tau L Y_{j-1}, into Y_{j-2}'s buffer
+      // (B for j = 2: Y_0 is rho itself).
+      double* next = j == 2 ? B : const_cast<double*>(older);
+      const double mu = Rkl1::mu(j), nu = Rkl1::nu(j), mt = rkl.mu_tilde(j) * tau;
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) next[i] = mu * last[i] + nu * older[i] + mt * L[i];
+      older = last;
+      last = next;
+    }
+    double* drho = ps.drho.data();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      if (phase[i] == Phase::fluid) drho[i] += (last[i] - rho[i]) / tau;
+  }
+
   Kernel k_;
   double diffusivity_;                 // delta h c0 [m^2/s]
+  int stages_;                         // Runge-Kutta-Legendre stages of the diffusion (1: in the sweep, forward Euler)
   // Used when the step has no shared scratch: V = m / rho per particle [m^2 per
   // depth], then T_i, summed by the sweep (A_i follows once it is complete).
   StepScratch own_scratch_;
@@ -237,7 +311,8 @@ std::unique_ptr<PhysicsTerm> make_continuity(const ResolvedScene& rs) {
     const double D = rs.derived.density_diffusion * rs.derived.h * rs.derived.sound_speed;
     return with_flag(rs.scene.numerics.gradient_normalization, [&](auto normalize) {
       return with_flag(D > 0, [&](auto diffuse) -> std::unique_ptr<PhysicsTerm> {
-        return std::make_unique<Continuity<decltype(k), decltype(normalize)::value, decltype(diffuse)::value>>(k, D);
+        return std::make_unique<Continuity<decltype(k), decltype(normalize)::value, decltype(diffuse)::value>>(
+            k, D, rs.derived.diffusion_stages);
       });
     });
   });
