@@ -34,16 +34,16 @@ add_test(NAME cli_unstable_scene_diagnosed COMMAND ${EXPECT} 3 "sound speed too 
 # the right diagnosis. The explicit fluid-leaflet coupling limits the step (added
 # mass: dt omega <= 0.25, omega = c0 sqrt(rho_f / (dx rho_s d)); runs failed from 0.48,
 # scene/resolve.cpp): a light leaflet (150 kg/m^3) runs at its derived step and fails
-# at 3 x it (dt omega = 0.75) as a leaflet blow-up, named with its dt omega. Forced
-# past it (beyond_limits) to the step derived for rho_s = rho_f (5.42e-5 s): a
-# 1 kg/m^3 leaflet (dt omega = 8) blows up at once (faster than sound at step 10); at
+# at 3 x it (dt omega = 0.75; density deviation at step 99) with that criterion
+# named. Forced past it (beyond_limits) to the step derived for rho_s = rho_f
+# (5.42e-5 s): a 1 kg/m^3 leaflet (dt omega = 8) blows up at once (faster than sound at step 10); at
 # 100 kg/m^3 (dt omega = 0.81) the fluid fails first (density deviation at step 60)
 # with the leaflets named as the cause.
 set(LIGHT ${SC}/valve_mass_spring.toml --quiet --set run.end_time=0.02)
 add_test(NAME added_mass_limit_runs_a_light_leaflet COMMAND ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet_limit
   --overwrite --set membrane.density=150.0)
 add_test(NAME failure_time_step_beyond_added_mass_limit COMMAND ${EXPECT} 3
-  "a leaflet blow-up -- the explicitly coupled leaflet is unstable .* \\(added mass\\): dt omega = 0.75 here"
+  "the time step is 3 x its stability limit, the added mass criterion's"
   ${OUT}/light_leaflet_3x ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet_3x --set membrane.density=150.0
   --set numerics.beyond_limits=true --set numerics.dt_factor=3)
 add_test(NAME failure_light_leaflet_blows_up COMMAND ${EXPECT} 3 "leaflet blow-up: a leaflet particle moves at .* m/s, faster than the sound speed"

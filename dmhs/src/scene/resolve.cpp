@@ -376,34 +376,6 @@ ResolvedScene resolve(const Scene& scene) {
                                  d.cfl_acoustic, cfl_verlet, cfl_verlet));
   d.dt_acoustic = d.cfl_acoustic * d.h / (d.sound_speed + d.u_max);
 
-  // The other limits (Morris, Fox & Zhu 1997), and for the explicit density diffusion
-  // 80 % of the forward-Euler bound dt <= 2 / (D lambda_max) of the lattice Laplacian
-  // (for delta = 1, Wendland C2 at 2.6 dx: 0.25 h / c0), times (s^2 + s) / 2 for the
-  // diffusion advanced in s Runge-Kutta-Legendre stages (sph/rkl_stages.hpp). Where
-  // the forward-Euler bound is below the other limits, s is the fewest stages that
-  // lift it to them, but at most kMaxDerivedDiffusionStages = 2: every stage is one
-  // more sweep of the diffusion alone (the whole step costs one sweep each of
-  // continuity and momentum and the rest), and what limits s is accuracy, not cost.
-  // The diffusion's job is to damp the lattice-scale density modes; per unit time
-  // a mode z = dt D lambda is damped by -ln|P_s(1 - w_1 z)| / dt. Over the upper
-  // spectrum (dt_FE D lambda >= 1, dt_FE the forward-Euler limit) the weakest damping
-  // is, in units of 1 / dt_FE:
-  // forward Euler 0.51 (at its top mode), s = 2 at 3 dt_FE 0.23 (|P_2| = 0.5 at
-  // x = 0), s = 3 at 6 dt_FE 0.13 (|P_3| = 0.45 at x = +-0.45), s = 4 at 6.4 dt_FE
-  // 0.13. Measured, Womersley from rest (98 across, cell Reynolds number 139, 2
-  // cycles): forward Euler wall-shear amplitude +0.10 %, profiles <= 0.35 %; s = 2
-  // +0.34 %, <= 0.36 % (3.0x faster); s = 3 +4.6 %, 1.8 %; s = 4 +5.5 %, 2.0 % -- the
-  // weaker damping acts like a smaller delta (delta 0.3 forward Euler: +5.3 %).
-  d.dt_viscous = num.cfl_viscous * d.h * d.h / d.nu;
-  d.dt_force = d.max_acceleration > 0 ? num.cfl_force * std::sqrt(d.h / d.max_acceleration) : kInf;
-  const double dt_diffusion_euler = diffusivity > 0 ? 1.6 / (diffusivity * d.laplacian_eigenvalue) : kInf;
-  const double dt_other = std::min({d.dt_acoustic, d.dt_viscous, d.dt_force});
-  d.diffusion_stages = num.diffusion_stages ? *num.diffusion_stages
-                       : dt_diffusion_euler < dt_other
-                           ? std::min(Rkl1::stages_for(dt_other / dt_diffusion_euler), kMaxDerivedDiffusionStages)
-                           : 1;
-  d.dt_diffusion = dt_diffusion_euler * Rkl1{d.diffusion_stages}.gain();
-
   // The explicit fluid-leaflet coupling (added mass). A leaflet of mass m_s = rho_s d
   // per area pushed by delta into the fluid meets a pressure ~ rho_f c0^2 delta / dx
   // from the particles within reach (the fluid's lattice-scale acoustic stiffness): a
@@ -422,6 +394,36 @@ ResolvedScene resolve(const Scene& scene) {
     const double m_s = resolve_membrane(s, d.dx, d.dt_acoustic, d.u_max).mass_per_length;  // [kg/m^2]
     d.dt_added_mass = kAddedMassStepFactor * std::sqrt(d.dx * m_s / s.fluid.density) / d.sound_speed;
   }
+
+  // The other limits (Morris, Fox & Zhu 1997), and for the explicit density diffusion
+  // 80 % of the forward-Euler bound dt <= 2 / (D lambda_max) of the lattice Laplacian
+  // (for delta = 1, Wendland C2 at 2.6 dx: 0.25 h / c0), times (s^2 + s) / 2 for the
+  // diffusion advanced in s Runge-Kutta-Legendre stages (sph/rkl_stages.hpp). Where
+  // the forward-Euler bound is below the other limits (added mass included), s is the
+  // fewest stages that lift it to them, but at most kMaxDerivedDiffusionStages = 2:
+  // every stage is one more sweep of the diffusion alone (the whole step costs one
+  // sweep each of continuity and momentum and the rest), and what limits s is
+  // accuracy, not cost.
+  // The diffusion's job is to damp the lattice-scale density modes; per unit time
+  // a mode z = dt D lambda is damped by -ln|P_s(1 - w_1 z)| / dt. Over the upper
+  // spectrum (dt_FE D lambda >= 1, dt_FE the forward-Euler limit) the weakest damping
+  // is, in units of 1 / dt_FE:
+  // forward Euler 0.51 (at its top mode), s = 2 at 3 dt_FE 0.23 (|P_2| = 0.5 at
+  // x = 0), s = 3 at 6 dt_FE 0.13 (|P_3| = 0.45 at x = +-0.45), s = 4 at 6.4 dt_FE
+  // 0.13. Measured, Womersley from rest (98 across, cell Reynolds number 139, 2
+  // cycles): forward Euler wall-shear amplitude +0.10 %, profiles <= 0.35 %; s = 2
+  // +0.34 %, <= 0.36 % (3.0x faster); s = 3 +4.6 %, 1.8 %; s = 4 +5.5 %, 2.0 % -- the
+  // weaker damping acts like a smaller delta (delta 0.3 forward Euler: +5.3 %).
+  d.dt_viscous = num.cfl_viscous * d.h * d.h / d.nu;
+  d.dt_force = d.max_acceleration > 0 ? num.cfl_force * std::sqrt(d.h / d.max_acceleration) : kInf;
+  const double dt_diffusion_euler = diffusivity > 0 ? 1.6 / (diffusivity * d.laplacian_eigenvalue) : kInf;
+  const double dt_other = std::min({d.dt_acoustic, d.dt_viscous, d.dt_force, d.dt_added_mass});
+  d.diffusion_stages = num.diffusion_stages ? *num.diffusion_stages
+                       : dt_diffusion_euler < dt_other
+                           ? std::min(Rkl1::stages_for(dt_other / dt_diffusion_euler), kMaxDerivedDiffusionStages)
+                           : 1;
+  d.dt_diffusion = dt_diffusion_euler * Rkl1{d.diffusion_stages}.gain();
+
   d.dt_limit = std::min({d.dt_acoustic, d.dt_viscous, d.dt_force, d.dt_diffusion, d.dt_added_mass});
   d.dt_limited_by = d.dt_limit == d.dt_acoustic    ? "acoustic"
                     : d.dt_limit == d.dt_viscous   ? "viscous"
