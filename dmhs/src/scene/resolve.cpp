@@ -133,8 +133,9 @@ void resolve_valve(const Scene& s, DerivedParameters& d) {
 // The leaflet chain: bead spacing from the particle spacing, stiffness from the
 // scene's input through EA = 2 k_b l, EI = 2 k_a l (membrane/chain_stiffness.hpp),
 // and the chain's own stability limit (its stiffest bead: membrane::stable_time_step,
-// with a factor 1/2) with the chain steps one fluid step of dt needs.
-MembraneDerived resolve_membrane(const Scene& s, double dx, double dt, double u_max) {
+// with a factor 1/2); the chain steps per fluid step follow once dt is known
+// (chain_substeps).
+MembraneDerived resolve_membrane(const Scene& s, double dx, double u_max) {
   using namespace membrane;
   const MembraneSpec& m = s.membrane;
   MembraneDerived r;
@@ -185,12 +186,16 @@ MembraneDerived resolve_membrane(const Scene& s, double dx, double dt, double u_
   // The contact spring's own step limit 2 / omega, omega^2 = 2 k_c / M (with the same
   // factor 1/2), where it is tighter than the chain's.
   r.dt_limit = std::min(r.dt_limit, 0.5 * 2.0 / std::sqrt(2.0 * r.contact_stiffness / bead_mass));
-  r.substeps = std::max(1, static_cast<int>(std::ceil(dt / r.dt_limit - 1e-9)));
   r.damping_beta = 2.0 * 0.5 / r.omega_max;  // zeta = 1/2 on the fastest mode
   r.bond_damping = 2.0 * r.k_bond * r.damping_beta;
   r.hinge_damping = 2.0 * r.k_hinge * r.damping_beta;
-  r.step_limited_by = r.substeps > 1 ? "chain" : "fluid";
   return r;
+}
+
+// The chain steps one fluid step of dt needs.
+void chain_substeps(MembraneDerived& r, double dt) {
+  r.substeps = std::max(1, static_cast<int>(std::ceil(dt / r.dt_limit - 1e-9)));
+  r.step_limited_by = r.substeps > 1 ? "chain" : "fluid";
 }
 
 }  // namespace
@@ -389,9 +394,11 @@ ResolvedScene resolve(const Scene& scene) {
   // (as dt^2), from about a quarter of its Verlet bound dt omega = 2 (the leaflet's
   // wall layers and both faces add to the stiffness). The limit is half the lowest
   // failure: dt <= 0.25 / omega.
+  const bool flexible_leaflets = s.geometry == GeometryKind::valve && s.membrane.model == MembraneModel::mass_spring;
   d.dt_added_mass = kInf;
-  if (s.geometry == GeometryKind::valve && s.membrane.model == MembraneModel::mass_spring) {
-    const double m_s = resolve_membrane(s, d.dx, d.dt_acoustic, d.u_max).mass_per_length;  // [kg/m^2]
+  if (flexible_leaflets) {
+    d.membrane = resolve_membrane(s, d.dx, d.u_max);
+    const double m_s = d.membrane.mass_per_length;  // [kg/m^2]
     d.dt_added_mass = kAddedMassStepFactor * std::sqrt(d.dx * m_s / s.fluid.density) / d.sound_speed;
   }
 
@@ -449,8 +456,7 @@ ResolvedScene resolve(const Scene& scene) {
   // to 0.29 %, the scaled one kept 0.020 %).
   const double dt_ref = 0.25 * d.h / (d.sound_speed + d.u_max);
   d.transport_pressure = d.transport_factor * s.fluid.density * d.sound_speed * d.sound_speed * (dt_ref / d.dt);
-  if (s.geometry == GeometryKind::valve && s.membrane.model == MembraneModel::mass_spring)
-    d.membrane = resolve_membrane(s, d.dx, d.dt, d.u_max);
+  if (flexible_leaflets) chain_substeps(d.membrane, d.dt);
   d.steps = static_cast<long long>(std::ceil(s.run.end_time / d.dt - 1e-9));
   d.cost_particle_steps = static_cast<double>(d.steps) * static_cast<double>(d.n_fluid + d.n_wall);
   d.probe_interval = s.output.probe_interval > 0 ? s.output.probe_interval : s.run.end_time / 1000.0;

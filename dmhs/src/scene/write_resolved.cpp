@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "scene/resolved_scene.hpp"
+#include "sph/rkl_stages.hpp"
 
 namespace dmhs {
 
@@ -226,7 +227,7 @@ std::string describe(const ResolvedScene& rs) {
                    d.dt_acoustic, d.dt_viscous, finite(d.dt_force), finite(d.dt_diffusion),
                    d.diffusion_stages > 1
                        ? fmt::format(" ({} Runge-Kutta-Legendre stages: {:g} x the forward-Euler bound)",
-                                     d.diffusion_stages, 0.5 * (d.diffusion_stages * d.diffusion_stages + d.diffusion_stages))
+                                     d.diffusion_stages, Rkl1{d.diffusion_stages}.gain())
                        : std::string()));
   if (!std::isinf(d.dt_added_mass))
     line(fmt::format("                  added mass (explicit leaflet coupling) {:.4g} s = {:g} sqrt(dx rho_s d / "
