@@ -80,12 +80,18 @@ class Continuity final : public PhysicsTerm {
     // Scratch shared with the other terms: V (n doubles), then the moments T_i (5 n).
     static_assert(sizeof(FourthMoment) == 5 * sizeof(double) && std::is_trivially_copyable_v<FourthMoment>);
     // With the diffusion in Runge-Kutta-Legendre stages (split) three more: L rho from
-    // the sweep, then the stage values Y.
+    // the sweep, then the stage values Y; and behind them the pair weight F of every
+    // handled fluid-fluid entry of the list (0 in the skin), which the stages' sweeps
+    // of the same pairs read instead of recomputing distance, kernel and normalisation
+    // (a 1/16 margin over the entries, so that the buffer seldom grows as the list
+    // does).
     const bool split = Diffuse && stages_ > 1;
     const std::size_t per_particle = (Normalize ? 6 : 1) + (split ? 3 : 0);
+    const std::size_t entries = split ? nl.pairs() : 0;
     double* scratch = nullptr;
-    if constexpr (Normalize || Diffuse) scratch = ctx.scratch_doubles(own_scratch_, per_particle * n);
+    if constexpr (Normalize || Diffuse) scratch = ctx.scratch_doubles(own_scratch_, per_particle * n + entries + entries / 16);
     double* Lrho = split ? scratch + (Normalize ? 6 : 1) * n : nullptr;
+    double* pair_F_of_entry = split ? scratch + per_particle * n : nullptr;
     if (split) {
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) Lrho[i] = 0.0;
@@ -115,29 +121,34 @@ class Continuity final : public PhysicsTerm {
         if constexpr (Normalize) return F0 * pair_scalar_normalisation(Axxi + Axx[j], Ayyi + Ayy[j]);
         return F0;
       };
-      for_each_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
-                          [&](std::uint32_t j, double dx, double dy, double r2) {
-                            double F0;
-                            const double F = pair_F(j, r2, F0);
-                            const double wr = F * ((wxi - wx[j]) * dx + (wyi - wy[j]) * dy);
-                            drho_i += m[j] * wr;
-                            drho[j] += mi * wr;
-                            if constexpr (Diffuse) {  // density diffusion, D = delta h c0
-                              const double dr = two_D * (rhoi - rho[j]) * F;
-                              if (split) {
-                                Lrho_i += V[j] * dr;
-                                Lrho[j] -= Vi * dr;
-                              } else {
-                                drho_i += V[j] * dr;
-                                drho[j] -= Vi * dr;
-                              }
-                            }
-                            if constexpr (Normalize) {
-                              const double F_r2 = -F0 / r2;
-                              T_i.add_scaled(V[j] * F_r2, dx, dy);
-                              T[j].add_scaled(Vi * F_r2, dx, dy);
-                            }
-                          });
+      for_each_entry_in_segment(
+          ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
+          [&](std::uint32_t k, std::uint32_t j, double dx, double dy, double r2) {
+            double F0;
+            const double F = pair_F(j, r2, F0);
+            if (split) pair_F_of_entry[k] = F;
+            const double wr = F * ((wxi - wx[j]) * dx + (wyi - wy[j]) * dy);
+            drho_i += m[j] * wr;
+            drho[j] += mi * wr;
+            if constexpr (Diffuse) {  // density diffusion, D = delta h c0
+              const double dr = two_D * (rhoi - rho[j]) * F;
+              if (split) {
+                Lrho_i += V[j] * dr;
+                Lrho[j] -= Vi * dr;
+              } else {
+                drho_i += V[j] * dr;
+                drho[j] -= Vi * dr;
+              }
+            }
+            if constexpr (Normalize) {
+              const double F_r2 = -F0 / r2;
+              T_i.add_scaled(V[j] * F_r2, dx, dy);
+              T[j].add_scaled(Vi * F_r2, dx, dy);
+            }
+          },
+          [&](std::uint32_t k) {
+            if (split) pair_F_of_entry[k] = 0.0;
+          });
       for_each_in_segment(ps, nl, i, nl.ahead_end(i), nl.wall_end(i), rc2,
                           [&](std::uint32_t j, double dx, double dy, double r2) {
                             double F0;
@@ -150,7 +161,7 @@ class Continuity final : public PhysicsTerm {
       if constexpr (Normalize) T[i] += T_i;
     });
     if constexpr (Diffuse)
-      if (split) diffusion_stages(ps, nl, ctx.dt, V, Lrho, Lrho + n, Lrho + 2 * n);
+      if (split) diffusion_stages(ps, nl, ctx.dt, V, pair_F_of_entry, Lrho, Lrho + n, Lrho + 2 * n);
     if constexpr (Normalize) {
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
@@ -166,34 +177,34 @@ class Continuity final : public PhysicsTerm {
  private:
   // The density diffusion over the step tau in s = stages_ Runge-Kutta-Legendre stages
   // (sph/rkl_stages.hpp), L the same operator as in the sweep (positions, volumes V and
-  // normalisation of this step's sweep), from Y_0 = rho and L Y_0 = Lrho (the sweep's);
-  // adds (Y_s - rho) / tau to drho, so that the integrator's rho + tau drho carries
-  // the continuity term and the diffused density. A, B: stage values.
-  void diffusion_stages(ParticleSet& ps, const NeighborList& nl, double tau, const double* V, double* L, double* A,
-                        double* B) const {
+  // normalisation of this step's sweep: its pair weights F, per list entry), from
+  // Y_0 = rho and L Y_0 = Lrho (the sweep's); adds (Y_s - rho) / tau to drho, so that
+  // the integrator's rho + tau drho carries the continuity term and the diffused
+  // density. A, B: stage values.
+  void diffusion_stages(ParticleSet& ps, const NeighborList& nl, double tau, const double* V,
+                        const double* pair_F_of_entry, double* L, double* A, double* B) const {
     const std::size_t n = ps.size();
-    const double rc2 = k_.rc * k_.rc, two_D = 2.0 * diffusivity_;
+    const double two_D = 2.0 * diffusivity_;
     const Phase* phase = ps.phase.data();
     const double* rho = ps.rho.data();
-    const double* Axx = ps.norm_xx.data();
-    const double* Ayy = ps.norm_yy.data();
+    const std::uint32_t* nbr = nl.neighbors();
     const Rkl1 rkl{stages_};
-    // L Y over the fluid-fluid pairs, each once (L is zero on walls).
+    // L Y over the fluid-fluid pairs, each once (L is zero on walls):
+    //   (L Y)_i = 2 D sum_j V_j (Y_i - Y_j) F_ij.
+    // An entry in the skin has F = 0 and adds nothing (x + 0 = x exactly).
     auto apply_L = [&](const double* Y) {
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) L[i] = 0.0;
       sweep_strips(nl, [&](std::uint32_t i) {
         if (phase[i] != Phase::fluid) return;
-        const double Yi = Y[i], Vi = V[i], Axxi = Axx[i], Ayyi = Ayy[i];
+        const double Yi = Y[i], Vi = V[i];
         double L_i = 0;
-        for_each_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
-                            [&](std::uint32_t j, double, double, double r2) {
-                              double F = k_.F(std::sqrt(r2));
-                              if constexpr (Normalize) F *= pair_scalar_normalisation(Axxi + Axx[j], Ayyi + Ayy[j]);
-                              const double dr = two_D * (Yi - Y[j]) * F;
-                              L_i += V[j] * dr;
-                              L[j] -= Vi * dr;
-                            });
+        for (std::uint32_t k = nl.begin(i); k < nl.ahead_end(i); ++k) {
+          const std::uint32_t j = nbr[k];
+          const double dr = two_D * (Yi - Y[j]) * pair_F_of_entry[k];
+          L_i += V[j] * dr;
+          L[j] -= Vi * dr;
+        }
         L[i] += L_i;
       });
     };
