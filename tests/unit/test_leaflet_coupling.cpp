@@ -306,3 +306,32 @@ TEST(LeafletCrossings, ThroughTheLeafletCountsRoundTheTipDoesNot) {
   EXPECT_FALSE(crosses_centre_line(f, 0.004, 0.002, 0.006, 0.0025, 1.0));
   EXPECT_FALSE(crosses_centre_line(f, 0.0105, 0.0005, 0.0105, -0.0005, 1.0));  // beyond the tip
 }
+
+// The crossing monitor rejects a particle without scanning the line when its distance
+// from the chord, less the band, exceeds the reach (LeafletFrame::band): that must be
+// a lower bound of the distance to the line itself, for any point, on a line bent
+// both ways.
+TEST(LeafletFrame, ChordBandBoundsTheDistanceToTheCentreLineFromBelow) {
+  LeafletFrame f;
+  std::vector<double> x, y;
+  for (int k = 0; k <= 40; ++k) {
+    const double a = 0.015 * k / 40.0;
+    x.push_back(0.02 + 0.8 * a);
+    y.push_back(0.012 - 0.6 * a + 0.0015 * std::sin(2.0 * 3.14159265358979 * a / 0.015));  // an S-bend
+  }
+  f.set_centre_line(x, y);
+  // band = the largest vertex distance from the chord: 1.5 mm of sine times cos of the
+  // chord's slope, within the sampling of the sine.
+  EXPECT_NEAR(f.band, 0.0015 * 0.8, 0.0015 * 0.01);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(0.0, 0.05), uy(-0.01, 0.03);
+  int near_band = 0;
+  for (int t = 0; t < 20000; ++t) {
+    const double px = ux(rng), py = uy(rng);
+    const double line = std::sqrt(nearest_on_centre_line(f, px, py).distance2);
+    const double bound = f.distance_to_chord(px, py) - f.band;
+    ASSERT_LE(bound, line * (1 + 1e-12) + 1e-15) << "at (" << px << ", " << py << ")";
+    near_band += bound > 0.9 * line && line > 0.001;
+  }
+  EXPECT_GT(near_band, 0) << "the bound is never close: the test does not probe it";
+}

@@ -36,6 +36,12 @@ struct LeafletFrame {
   bool cut_through = false;  // fluid-fluid pairs across the centre line are cut
   // Bounding box of the centre line [m] (curved lines; set by set_centre_line).
   double xmin = 0, xmax = 0, ymin = 0, ymax = 0;
+  // The chord from the first point to the last (unit vector cx, cy, length chord [m])
+  // and the band half-width around it that holds the whole line [m]: every point of
+  // the line is within `band` of the chord segment (the distance to a segment is
+  // convex, so its largest value on a polyline is at a vertex), hence a point at
+  // distance D from the chord is at least D - band from the line.
+  double cx = 1, cy = 0, chord = 0, band = 0;
 
   /// Make the frame curved with the given centre line (at least two points).
   void set_centre_line(std::vector<double> x, std::vector<double> y) {
@@ -45,6 +51,17 @@ struct LeafletFrame {
     xmax = *std::max_element(px.begin(), px.end());
     ymin = *std::min_element(py.begin(), py.end());
     ymax = *std::max_element(py.begin(), py.end());
+    chord = std::hypot(px.back() - px[0], py.back() - py[0]);
+    cx = chord > 0 ? (px.back() - px[0]) / chord : 1.0;
+    cy = chord > 0 ? (py.back() - py[0]) / chord : 0.0;
+    band = 0;
+    for (std::size_t k = 0; k < px.size(); ++k) band = std::max(band, distance_to_chord(px[k], py[k]));
+  }
+  /// Distance from (x, y) (x unwrapped next to the line) to the chord segment [m].
+  double distance_to_chord(double x, double y) const {
+    const double qx = x - px[0], qy = y - py[0];
+    const double a = std::clamp(qx * cx + qy * cy, 0.0, chord);
+    return std::hypot(qx - a * cx, qy - a * cy);
   }
 };
 
