@@ -174,7 +174,7 @@ TEST(LeafletCoupling, CopiesKeepTheirOffsetAlongTheNormalOfABentChain) {
     st[n + i] = R - R * std::cos(phi);
   }
   coupling.set_state(st);
-  coupling.place_copies(ps, 0.0);
+  coupling.place_copies(ps);
   // Copy k sits halfway between beads k/2 and k/2 + 1: on the chord of the circle of
   // radius R -+ s, at (R -+ s) cos(phi/2), phi = l/R, when both bead normals are exact
   // (interior beads: the central difference of a circular arc is its tangent); the

@@ -182,7 +182,7 @@ void Simulation::step(double dt) {
   if (leaflets_) {
     leaflets_->kick(half);
     leaflets_->advance(dt);
-    leaflets_->place_copies(ps_, dt);
+    leaflets_->place_copies(ps_);
   }
   t_ += dt;
   ++step_;

@@ -150,7 +150,7 @@ void LeafletCoupling::advance(double dt) {
   }
 }
 
-void LeafletCoupling::place_copies(ParticleSet& ps, double dt) const {
+void LeafletCoupling::place_copies(ParticleSet& ps) const {
   std::vector<BeadNormals> normals;
   for (const auto& c : chains_) normals.push_back(bead_normals(c));
   const std::size_t n = ps.size();
@@ -170,14 +170,19 @@ void LeafletCoupling::place_copies(ParticleSet& ps, double dt) const {
     if (x < 0) x += L;
     ps.x[q] = x;
     ps.y[q] = w0 * (c.y[i] + s * N.ny[i]) + w1 * (c.y[j] + s * N.ny[j]);
-    // Bead velocity predicted to the end of the step (the fluid's half kick to come);
-    // fixed beads do not move. The wall acceleration (bx, by) stays zero: the bead's
-    // acceleration in the ghost pressure made a leaflet lighter than the fluid it
-    // displaces unstable (the explicit added-mass instability, see the header).
+    // The bead's velocity as the chain steps left it, without the fluid's half kick
+    // still to come; fixed beads do not move. Predicting that kick (V + dt/2 F / M,
+    // until session 27) fed the fluid's force on a bead back into the wall velocity
+    // the fluid sees within the same step, a loop whose gain grows as dt / M: at 100
+    // across it drove the hard valve's half-mass tip beads (fluid speed next to a tip
+    // 2 ms from rest 0.52 m/s at dt = 6.04e-6 s, 0.08 at 2.0e-6 s; with the bead
+    // velocity alone 0.10 at 6.04e-6 s; scene/resolve.cpp). The wall acceleration
+    // (bx, by) stays zero for the same reason: the bead's acceleration in the ghost
+    // pressure made a leaflet lighter than the fluid it displaces unstable (the
+    // explicit added-mass instability, see the header).
     auto vel = [&](std::size_t b, bool ycomp) {
       if (c.fixed[b]) return 0.0;
-      const double v = ycomp ? c.vy[b] : c.vx[b], f = ycomp ? ffy_[k][b] : ffx_[k][b];
-      return v + 0.5 * dt * f / c.mass[b];
+      return ycomp ? c.vy[b] : c.vx[b];
     };
     ps.vx[q] = w0 * (vel(i, false) + s * N.dnx[i]) + w1 * (vel(j, false) + s * N.dnx[j]);
     ps.vy[q] = w0 * (vel(i, true) + s * N.dny[i]) + w1 * (vel(j, true) + s * N.dny[j]);

@@ -65,10 +65,10 @@ class LeafletCoupling {
   void kick(double h);
   /// Internal and contact forces over dt in `substeps` velocity-Verlet steps.
   void advance(double dt);
-  /// Positions and velocities (vx, vy: the end-of-step prediction V + dt/2 F_fluid / M)
-  /// of every copy from its beads (bx, by, the wall acceleration, zero); wall
-  /// particles' wx, wy are set by the wall term from vx, vy.
-  void place_copies(ParticleSet& ps, double dt) const;
+  /// Positions and velocities (vx, vy: the beads' velocities after advance(), before
+  /// the closing half kick) of every copy from its beads (bx, by, the wall
+  /// acceleration, zero); wall particles' wx, wy are set by the wall term from vx, vy.
+  void place_copies(ParticleSet& ps) const;
   /// Sum the fluid's force on the copies (ax, ay times the copy's mass) onto the beads.
   void gather_fluid_forces(const ParticleSet& ps);
 
