@@ -433,9 +433,11 @@ ResolvedScene resolve(const Scene& scene) {
   // 6.04e-6. Fluid went into the tips at t = 0.012 s (6.04e-6 s, 3 runs of 4) and
   // 0.054 s (5e-6 s); without the transport velocity the tip speeds stay near 0.1 m/s
   // but the density next to a tip left its 3 % band at 0.072 s. At the forward-Euler
-  // step the hard valve ran a whole cycle (session 23). The intermediate valve ran a
-  // cycle at 6.04e-6 s; the rule is kept for all flexible leaflets until the tip's
-  // response to the step is understood.
+  // step the hard valve ran a whole cycle (session 23). The cause was the copies'
+  // velocity prediction V + dt/2 F / M (membrane/leaflet_coupling.cpp, removed): 0.10
+  // m/s at 6.04e-6 s without it, and the hard valve then ran 0.15 s at the two-stage
+  // step. The rule stays for all flexible leaflets until a two-cycle run at 100 across
+  // confirms the longer step.
   const int max_stages = flexible_leaflets ? 1 : kMaxDerivedDiffusionStages;
   d.dt_viscous = num.cfl_viscous * d.h * d.h / d.nu;
   d.dt_force = d.max_acceleration > 0 ? num.cfl_force * std::sqrt(d.h / d.max_acceleration) : kInf;
