@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "integrator/leaflet_crossings.hpp"
@@ -317,7 +318,7 @@ TEST(LeafletFrame, ChordBandBoundsTheDistanceToTheCentreLineFromBelow) {
   for (int k = 0; k <= 40; ++k) {
     const double a = 0.015 * k / 40.0;
     x.push_back(0.02 + 0.8 * a);
-    y.push_back(0.012 - 0.6 * a + 0.0015 * std::sin(2.0 * 3.14159265358979 * a / 0.015));  // an S-bend
+    y.push_back(0.012 - 0.6 * a + 0.0015 * std::sin(2.0 * std::numbers::pi * a / 0.015));  // an S-bend
   }
   f.set_centre_line(x, y);
   // band = the largest vertex distance from the chord: 1.5 mm of sine times cos of the
