@@ -96,17 +96,17 @@ void NeighborList::build(const ParticleSet& ps) {
   };
 
   // Handler of a fluid-fluid pair (strip_sweep.hpp): the lower index within a strip,
-  // else the particle whose strip is the other's left neighbour.
+  // else the particle whose strip is the other's left neighbour. i in strip si, j in
+  // strip sj (the strip of j's cell, found once per cell by visit below).
   const int S = strips_;
   auto strip = [&](std::size_t k) { return std::min(grid_.cx(ps.x[k]), S - 1); };
-  auto handles = [&](std::size_t i, std::uint32_t j) {
-    const int si = strip(i), sj = strip(j);
+  auto handles = [S](std::size_t i, int si, std::uint32_t j, int sj) {
     if (si == sj) return j > i;
     return sj == (si + 1) % S;
   };
 
-  // Visit the 3x3 block of cells around particle i, x periodic; call f(j) for each
-  // candidate within the search radius. A fluid particle's half row (full_rows_ off)
+  // Visit the 3x3 block of cells around particle i, x periodic; call f(j, sj) for each
+  // candidate j within the search radius, sj the strip of j's cell. A fluid particle's half row (full_rows_ off)
   // keeps only the fluid it handles and its walls: a cell without walls none of whose
   // particles i handles is skipped unread -- one of a lower index range in i's strip
   // (the set sorted by cell), or one in a strip other than i's and the next (about
@@ -115,7 +115,7 @@ void NeighborList::build(const ParticleSet& ps) {
     const int cxi = grid_.cx(ps.x[i]), cyi = grid_.cy(ps.y[i]);
     const bool wall_i = ps.phase[i] == Phase::wall;
     const bool half_row = !wall_i && !full_rows_;
-    const int si = half_row ? strip(i) : 0;
+    const int si = strip(i);
     const double face_i = ps.face(i);
     const int nx = ncx >= 3 ? 3 : ncx;
     for (int oy = -1; oy <= 1; ++oy) {
@@ -125,8 +125,8 @@ void NeighborList::build(const ParticleSet& ps) {
         const int ox = ncx >= 3 ? k - 1 : k - cxi;
         const int cxj = ((cxi + ox) % ncx + ncx) % ncx;
         const std::uint32_t c = static_cast<std::uint32_t>(cxj * ncy + cyj);
+        const int sj = std::min(cxj, S - 1);
         if (half_row && !cell_has_wall_[c]) {
-          const int sj = std::min(cxj, S - 1);
           if (sj == si ? sorted_ && cell_start_[c + 1] <= i + 1 : sj != (si + 1) % S) continue;
         }
         for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
@@ -146,7 +146,7 @@ void NeighborList::build(const ParticleSet& ps) {
           }
           // Fluid on the two sides of a thin flexible leaflet do not see each other.
           if (cut_through_ && !wall_i && ps.phase[j] == Phase::fluid && cut_by_leaflet(ps.x[i], ps.y[i], dx, dy)) continue;
-          f(j);
+          f(j, sj);
         }
       }
     }
@@ -189,8 +189,9 @@ void NeighborList::build(const ParticleSet& ps) {
       // block's rows and the next block's region touched, half a list per thread.
       for (std::size_t i = a; i < b; ++i) {
         const bool fluid_i = ps.phase[i] == Phase::fluid;
-        visit(i, [&](std::uint32_t j) {
-          if (!fluid_i || full_rows_ || ps.phase[j] != Phase::fluid || handles(i, j)) ++c;
+        const int si = strip(i);
+        visit(i, [&](std::uint32_t j, int sj) {
+          if (!fluid_i || full_rows_ || ps.phase[j] != Phase::fluid || handles(i, si, j, sj)) ++c;
         });
       }
       block_size_[t] = c;
@@ -222,9 +223,10 @@ void NeighborList::build(const ParticleSet& ps) {
         if (ps.phase[i] == Phase::fluid) {
           walls.clear();
           behind.clear();
-          visit(i, [&](std::uint32_t j) {
+          const int si = strip(i);
+          visit(i, [&](std::uint32_t j, int sj) {
             if (ps.phase[j] != Phase::fluid) walls.push_back(j);
-            else if (handles(i, j)) put(j);
+            else if (handles(i, si, j, sj)) put(j);
             else if (full_rows_) behind.push_back(j);
           });
           if (pos - before > kMaxSegment || walls.size() > kMaxSegment) {
@@ -236,7 +238,7 @@ void NeighborList::build(const ParticleSet& ps) {
           for (const std::uint32_t j : walls) put(j);
           for (const std::uint32_t j : behind) put(j);
         } else {
-          visit(i, put);
+          visit(i, [&](std::uint32_t j, int) { put(j); });
           ahead_len_[i] = wall_len_[i] = 0;
         }
         offsets_[i + 1] = static_cast<std::uint32_t>(pos - before);
