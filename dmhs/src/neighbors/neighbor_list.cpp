@@ -106,16 +106,17 @@ void NeighborList::build(const ParticleSet& ps) {
   };
 
   // Visit the 3x3 block of cells around particle i, x periodic; call f(j, sj) for each
-  // candidate j within the search radius, sj the strip of j's cell. A fluid particle's half row (full_rows_ off)
-  // keeps only the fluid it handles and its walls: a cell without walls none of whose
-  // particles i handles is skipped unread -- one of a lower index range in i's strip
-  // (the set sorted by cell), or one in a strip other than i's and the next (about
-  // half of the 3x3 block; the rows come out the same, entry for entry).
+  // candidate j within the search radius, sj the strip of j's cell. A fluid particle's
+  // half row (full_rows_ off) keeps only the fluid it handles and its walls: a cell
+  // without walls none of whose particles i handles is skipped unread -- one of a lower
+  // index range in i's strip (the set sorted by cell), or one in a strip other than
+  // i's and the next (about half of the 3x3 block; the rows come out the same, entry
+  // for entry).
   auto visit = [&](std::size_t i, auto&& f) {
     const int cxi = grid_.cx(ps.x[i]), cyi = grid_.cy(ps.y[i]);
     const bool wall_i = ps.phase[i] == Phase::wall;
     const bool half_row = !wall_i && !full_rows_;
-    const int si = strip(i);
+    const int si = half_row ? strip(i) : 0;
     const double face_i = ps.face(i);
     const int nx = ncx >= 3 ? 3 : ncx;
     for (int oy = -1; oy <= 1; ++oy) {
