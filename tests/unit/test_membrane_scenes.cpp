@@ -53,8 +53,10 @@ TEST(MembraneScenes, HardMembraneSubCyclesItsChainAndReportsIt) {
   // At the scenes' own numerics (c0 = 20 m/s) the chain's limit (half of 2 / omega_max,
   // omega_max^2 = 8 k_b / M with Gershgorin's bound) is below the fluid step: the chain
   // is sub-cycled, with the fewest sub-steps that respect its limit, and says so. The
-  // limit scales as 1 / sqrt(k_b) at the same bead mass, so the hard chain (95 times
-  // the soft one's rigidity) takes sqrt(95) = 9.7 times as many.
+  // limit scales as 1 / sqrt(k_b) at the same bead mass (the hard chain has 95 times
+  // the soft one's rigidity: sqrt(95) = 9.7 times the sub-steps where both are
+  // limited by their chains; at the forward-Euler diffusion step of flexible scenes
+  // the soft chain needs none).
   const ResolvedScene hard = load("valve_hard.toml");
   const ResolvedScene soft = load("valve_soft.toml");
   for (const ResolvedScene* rs : {&hard, &soft}) {
@@ -71,16 +73,17 @@ TEST(MembraneScenes, HardMembraneSubCyclesItsChainAndReportsIt) {
   ASSERT_NEAR(hard.derived.membrane.mass_per_length / soft.derived.membrane.mass_per_length, 1.0, 1e-12);
   EXPECT_NEAR(soft.derived.membrane.dt_limit / hard.derived.membrane.dt_limit,
               std::sqrt(hard.derived.membrane.k_bond / soft.derived.membrane.k_bond), 1e-9);
-  EXPECT_GT(hard.derived.membrane.substeps, 5 * soft.derived.membrane.substeps);
+  EXPECT_GT(hard.derived.membrane.substeps, soft.derived.membrane.substeps);
 }
 
 TEST(MembraneScenes, ExplicitCouplingLimitsTheStepOfALightLeaflet) {
   // The explicit fluid-leaflet coupling's step (added mass, scene/resolve.cpp):
   // dt omega <= 0.25 with omega = c0 sqrt(rho_f / (dx rho_s d)). A quarter of the
-  // leaflet mass halves it; for a light leaflet it is the active limit; a rigid valve
-  // has none.
-  const ResolvedScene heavy = load("valve_hard.toml", {"membrane.density=1000.0"});
-  const ResolvedScene light = load("valve_hard.toml", {"membrane.density=250.0"});
+  // leaflet mass halves it; for a light leaflet (here a seventh of the blood's
+  // density) it is below the forward-Euler diffusion step and the active limit; a
+  // rigid valve has none.
+  const ResolvedScene heavy = load("valve_hard.toml", {"membrane.density=600.0"});
+  const ResolvedScene light = load("valve_hard.toml", {"membrane.density=150.0"});
   EXPECT_NEAR(light.derived.dt_added_mass / heavy.derived.dt_added_mass, 0.5, 1e-12);
   const DerivedParameters& d = light.derived;
   const double omega = d.sound_speed * std::sqrt(light.scene.fluid.density / (d.dx * d.membrane.mass_per_length));

@@ -407,7 +407,8 @@ ResolvedScene resolve(const Scene& scene) {
   // (for delta = 1, Wendland C2 at 2.6 dx: 0.25 h / c0), times (s^2 + s) / 2 for the
   // diffusion advanced in s Runge-Kutta-Legendre stages (sph/rkl_stages.hpp). Where
   // the forward-Euler bound is below the other limits (added mass included), s is the
-  // fewest stages that lift it to them, but at most kMaxDerivedDiffusionStages = 2:
+  // fewest stages that lift it to them, but at most kMaxDerivedDiffusionStages = 2
+  // (1 with flexible leaflets, below):
   // every stage is one more sweep of the diffusion alone (the whole step costs one
   // sweep each of continuity and momentum and the rest), and what limits s is
   // accuracy, not cost.
@@ -421,22 +422,26 @@ ResolvedScene resolve(const Scene& scene) {
   // cycles): forward Euler wall-shear amplitude +0.10 %, profiles <= 0.35 %; s = 2
   // +0.34 %, <= 0.36 % (3.0x faster); s = 3 +4.6 %, 1.8 %; s = 4 +5.5 %, 2.0 % -- the
   // weaker damping acts like a smaller delta (delta 0.3 forward Euler: +5.3 %).
-  // Flexible leaflets take the same step. Between sessions 27 and 28 they were held at
-  // the forward-Euler step: at 100 across the two-stage step drove the hard valve's
-  // tips (the fluid's largest speed, next to a tip, 2 ms from rest: 0.08 m/s at
-  // 2.0e-6 s, 0.47 at 4.0e-6, 0.52 at 6.04e-6; fluid into a tip at t = 0.012 s). The
-  // cause was the copies' velocity prediction V + dt/2 F / M (removed from
-  // membrane/leaflet_coupling.cpp), a loop of gain ~ dt / M strongest at the half-mass
-  // tip bead: without it 0.10 m/s at 6.04e-6 s, and the hard valve at 100 across ran
-  // two whole cycles at the two-stage step (331 200 steps, 0 crossings; opens to
-  // 0.264 x 2Z, closes to -0.004 x 2Z in contact, not reversed).
+  // With flexible leaflets the diffusion stays in one forward-Euler stage. At 100
+  // across the two-stage step drove the hard valve's tips (the fluid's largest speed,
+  // next to a tip, 2 ms from rest: 0.08 m/s at 2.0e-6 s, 0.47 at 4.0e-6, 0.52 at
+  // 6.04e-6; fluid into a tip at t = 0.012 s). The cause was the copies' velocity
+  // prediction V + dt/2 F / M (removed from membrane/leaflet_coupling.cpp), a loop of
+  // gain ~ dt / M strongest at the half-mass tip bead: without it 0.10 m/s at 6.04e-6
+  // s, and the hard valve at 100 across ran two whole cycles at the two-stage step
+  // (session 28: 331 200 steps, 0 crossings; opens to 0.264 x 2Z, closes in contact,
+  // not reversed). But the intermediate valve at 100 across at that step stopped at
+  // its first closure (t = 0.412 s: density 3.1 % above rho0 on the axis between the
+  // closing tips, 0.39 mm apart), so the rule stays until the intermediate and soft
+  // valves run their two cycles at 100 across at the longer step.
+  const int max_stages = flexible_leaflets ? 1 : kMaxDerivedDiffusionStages;
   d.dt_viscous = num.cfl_viscous * d.h * d.h / d.nu;
   d.dt_force = d.max_acceleration > 0 ? num.cfl_force * std::sqrt(d.h / d.max_acceleration) : kInf;
   const double dt_diffusion_euler = diffusivity > 0 ? 1.6 / (diffusivity * d.laplacian_eigenvalue) : kInf;
   const double dt_other = std::min({d.dt_acoustic, d.dt_viscous, d.dt_force, d.dt_added_mass});
   d.diffusion_stages = num.diffusion_stages ? *num.diffusion_stages
                        : dt_diffusion_euler < dt_other
-                           ? std::min(Rkl1::stages_for(dt_other / dt_diffusion_euler), kMaxDerivedDiffusionStages)
+                           ? std::min(Rkl1::stages_for(dt_other / dt_diffusion_euler), max_stages)
                            : 1;
   d.dt_diffusion = dt_diffusion_euler * Rkl1{d.diffusion_stages}.gain();
 
