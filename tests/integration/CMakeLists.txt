@@ -32,13 +32,15 @@ add_test(NAME cli_unstable_scene_diagnosed COMMAND ${EXPECT} 3 "sound speed too 
   --set numerics.sound_speed=6.25e-7 --set run.end_time=1.0)
 # Failure modes of the stability map (issue 8), each a small scene that must stop with
 # the right diagnosis. The explicit fluid-leaflet coupling limits the step (added
-# mass: dt omega <= 0.25, omega = c0 sqrt(rho_f / (dx rho_s d)); runs failed from 0.48,
-# scene/resolve.cpp): a light leaflet (150 kg/m^3) runs at its derived step and fails
-# at 3 x it (dt omega = 0.75; density deviation at step 99) with that criterion
-# named. Forced past it (beyond_limits) to the step derived for rho_s = rho_f
-# (5.42e-5 s): a 1 kg/m^3 leaflet (dt omega = 8) blows up at once (faster than sound at step 10); at
-# 100 kg/m^3 (dt omega = 0.81) the fluid fails first (density deviation at step 60)
-# with the leaflets named as the cause.
+# mass: dt omega <= 0.25, omega = c0 sqrt(2 rho_f / (dx rho_s d)), the two leaflets'
+# relative mode; runs failed from 0.34, scene/resolve.cpp): a light leaflet
+# (150 kg/m^3) runs at its derived step and fails at 3 x it (dt omega = 0.75) with
+# that criterion named. Forced past it (beyond_limits) to dt = 5.42e-5 s: a 1 kg/m^3
+# leaflet (dt omega = 11.3) blows up at once (faster than sound at step 10); at
+# 30 kg/m^3 (dt omega = 2.1) the fluid fails first (density deviation at step 20)
+# with the leaflets named as the cause (at 100 kg/m^3, dt omega = 1.15, the leaflets
+# are no longer named since the tip caps lost their lever, session 29: the fluid
+# fails at step 70 with the leaflets below twice its speed).
 set(LIGHT ${SC}/valve_mass_spring.toml --quiet --set run.end_time=0.02)
 add_test(NAME added_mass_limit_runs_a_light_leaflet COMMAND ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet_limit
   --overwrite --set membrane.density=150.0)
@@ -50,8 +52,8 @@ add_test(NAME failure_light_leaflet_blows_up COMMAND ${EXPECT} 3 "leaflet blow-u
   ${OUT}/light_leaflet ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet
   --set membrane.density=1.0 --set numerics.beyond_limits=true --set numerics.dt=5.42e-5)
 add_test(NAME failure_light_leaflet_named_as_cause COMMAND ${EXPECT} 3 "likely cause: the leaflets move at .* a leaflet blow-up -- the explicitly coupled leaflet is unstable"
-  ${OUT}/light_leaflet_100 ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet_100
-  --set membrane.density=100.0 --set numerics.beyond_limits=true --set numerics.dt=5.42e-5)
+  ${OUT}/light_leaflet_30 ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet_30
+  --set membrane.density=30.0 --set numerics.beyond_limits=true --set numerics.dt=5.42e-5)
 set_tests_properties(added_mass_limit_runs_a_light_leaflet failure_time_step_beyond_added_mass_limit
   PROPERTIES LABELS cli)
 set_tests_properties(failure_light_leaflet_blows_up failure_light_leaflet_named_as_cause PROPERTIES LABELS cli)

@@ -6,6 +6,8 @@
 //    fluid and beads must stay what it was to round-off;
 //  * the copies follow the chain: on a bent chain each copy keeps its offset s from
 //    the centre line along the local normal;
+//  * the tip cap: a copy beyond the tip bead sits on the extrapolated end segment but
+//    moves with the tip bead and pushes it alone (no lever of the end pair's weights);
 //  * contact: two leaflets driven at each other stop short of touching and part
 //    again without sticking (elastic rebound);
 //  * sub-cycling: a chain whose own stability limit is below the fluid step stays
@@ -188,6 +190,50 @@ TEST(LeafletCoupling, CopiesKeepTheirOffsetAlongTheNormalOfABentChain) {
     const bool interior = pair >= 1 && pair + 2 < static_cast<std::size_t>(beads);
     EXPECT_NEAR(r, (R + off) * std::cos(0.5 * phi), interior ? 1e-12 * R : 0.5 * s * phi) << "copy " << k;
   }
+}
+
+TEST(LeafletCoupling, TipCapCopiesMoveWithTheTipBeadAndPushItAloneWithoutALever) {
+  // A straight free chain of 5 beads (spacing l) whose end segment rotates: tip bead
+  // at (0, v), its neighbour at rest. A copy halfway along the first segment moves
+  // with the mean of its two beads; a cap copy 1.5 l beyond the tip bead (the end
+  // pair's weights would be w = 2.5 and 1 - w = -1.5) sits on the extrapolated end
+  // segment but moves with the tip bead alone, and its force goes to the tip bead
+  // alone: with the extrapolated weights the fluid would see the cap at 2.5 v and the
+  // tip bead would take 2.5 x the cap's force, -1.5 x on its neighbour (header).
+  const double l = 1e-3, v = 0.2, F = 1e-3;
+  const int beads = 5;
+  MassSpringChain c = free_chain(0.0, 0.0, beads, l, 1.0, {1.0, 1.0});
+  ParticleSet ps;
+  const double a_copy[2] = {0.5 * l, (beads - 1) * l + 1.5 * l};
+  for (double a : a_copy) {
+    const std::size_t k = ps.size();
+    ps.resize(k + 1);
+    ps.x[k] = a;
+    ps.phase[k] = Phase::wall;
+    ps.m[k] = 1.0;
+    ps.set_wall_fields(k, 0, 0, 0, leaflet_face_code(0, a > (beads - 1) * l ? LeafletFace::tip : LeafletFace::upper));
+    ps.id[k] = static_cast<std::int32_t>(k);
+  }
+  LeafletCouplingParams p;
+  p.period = 1.0;
+  LeafletCoupling coupling({c}, {straight_leaflet_frame(0, 0, 1, 0, (beads - 1) * l)}, ps, p);
+  std::vector<double> st = coupling.state();
+  const std::size_t n = c.size();  // state: x, y, vx, vy, fluid fx, fluid fy per bead
+  st[3 * n + (n - 1)] = v;         // vy of the tip bead
+  coupling.set_state(st);
+  coupling.place_copies(ps);
+  EXPECT_NEAR(ps.x[1], a_copy[1], 1e-15) << "the cap sits on the extrapolated end segment";
+  EXPECT_NEAR(ps.vy[0], 0.0, 1e-15) << "interior copy between two beads at rest";
+  EXPECT_NEAR(ps.vx[1], 0.0, 1e-15);
+  // Tip bead's velocity plus s dN/dt (s = 0 here): v, not the extrapolated 2.5 v.
+  EXPECT_NEAR(ps.vy[1], v, 1e-15);
+  ps.ay[0] = 0.0;
+  ps.ay[1] = F;  // the fluid's force on the cap copy, F = m a with m = 1
+  coupling.gather_fluid_forces(ps);
+  const std::vector<double> s1 = coupling.state();
+  for (std::size_t b = 0; b < n; ++b)
+    EXPECT_NEAR(s1[5 * n + b], b + 1 == n ? F : 0.0, 1e-18) << "fluid force on bead " << b;
+  EXPECT_NEAR(coupling.fluid_force(0)[1], F, 1e-18);
 }
 
 TEST(LeafletCoupling, ContactStopsTwoLeafletsShortOfTouchingAndTheyPartWithoutSticking) {

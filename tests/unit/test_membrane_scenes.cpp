@@ -78,7 +78,8 @@ TEST(MembraneScenes, HardMembraneSubCyclesItsChainAndReportsIt) {
 
 TEST(MembraneScenes, ExplicitCouplingLimitsTheStepOfALightLeaflet) {
   // The explicit fluid-leaflet coupling's step (added mass, scene/resolve.cpp):
-  // dt omega <= 0.25 with omega = c0 sqrt(rho_f / (dx rho_s d)). A quarter of the
+  // dt omega <= 0.25 with omega = c0 sqrt(2 rho_f / (dx rho_s d)), the two leaflets'
+  // relative mode across the fluid between them (reduced mass m_s / 2). A quarter of the
   // leaflet mass halves it; for a light leaflet (here a seventh of the blood's
   // density) it is below the forward-Euler diffusion step and the active limit; a
   // rigid valve has none.
@@ -86,7 +87,7 @@ TEST(MembraneScenes, ExplicitCouplingLimitsTheStepOfALightLeaflet) {
   const ResolvedScene light = load("valve_hard.toml", {"membrane.density=150.0"});
   EXPECT_NEAR(light.derived.dt_added_mass / heavy.derived.dt_added_mass, 0.5, 1e-12);
   const DerivedParameters& d = light.derived;
-  const double omega = d.sound_speed * std::sqrt(light.scene.fluid.density / (d.dx * d.membrane.mass_per_length));
+  const double omega = d.sound_speed * std::sqrt(2.0 * light.scene.fluid.density / (d.dx * d.membrane.mass_per_length));
   EXPECT_NEAR(d.dt_added_mass * omega, 0.25, 1e-12);
   EXPECT_EQ(d.dt_limited_by, "added mass");
   EXPECT_DOUBLE_EQ(d.dt, d.dt_added_mass);

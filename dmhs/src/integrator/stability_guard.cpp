@@ -49,8 +49,8 @@ std::optional<Diagnosis> StabilityGuard::check_leaflets(const ParticleSet& ps, c
 
 std::string StabilityGuard::leaflet_cause() const {
   return fmt::format("the explicitly coupled leaflet is unstable when it is light against the fluid it moves (added "
-                     "mass): dt omega = {:.3g} here, omega = c0 sqrt(rho_f / (dx rho_s d)) (the derived step keeps it "
-                     "at {:g}; runs failed from 0.48) -- lower numerics.dt_factor, raise membrane.density, or check "
+                     "mass): dt omega = {:.3g} here, omega = c0 sqrt(2 rho_f / (dx rho_s d)) (the derived step keeps it "
+                     "at {:g}; runs failed from 0.34) -- lower numerics.dt_factor, raise membrane.density, or check "
                      "the chain's sub-steps and dashpots in `dmhs check`",
                      coupling_dt_omega_, kAddedMassStepFactor);
 }

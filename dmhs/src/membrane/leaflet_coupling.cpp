@@ -77,7 +77,8 @@ LeafletCoupling::LeafletCoupling(std::vector<MassSpringChain> chains, const std:
     const auto it = std::upper_bound(a_b.begin(), a_b.end(), a);
     const std::size_t i = static_cast<std::size_t>(
         std::clamp<std::ptrdiff_t>(it - a_b.begin() - 1, 0, static_cast<std::ptrdiff_t>(a_b.size()) - 2));
-    anchor_[static_cast<std::size_t>(ps.id[q])] = {k, static_cast<int>(i), (a - a_b[i]) / (a_b[i + 1] - a_b[i]), s};
+    const double w = (a - a_b[i]) / (a_b[i + 1] - a_b[i]);
+    anchor_[static_cast<std::size_t>(ps.id[q])] = {k, static_cast<int>(i), w, s, std::clamp(w, 0.0, 1.0)};
   }
   chain_forces();
 }
@@ -184,8 +185,10 @@ void LeafletCoupling::place_copies(ParticleSet& ps) const {
       if (c.fixed[b]) return 0.0;
       return ycomp ? c.vy[b] : c.vx[b];
     };
-    ps.vx[q] = w0 * (vel(i, false) + s * N.dnx[i]) + w1 * (vel(j, false) + s * N.dnx[j]);
-    ps.vy[q] = w0 * (vel(i, true) + s * N.dny[i]) + w1 * (vel(j, true) + s * N.dny[j]);
+    // Velocity with the clamped weights: a tip-cap copy moves with the tip bead (header).
+    const double v0 = 1.0 - an.wv, v1 = an.wv;
+    ps.vx[q] = v0 * (vel(i, false) + s * N.dnx[i]) + v1 * (vel(j, false) + s * N.dnx[j]);
+    ps.vy[q] = v0 * (vel(i, true) + s * N.dny[i]) + v1 * (vel(j, true) + s * N.dny[j]);
     ps.bx[q] = ps.by[q] = 0.0;
   }
 }
@@ -201,10 +204,10 @@ void LeafletCoupling::gather_fluid_forces(const ParticleSet& ps) {
     if (an.leaflet < 0) continue;
     const std::size_t k = static_cast<std::size_t>(an.leaflet), i = static_cast<std::size_t>(an.bead);
     const double Fx = ps.m[q] * ps.ax[q], Fy = ps.m[q] * ps.ay[q];
-    ffx_[k][i] += (1.0 - an.w) * Fx;
-    ffy_[k][i] += (1.0 - an.w) * Fy;
-    ffx_[k][i + 1] += an.w * Fx;
-    ffy_[k][i + 1] += an.w * Fy;
+    ffx_[k][i] += (1.0 - an.wv) * Fx;  // the velocity's weights: no lever at the caps
+    ffy_[k][i] += (1.0 - an.wv) * Fy;
+    ffx_[k][i + 1] += an.wv * Fx;
+    ffy_[k][i + 1] += an.wv * Fy;
   }
 }
 

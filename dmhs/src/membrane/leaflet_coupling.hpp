@@ -12,7 +12,19 @@
 // the bead positions and N the bead normals: the unit normal of X_{i+1} - X_{i-1}
 // (one-sided at the ends). Its velocity is the same combination of V_i + s dN_i/dt:
 // the copy is a moving wall particle whose ghost pressure and ghost velocity follow
-// (sph/generalized_wall.cpp). Its acceleration is left out of the ghost pressure
+// (sph/generalized_wall.cpp). Beyond the end beads (the tip cap, a half disc of
+// radius t/2 that reaches two bead spacings past the tip bead at 100 across) the
+// position is the end pair's extrapolation -- a cap fixed to the end segment -- but
+// velocity and force use the weights clamped to [0, 1]: the cap copy moves with the
+// tip bead (V_N + s dN_N/dt) and passes its force to the tip bead alone. The
+// extrapolated weights (w up to 2.5 on the tip bead, 1 - w down to -1.5 on its
+// neighbour) were a lever: the fluid saw the cap move at up to 2.5 x the tip bead's
+// velocity relative to its neighbour and the half-mass tip bead took 2.5 x the cap's
+// force, a loop of gain up to w^2 ~ 6 on the lightest bead of the chain (measured,
+// intermediate valve at 100 across at its first closure: tip beads at 0.2-0.5 m/s
+// towards the axis with the leaflet at 0.13, the fluid between the tips squeezed to
+// +3.1 % at the two-stage step; session 29). The cap's position rate then differs
+// from its velocity by the end segment's rotation times the lever (w - 1) l. Its acceleration is left out of the ghost pressure
 // (Adami's (g - a_w) term): a leaflet much lighter than the fluid it displaces (a
 // bead of 1.3e-4 of a fluid particle's mass at d = 0.16 mm) then grew its fluid
 // force x10 to x200 per step from the first step (the explicit added-mass
@@ -21,7 +33,7 @@
 // What the leaflet feels. The fluid's pressure and viscous force on a copy is the
 // exact opposite of the copy's force on each of its fluid neighbours (sph_fluid.cpp
 // evaluates the same pair term from the copy's side). It goes to beads i and i+1
-// with the weights 1 - w and w, which sum to one: the total momentum of fluid and
+// with the weights 1 - w and w (clamped to [0, 1], see above), which sum to one: the total momentum of fluid and
 // beads is conserved to round-off (fixed beads, the clamp, pass theirs to the wall).
 //
 // Time stepping (integrator/simulation.cpp): the fluid force kicks the beads by dt/2
@@ -93,7 +105,8 @@ class LeafletCoupling {
   struct Anchor {
     int leaflet = -1;  // -1: not a copy
     int bead = 0;      // first bead of the bracketing pair
-    double w = 0, s = 0;
+    double w = 0, s = 0;  // position weight of bead + 1 (extrapolated beyond the ends), offset [m]
+    double wv = 0;        // velocity and force weight of bead + 1: w clamped to [0, 1]
   };
   void chain_forces();  // internal + contact into fx, fy
 

@@ -394,12 +394,22 @@ ResolvedScene resolve(const Scene& scene) {
   // (as dt^2), from about a quarter of its Verlet bound dt omega = 2 (the leaflet's
   // wall layers and both faces add to the stiffness). The limit is half the lowest
   // failure: dt <= 0.25 / omega.
+  // Two leaflets can close on the fluid between them (the closed valve; leaflets
+  // folded flat onto each other by the backflow, one fluid row between the faces, held
+  // by the contact): the film's stiffness then acts on their relative motion, of
+  // reduced mass m_s / 2, omega_pair = sqrt(2) omega, and the limit holds for that
+  // mode: dt <= 0.25 / omega_pair. Measured at 100 across (intermediate valve, the
+  // leaflets folded onto each other with 25-64 bead pairs in contact at t = 0.47 s,
+  // from the same state at 0.4 s): the fluid row between them reached 3.01 % at
+  // dt omega_pair = 0.34 (6.04e-6 s) and ran through at 0.25 (4.42e-6 s), 0.23
+  // (4.0e-6 s) and 0.11 (forward Euler, 2.01e-6 s); at 25 across the three valves ran
+  // two cycles at 0.35 (session 28).
   const bool flexible_leaflets = s.geometry == GeometryKind::valve && s.membrane.model == MembraneModel::mass_spring;
   d.dt_added_mass = kInf;
   if (flexible_leaflets) {
     d.membrane = resolve_membrane(s, d.dx, d.u_max);
     const double m_s = d.membrane.mass_per_length;  // [kg/m^2]
-    d.dt_added_mass = kAddedMassStepFactor * std::sqrt(d.dx * m_s / s.fluid.density) / d.sound_speed;
+    d.dt_added_mass = kAddedMassStepFactor * std::sqrt(d.dx * m_s / (2.0 * s.fluid.density)) / d.sound_speed;
   }
 
   // The other limits (Morris, Fox & Zhu 1997), and for the explicit density diffusion
@@ -407,8 +417,7 @@ ResolvedScene resolve(const Scene& scene) {
   // (for delta = 1, Wendland C2 at 2.6 dx: 0.25 h / c0), times (s^2 + s) / 2 for the
   // diffusion advanced in s Runge-Kutta-Legendre stages (sph/rkl_stages.hpp). Where
   // the forward-Euler bound is below the other limits (added mass included), s is the
-  // fewest stages that lift it to them, but at most kMaxDerivedDiffusionStages = 2
-  // (1 with flexible leaflets, below):
+  // fewest stages that lift it to them, but at most kMaxDerivedDiffusionStages = 2:
   // every stage is one more sweep of the diffusion alone (the whole step costs one
   // sweep each of continuity and momentum and the rest), and what limits s is
   // accuracy, not cost.
@@ -422,26 +431,23 @@ ResolvedScene resolve(const Scene& scene) {
   // cycles): forward Euler wall-shear amplitude +0.10 %, profiles <= 0.35 %; s = 2
   // +0.34 %, <= 0.36 % (3.0x faster); s = 3 +4.6 %, 1.8 %; s = 4 +5.5 %, 2.0 % -- the
   // weaker damping acts like a smaller delta (delta 0.3 forward Euler: +5.3 %).
-  // With flexible leaflets the diffusion stays in one forward-Euler stage. At 100
-  // across the two-stage step drove the hard valve's tips (the fluid's largest speed,
-  // next to a tip, 2 ms from rest: 0.08 m/s at 2.0e-6 s, 0.47 at 4.0e-6, 0.52 at
-  // 6.04e-6; fluid into a tip at t = 0.012 s). The cause was the copies' velocity
-  // prediction V + dt/2 F / M (removed from membrane/leaflet_coupling.cpp), a loop of
-  // gain ~ dt / M strongest at the half-mass tip bead: without it 0.10 m/s at 6.04e-6
-  // s, and the hard valve at 100 across ran two whole cycles at the two-stage step
-  // (session 28: 331 200 steps, 0 crossings; opens to 0.264 x 2Z, closes in contact,
-  // not reversed). But the intermediate valve at 100 across at that step stopped at
-  // its first closure (t = 0.412 s: density 3.1 % above rho0 on the axis between the
-  // closing tips, 0.39 mm apart), so the rule stays until the intermediate and soft
-  // valves run their two cycles at 100 across at the longer step.
-  const int max_stages = flexible_leaflets ? 1 : kMaxDerivedDiffusionStages;
+  // With flexible leaflets the stages lift the step to the added-mass limit above
+  // (the two leaflets' relative mode). History: at 100 across the two-stage step
+  // first drove the hard valve's tips (fluid into a tip at t = 0.012 s; session 27:
+  // the copies' velocity prediction V + dt/2 F / M, a loop of gain ~ dt / M, removed);
+  // then the hard valve ran two cycles at 6.04e-6 s (session 28) but the intermediate
+  // one stopped at its first closure (density 3.1 % between the closing tips, 0.412
+  // s), so sessions 27-28 kept flexible scenes at the forward-Euler step (2.01e-6 s).
+  // Session 29 found the closure's cause, the tip caps' lever (the copies beyond the
+  // tip bead, membrane/leaflet_coupling.hpp), and then the folded leaflets' film,
+  // which sets the limit above: 4.42e-6 s at 100 across.
   d.dt_viscous = num.cfl_viscous * d.h * d.h / d.nu;
   d.dt_force = d.max_acceleration > 0 ? num.cfl_force * std::sqrt(d.h / d.max_acceleration) : kInf;
   const double dt_diffusion_euler = diffusivity > 0 ? 1.6 / (diffusivity * d.laplacian_eigenvalue) : kInf;
   const double dt_other = std::min({d.dt_acoustic, d.dt_viscous, d.dt_force, d.dt_added_mass});
   d.diffusion_stages = num.diffusion_stages ? *num.diffusion_stages
                        : dt_diffusion_euler < dt_other
-                           ? std::min(Rkl1::stages_for(dt_other / dt_diffusion_euler), max_stages)
+                           ? std::min(Rkl1::stages_for(dt_other / dt_diffusion_euler), kMaxDerivedDiffusionStages)
                            : 1;
   d.dt_diffusion = dt_diffusion_euler * Rkl1{d.diffusion_stages}.gain();
 

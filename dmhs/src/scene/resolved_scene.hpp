@@ -53,8 +53,9 @@ struct MembraneDerived {
   std::string stiffness_source;  // which input gave the stiffness
 };
 
-/// The explicit fluid-leaflet coupling's step: dt omega with omega = c0 sqrt(rho_f /
-/// (dx rho_s d)), half the lowest measured failure (scene/resolve.cpp).
+/// The explicit fluid-leaflet coupling's step: dt omega <= this with omega = c0 sqrt(2
+/// rho_f / (dx rho_s d)), the two leaflets' relative mode across the fluid between
+/// them (scene/resolve.cpp).
 inline constexpr double kAddedMassStepFactor = 0.25;
 
 struct DerivedParameters {

@@ -231,7 +231,7 @@ std::string describe(const ResolvedScene& rs) {
                        : std::string()));
   if (!std::isinf(d.dt_added_mass))
     line(fmt::format("                  added mass (explicit leaflet coupling) {:.4g} s = {:g} sqrt(dx rho_s d / "
-                     "rho_f) / c0",
+                     "(2 rho_f)) / c0",
                      d.dt_added_mass, kAddedMassStepFactor));
   line(fmt::format("                  acoustic = {:.3g} h/(c0 + u_max) ({}), the Verlet bound of the lattice's "
                    "acoustic modes {:.3g} h/(c0 + u_max)",
