@@ -24,7 +24,8 @@
 // intermediate valve at 100 across at its first closure: tip beads at 0.2-0.5 m/s
 // towards the axis with the leaflet at 0.13, the fluid between the tips squeezed to
 // +3.1 % at the two-stage step; session 29). The cap's position rate then differs
-// from its velocity by the end segment's rotation times the lever (w - 1) l. Its acceleration is left out of the ghost pressure
+// from its velocity by the end segment's rotation times the lever (w - 1) l.
+// A copy's acceleration is left out of the ghost pressure
 // (Adami's (g - a_w) term): a leaflet much lighter than the fluid it displaces (a
 // bead of 1.3e-4 of a fluid particle's mass at d = 0.16 mm) then grew its fluid
 // force x10 to x200 per step from the first step (the explicit added-mass
@@ -33,8 +34,9 @@
 // What the leaflet feels. The fluid's pressure and viscous force on a copy is the
 // exact opposite of the copy's force on each of its fluid neighbours (sph_fluid.cpp
 // evaluates the same pair term from the copy's side). It goes to beads i and i+1
-// with the weights 1 - w and w (clamped to [0, 1], see above), which sum to one: the total momentum of fluid and
-// beads is conserved to round-off (fixed beads, the clamp, pass theirs to the wall).
+// with the weights 1 - w and w (clamped to [0, 1], see above), which sum to one:
+// the total momentum of fluid and beads is conserved to round-off (fixed beads, the
+// clamp, pass theirs to the wall).
 //
 // Time stepping (integrator/simulation.cpp): the fluid force kicks the beads by dt/2
 // before and after the fluid's step, as the fluid's own kicks; between the kicks the
