@@ -72,13 +72,13 @@ TEST(Checkpoint, OtherFormatVersionAndDamageAreRefused) {
   auto write = [&](const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; };
   const std::string original = bytes();
   std::string older = original;
-  older[7] = '5';
+  older[7] = '6';
   write(dir / "older.bin", older);
   try {
     read_checkpoint(dir / "older.bin");
     FAIL() << "an older checkpoint format was read";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("checkpoint format 5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("checkpoint format 6"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("without --resume"), std::string::npos) << e.what();
   }
   write(dir / "cut.bin", original.substr(0, original.size() / 2));

@@ -114,8 +114,8 @@ TEST(LeafletCoupling, TotalMomentumOfFluidAndFreeLeafletIsConservedToRoundOff) {
   const double U = 0.1;
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.phase[i] == Phase::fluid) {
-      ps.vx[i] = ps.ux[i] = ps.wx[i] = U * (std::sin(2 * M_PI * ps.y[i] / H) + 0.3 * n01(rng));
-      ps.vy[i] = ps.uy[i] = ps.wy[i] = 0.3 * U * n01(rng);
+      ps.vx[i] = ps.ux[i] = U * (std::sin(2 * M_PI * ps.y[i] / H) + 0.3 * n01(rng));
+      ps.vy[i] = ps.uy[i] = 0.3 * U * n01(rng);
     }
   const int beads = static_cast<int>(std::lround(Lp / dx)) + 1;
   // A soft leaflet of the plate's size, denser than the fluid displaced (1/4 of it).

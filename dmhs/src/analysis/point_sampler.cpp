@@ -42,7 +42,7 @@ LinearFit linear_fit(const double M[3][3]) {
 
 }  // namespace
 
-SampledFields PointSampler::sample(const ParticleSet& ps) const {
+SampledFields PointSampler::sample(const ParticleSet& ps, const std::vector<double>* tau) const {
   // Bin the fluid particles into square cells of one support (x periodic). Only the
   // band of the sample points widened by one support can contribute: the grid spans
   // that band, not the particles' extent (which a blowing-up run can make absurd
@@ -97,7 +97,7 @@ SampledFields PointSampler::sample(const ParticleSet& ps) const {
           if (r2 >= rc2) continue;
           const double w = ps.m[j] / ps.rho[j] * k.W(std::sqrt(r2));
           const double q[3] = {1.0, dx / h, dy / h};
-          const double fj[4] = {ps.vx[j], ps.vy[j], ps.p[j], ps.tau[j]};
+          const double fj[4] = {ps.vx[j], ps.vy[j], ps.p[j], tau ? (*tau)[j] : 0.0};
           for (int a = 0; a < moments; ++a) {
             for (int c = 0; c < moments; ++c) M[a][c] += w * q[a] * q[c];
             for (int g = 0; g < 4; ++g) b[g][a] += w * q[a] * fj[g];

@@ -36,8 +36,9 @@ class PointSampler {
   const std::vector<double>& x() const { return x_; }
   const std::vector<double>& y() const { return y_; }
   SamplingOrder order() const { return order_; }
-  /// Interpolate velocity, pressure and ps.tau (whatever it holds) at the points.
-  SampledFields sample(const ParticleSet& ps) const;
+  /// Interpolate velocity, pressure and, where given, the shear stress tau (one value
+  /// per particle, analysis/shear_stress.hpp; else the sampled tau is 0) at the points.
+  SampledFields sample(const ParticleSet& ps, const std::vector<double>* tau = nullptr) const;
 
  private:
   std::vector<double> x_, y_;

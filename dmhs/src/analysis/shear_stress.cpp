@@ -9,7 +9,8 @@
 
 namespace dmhs {
 
-void compute_shear_stress(const ResolvedScene& rs, ParticleSet& ps, const NeighborList& nl) {
+std::vector<double> shear_stress(const ResolvedScene& rs, const ParticleSet& ps, const NeighborList& nl) {
+  std::vector<double> tau(ps.size(), 0.0);
   with_kernel(rs.scene.numerics.kernel, rs.derived.support, [&](auto k) {
     const double mu = rs.scene.fluid.viscosity;
     const double rc2 = k.rc * k.rc;
@@ -53,10 +54,7 @@ void compute_shear_stress(const ResolvedScene& rs, ParticleSet& ps, const Neighb
     });
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      if (ps.phase[i] != Phase::fluid) {
-        ps.tau[i] = 0;
-        continue;
-      }
+      if (ps.phase[i] != Phase::fluid) continue;
       const double* a = &acc[8 * i];
       const double M[2][2] = {{a[0], a[1]}, {a[2], a[3]}}, B[2][2] = {{a[4], a[5]}, {a[6], a[7]}};
       const double det = B[0][0] * B[1][1] - B[0][1] * B[1][0];
@@ -72,10 +70,11 @@ void compute_shear_stress(const ResolvedScene& rs, ParticleSet& ps, const Neighb
       for (int r = 0; r < 2; ++r)
         for (int c = 0; c < 2; ++c) G[r][c] = M[r][0] * Bi[0][c] + M[r][1] * Bi[1][c];
       const double sxx = G[0][0], syy = G[1][1], sxy = 0.5 * (G[0][1] + G[1][0]);
-      ps.tau[i] = mu * std::sqrt(2.0 * (sxx * sxx + syy * syy + 2.0 * sxy * sxy));
+      tau[i] = mu * std::sqrt(2.0 * (sxx * sxx + syy * syy + 2.0 * sxy * sxy));
     }
     return 0;
   });
+  return tau;
 }
 
 }  // namespace dmhs

@@ -172,10 +172,8 @@ void Simulation::step(double dt) {
     else if (x < 0.0) x += L;
     ps_.x[i] = x;
     ps_.y[i] += dt * ty;
-    // Continuity sees the velocity the particles move with; viscosity the predicted
-    // end-of-step velocity.
-    ps_.wx[i] = tx;
-    ps_.wy[i] = ty;
+    // Continuity sees the velocity the particles move with (formed again from v and b
+    // in the density stage); viscosity the predicted end-of-step velocity.
     ps_.ux[i] = ps_.vx[i] + half * ps_.ax[i];
     ps_.uy[i] = ps_.vy[i] + half * ps_.ay[i];
   }
@@ -217,8 +215,8 @@ double Simulation::flux_velocity() const {
 void Simulation::set_fluid_velocity(const std::vector<double>& u, const std::vector<double>& v) {
   for (std::size_t i = 0; i < ps_.size(); ++i) {
     if (ps_.phase[i] != Phase::fluid) continue;
-    ps_.vx[i] = ps_.ux[i] = ps_.wx[i] = u[i];
-    ps_.vy[i] = ps_.uy[i] = ps_.wy[i] = v[i];
+    ps_.vx[i] = ps_.ux[i] = u[i];
+    ps_.vy[i] = ps_.uy[i] = v[i];
   }
   density_stage(rs_.derived.dt, false);
   force_stage(rs_.derived.dt);

@@ -13,8 +13,9 @@ namespace dmhs {
 namespace {
 
 // Format version in the last byte: 6 since the wall-only fields moved to the wall
-// table (ParticleSet::wall_slot, wall).
-constexpr char kMagic[8] = {'D', 'M', 'H', 'S', 'C', 'K', 'P', '6'};
+// table (ParticleSet::wall_slot, wall); 7 since the set keeps neither the fluid's
+// continuity velocity w (the walls' is in the wall table) nor the shear stress tau.
+constexpr char kMagic[8] = {'D', 'M', 'H', 'S', 'C', 'K', 'P', '7'};
 
 struct Writer {
   std::ofstream& o;
@@ -88,7 +89,7 @@ void write_checkpoint(const std::filesystem::path& path, const CheckpointData& c
     w.vec(ps.phase);
     w.vec(ps.id);
     w.vec(ps.wall_slot);
-    for (const auto* v : {&ps.wall.nx, &ps.wall.ny, &ps.wall.depth, &ps.wall.face}) w.vec(*v);
+    ps.wall.for_each_array([&](const std::vector<double>& v) { w.vec(v); });
     w.vec(c.leaflet_state);
     if (!o) throw std::runtime_error(fmt::format("error while writing {}", tmp.string()));
   }
@@ -130,12 +131,12 @@ CheckpointData read_checkpoint(const std::filesystem::path& path) {
   c.particles.phase = r.vec<Phase>();
   c.particles.id = r.vec<std::int32_t>();
   c.particles.wall_slot = r.vec<std::int32_t>();
-  for (auto* v : {&c.particles.wall.nx, &c.particles.wall.ny, &c.particles.wall.depth, &c.particles.wall.face})
-    *v = r.vec<double>();
+  c.particles.wall.for_each_array([&](std::vector<double>& v) { v = r.vec<double>(); });
   const ParticleSet& ps = c.particles;
   const std::size_t nw = ps.wall.size();
   bool consistent = ps.wall_slot.size() == ps.size() && ps.phase.size() == ps.size() && ps.id.size() == ps.size() &&
-                    ps.wall.ny.size() == nw && ps.wall.depth.size() == nw && ps.wall.face.size() == nw;
+                    ps.wall.ny.size() == nw && ps.wall.depth.size() == nw && ps.wall.face.size() == nw &&
+                    ps.wall.wx.size() == nw && ps.wall.wy.size() == nw;
   for (std::size_t i = 0; consistent && i < ps.size(); ++i)
     consistent = ps.wall_slot[i] < static_cast<std::int64_t>(nw) && (ps.phase[i] != Phase::wall || ps.wall_slot[i] >= 0);
   if (!consistent) throw std::runtime_error(fmt::format("{}: corrupt checkpoint (particle arrays of different sizes, or a wall without its wall fields)", path.string()));

@@ -91,7 +91,6 @@ void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& p
   pd->AddArray(vel);
   pd->AddArray(borrowed<vtkDoubleArray>("density", ps.rho));
   pd->AddArray(borrowed<vtkDoubleArray>("pressure", ps.p));
-  pd->AddArray(borrowed<vtkDoubleArray>("shear_stress", ps.tau));
   pd->AddArray(borrowed<vtkDoubleArray>("mass", ps.m));
   pd->AddArray(borrowed<vtkUnsignedCharArray>("phase", ps.phase));  // Phase is one byte (fluid 0, wall 1)
   pd->AddArray(borrowed<vtkIntArray>("id", ps.id));
@@ -112,7 +111,6 @@ void keep_snapshot_fields(const ParticleSet& ps, ParticleSet& kept) {
   kept.vy = ps.vy;
   kept.rho = ps.rho;
   kept.p = ps.p;
-  kept.tau = ps.tau;
   kept.m = ps.m;
   kept.phase = ps.phase;
   kept.id = ps.id;

@@ -17,15 +17,15 @@ struct PointField {
   std::vector<double> values;  // size = points * components
 };
 
-/// Write all particles (fluid and walls) with velocity, density, pressure, shear
-/// stress, mass, phase and id as point data, plus the `extra` per-particle fields;
-/// atomic.
+/// Write all particles (fluid and walls) with velocity, density, pressure, mass, phase
+/// and id as point data, plus the `extra` per-particle fields (a run's snapshots add
+/// "shear_stress" and "wall_viscous_force"); atomic.
 void write_particles_vtp(const std::filesystem::path& path, const ParticleSet& ps, double time,
                          const std::vector<PointField>& extra = {});
 
 /// Copy into `kept` only the arrays write_particles_vtp writes (positions, velocity,
-/// density, pressure, shear stress, mass, phase, id; the others are left empty), reusing
-/// kept's storage: a state to write later, at 69 of the set's ~200 bytes per particle.
+/// density, pressure, mass, phase, id; the others are left empty), reusing kept's
+/// storage: a state to write later, at 57 of the set's ~150 bytes per particle.
 void keep_snapshot_fields(const ParticleSet& ps, ParticleSet& kept);
 
 /// Write points (x, y, 0) with the given point fields as VTK XML PolyData; atomic.

@@ -81,7 +81,7 @@ class LeafletCoupling {
   void advance(double dt);
   /// Positions and velocities (vx, vy: the beads' velocities after advance(), before
   /// the closing half kick) of every copy from its beads (bx, by, the wall
-  /// acceleration, zero); wall particles' wx, wy are set by the wall term from vx, vy.
+  /// acceleration, zero); the density stage that follows sees the copies move with vx, vy.
   void place_copies(ParticleSet& ps) const;
   /// Sum the fluid's force on the copies (ax, ay times the copy's mass) onto the beads.
   void gather_fluid_forces(const ParticleSet& ps);

@@ -15,7 +15,7 @@ ParticleSet make_channel_lattice(const ResolvedScene& rs, const std::function<do
   auto add = [&](double x, double y, Phase ph, double u) {
     ps.x[k] = x;
     ps.y[k] = y;
-    ps.vx[k] = ps.ux[k] = ps.wx[k] = u;
+    ps.vx[k] = ps.ux[k] = u;
     ps.rho[k] = rho0;
     ps.m[k] = d.particle_mass;
     ps.p[k] = rs.derived.background_pressure;

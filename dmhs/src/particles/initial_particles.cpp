@@ -59,7 +59,7 @@ ParticleSet make_initial_particles(const ResolvedScene& rs, const DomainShape& s
     ps.set_isotropic_norm(i, C);
     if (ps.phase[i] != Phase::fluid) continue;
     const double u = std::abs(ps.y[i]) < Z ? initial_u(ps.y[i]) : 0.0;
-    ps.vx[i] = ps.ux[i] = ps.wx[i] = u;
+    ps.vx[i] = ps.ux[i] = u;
   }
   if (report) *report = r;
   return ps;

@@ -27,7 +27,7 @@ void ParticleSet::resize(std::size_t n) {
 void ParticleSet::set_wall_fields(std::size_t i, double nx, double ny, double depth, double face_code) {
   if (wall_slot[i] < 0) {
     wall_slot[i] = static_cast<std::int32_t>(wall.size());
-    for (auto* v : {&wall.nx, &wall.ny, &wall.depth, &wall.face}) v->push_back(0.0);
+    wall.for_each_array([](std::vector<double>& v) { v.push_back(0.0); });
   }
   const std::size_t s = slot(i);
   wall.nx[s] = nx;

@@ -15,12 +15,13 @@ struct ParticleSet {
   // Velocity seen by the viscous term: fluid -> predicted v(t+dt); wall -> ghost
   // velocity of the generalized wall condition (2 v_wall - extrapolated fluid v).
   std::vector<double> ux, uy;
-  // Velocity seen by the continuity equation: fluid -> predicted v; wall -> its own velocity.
-  std::vector<double> wx, wy;
+  // (The velocity a fluid particle has in the continuity equation, w = v + dt/2 b --
+  // the velocity it drifts with -- is not stored: the density stage forms it from v
+  // and b, which hold v^{n+1/2} and b^n then. A wall's is in the wall table.)
   // Density [kg/m^3], its rate [kg/m^3/s], pressure [Pa], mass per unit depth [kg/m]
   std::vector<double> rho, drho, p, m;
-  // Shear stress magnitude tau = mu sqrt(2 S:S) [Pa] (filled at output times)
-  std::vector<double> tau;
+  // (The shear stress tau is not stored: analysis/shear_stress.hpp computes it at
+  // output times.)
   // Normalisation tensor A_i of the SPH operators (sph/moment_tensor.hpp): a pair's
   // kernel gradient is weighted by e . (A_i + A_j)/2 . e; I / C0 on the square lattice,
   // I for a complete continuous support [dimensionless].
@@ -40,9 +41,21 @@ struct ParticleSet {
   //   face    leaflet copies: face code 1 + 4 k + face (see neighbors/leaflet_faces.hpp),
   //           the particle interacts only with fluid nearest to that face of leaflet k;
   //           0 for the other walls
+  //   wx, wy  the wall's velocity in the continuity equation [m/s]: its velocity v as
+  //           the wall term last saw it (a leaflet copy's from the step before its
+  //           place_copies; 0 for a fixed wall)
   struct WallTable {
-    std::vector<double> nx, ny, depth, face;
+    std::vector<double> nx, ny, depth, face, wx, wy;
     std::size_t size() const { return nx.size(); }
+    /// Visit every array of the table (one list for growth and checkpoints).
+    template <class F>
+    void for_each_array(F&& f) {
+      for (auto* v : {&nx, &ny, &depth, &face, &wx, &wy}) f(*v);
+    }
+    template <class F>
+    void for_each_array(F&& f) const {
+      for (const auto* v : {&nx, &ny, &depth, &face, &wx, &wy}) f(*v);
+    }
   };
   std::vector<std::int32_t> wall_slot;
   WallTable wall;
@@ -56,7 +69,7 @@ struct ParticleSet {
   /// Visit every per-particle real array (one list for resize, permute and checkpoints).
   template <class F>
   void for_each_real_array(F&& f) {
-    for (auto* v : {&x, &y, &vx, &vy, &ax, &ay, &ux, &uy, &wx, &wy, &rho, &drho, &p, &m, &tau, &norm_xx, &norm_xy, &norm_yy, &bx, &by})
+    for (auto* v : {&x, &y, &vx, &vy, &ax, &ay, &ux, &uy, &rho, &drho, &p, &m, &norm_xx, &norm_xy, &norm_yy, &bx, &by})
       f(*v);
   }
   /// Leaflet face code of particle i (0 for fluid and for the walls that are not leaflet copies).

@@ -189,13 +189,14 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
     probes.add(std::move(row));
   };
   auto take_snapshot = [&]() {
-    compute_shear_stress(rs, sim.particles(), sim.neighbors());
     if (write) {
       const std::string name = fmt::format("particles_{:05d}.vtp", next_snapshot);
-      // The walls' viscous force on each fluid particle: the comparator sums it along
-      // the boundary for a wall shear stress that is not kernel-smoothed.
+      // The shear stress field, and the walls' viscous force on each fluid particle:
+      // the comparator sums the latter along the boundary for a wall shear stress that
+      // is not kernel-smoothed.
       write_particles_vtp(out / "snapshots" / name, sim.particles(), sim.time(),
-                          {{"wall_viscous_force", 2, wall_viscous_force(rs, sim.particles(), sim.neighbors())}});
+                          {{"shear_stress", 1, shear_stress(rs, sim.particles(), sim.neighbors())},
+                           {"wall_viscous_force", 2, wall_viscous_force(rs, sim.particles(), sim.neighbors())}});
       pvd.add(sim.time(), "snapshots/" + name);
       // The probe series so far, so that a long run can be followed (and is not lost
       // if it is killed); rewritten atomically, complete again at the end.

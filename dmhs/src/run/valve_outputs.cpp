@@ -142,8 +142,8 @@ void ValveOutputs::update(Simulation& sim, const ProbeTable& probes) {
     next_sample_ = t;
   }
   if (t < next_sample_ - eps) return;
-  compute_shear_stress(rs_, sim.particles(), sim.neighbors());
-  const SampledFields f = field_points_.sample(sim.particles());
+  const std::vector<double> tau = shear_stress(rs_, sim.particles(), sim.neighbors());
+  const SampledFields f = field_points_.sample(sim.particles(), &tau);
   for (std::size_t i = 0; i < f.u.size(); ++i) {
     su_[i] += f.u[i];
     sv_[i] += f.v[i];

@@ -59,7 +59,12 @@ void commit_norm(ParticleSet& ps, const std::vector<NormTensor>& next) {
 //   T_i    += V_j F0 r r r r / r^2,           T_j    += V_i F0 r r r r / r^2
 // (r_ji = -r_ij appears squared or with w_ji = -w_ij). Wall neighbours are summed
 // from the fluid side only. A_i is solved once every pair is in.
-template <class Kernel, bool Normalize, bool Diffuse>
+//
+// The velocity w a fluid particle has in the continuity equation is the one it drifts
+// with, w = v^{n+1/2} + dt/2 b^n (Drift: the transport-velocity shift b is on; else
+// w = v), formed here from v and b, which hold exactly those values in the density
+// stage; a wall's w is in the wall table (ParticleSet::WallTable).
+template <class Kernel, bool Normalize, bool Diffuse, bool Drift>
 class Continuity final : public PhysicsTerm {
  public:
   Continuity(Kernel k, double diffusivity, int stages) : k_(k), diffusivity_(diffusivity), stages_(stages) {}
@@ -73,8 +78,23 @@ class Continuity final : public PhysicsTerm {
     const double* Ayy = ps.norm_yy.data();
     const double* m = ps.m.data();
     const double* rho = ps.rho.data();
-    const double* wx = ps.wx.data();
-    const double* wy = ps.wy.data();
+    const double* vx = ps.vx.data();
+    const double* vy = ps.vy.data();
+    const double* bx = ps.bx.data();
+    const double* by = ps.by.data();
+    const double half = 0.5 * ctx.dt;
+    // Fluid w = v + dt/2 b (see above): the same expression as the integrator's drift.
+    auto wx = [&](std::uint32_t j) {
+      if constexpr (Drift) return vx[j] + half * bx[j];
+      return vx[j];
+    };
+    auto wy = [&](std::uint32_t j) {
+      if constexpr (Drift) return vy[j] + half * by[j];
+      return vy[j];
+    };
+    const std::int32_t* slot = ps.wall_slot.data();
+    const double* wall_wx = ps.wall.wx.data();
+    const double* wall_wy = ps.wall.wy.data();
     double* drho = ps.drho.data();
     // V_j = m_j / rho_j, once per particle; only the moments and the diffusion use it.
     // Scratch shared with the other terms: V (n doubles), then the moments T_i (5 n).
@@ -114,7 +134,7 @@ class Continuity final : public PhysicsTerm {
       if (phase[i] != Phase::fluid) return;
       double drho_i = 0, Lrho_i = 0;
       FourthMoment T_i;
-      const double wxi = wx[i], wyi = wy[i], rhoi = rho[i], Axxi = Axx[i], Ayyi = Ayy[i], mi = m[i];
+      const double wxi = wx(i), wyi = wy(i), rhoi = rho[i], Axxi = Axx[i], Ayyi = Ayy[i], mi = m[i];
       const double Vi = (Normalize || Diffuse) ? V[i] : 0.0;
       auto pair_F = [&](std::uint32_t j, double r2, double& F0) {
         F0 = k_.F(std::sqrt(r2));
@@ -127,7 +147,7 @@ class Continuity final : public PhysicsTerm {
             double F0;
             const double F = pair_F(j, r2, F0);
             if (split) pair_F_of_entry[k] = F;
-            const double wr = F * ((wxi - wx[j]) * dx + (wyi - wy[j]) * dy);
+            const double wr = F * ((wxi - wx(j)) * dx + (wyi - wy(j)) * dy);
             drho_i += m[j] * wr;
             drho[j] += mi * wr;
             if constexpr (Diffuse) {  // density diffusion, D = delta h c0
@@ -153,7 +173,7 @@ class Continuity final : public PhysicsTerm {
                           [&](std::uint32_t j, double dx, double dy, double r2) {
                             double F0;
                             const double F = pair_F(j, r2, F0);
-                            drho_i += m[j] * F * ((wxi - wx[j]) * dx + (wyi - wy[j]) * dy);
+                            drho_i += m[j] * F * ((wxi - wall_wx[slot[j]]) * dx + (wyi - wall_wy[slot[j]]) * dy);
                             if constexpr (Normalize) T_i.add(V[j] * F0, dx, dy, r2);
                           });
       drho[i] += drho_i;
@@ -321,9 +341,12 @@ std::unique_ptr<PhysicsTerm> make_continuity(const ResolvedScene& rs) {
   return with_kernel(rs.scene.numerics.kernel, rs.derived.support, [&](auto k) -> std::unique_ptr<PhysicsTerm> {
     const double D = rs.derived.density_diffusion * rs.derived.h * rs.derived.sound_speed;
     return with_flag(rs.scene.numerics.gradient_normalization, [&](auto normalize) {
-      return with_flag(D > 0, [&](auto diffuse) -> std::unique_ptr<PhysicsTerm> {
-        return std::make_unique<Continuity<decltype(k), decltype(normalize)::value, decltype(diffuse)::value>>(
-            k, D, rs.derived.diffusion_stages);
+      return with_flag(D > 0, [&](auto diffuse) {
+        return with_flag(rs.derived.transport_factor > 0, [&](auto drift) -> std::unique_ptr<PhysicsTerm> {
+          return std::make_unique<
+              Continuity<decltype(k), decltype(normalize)::value, decltype(diffuse)::value, decltype(drift)::value>>(
+              k, D, rs.derived.diffusion_stages);
+        });
       });
     });
   });

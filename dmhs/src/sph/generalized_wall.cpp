@@ -87,8 +87,9 @@ class GeneralizedWall final : public PhysicsTerm {
         ps.uy[w] = vwy;
       }
       ps.rho[w] = eos_.density(ps.p[w]);
-      ps.wx[w] = vwx;
-      ps.wy[w] = vwy;
+      const std::size_t s = static_cast<std::size_t>(ps.wall_slot[w]);  // every wall has its slot
+      ps.wall.wx[s] = vwx;
+      ps.wall.wy[s] = vwy;
     }
   }
 
