@@ -58,7 +58,7 @@ void run_steps(benchmark::State& state, const std::string& kernel, bool normaliz
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.phase[i] == Phase::fluid)
       for (auto k = nl.begin(i); k < nl.wall_end(i); ++k) {
-        const auto j = nl.neighbors()[k];
+        const auto j = nl.neighbor(i, k);
         double dx = ps.x[i] - ps.x[j];
         dx -= L * std::round(dx / L);
         const double dy = ps.y[i] - ps.y[j];

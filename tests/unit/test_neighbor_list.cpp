@@ -29,6 +29,14 @@ ParticleSet random_particles(std::size_t n, std::mt19937_64& rng, double L, doub
   return ps;
 }
 
+/// All rows of nl, entry by entry (begin(0) to end(n-1)).
+std::vector<std::uint32_t> all_rows(const NeighborList& nl, std::size_t n) {
+  std::vector<std::uint32_t> r;
+  for (std::size_t i = 0; i < n; ++i)
+    nl.for_each_entry(i, nl.begin(i), nl.end(i), [&](std::uint32_t, std::uint32_t j) { r.push_back(j); });
+  return r;
+}
+
 /// Every row of nl against a brute-force periodic search within rc + skin, and the
 /// total entry count.
 void expect_brute_force_rows(const ParticleSet& ps, const NeighborList& nl, double L, double r_search) {
@@ -42,7 +50,7 @@ void expect_brute_force_rows(const ParticleSet& ps, const NeighborList& nl, doub
       const double dy = ps.y[i] - ps.y[j];
       if (dx * dx + dy * dy < r_search * r_search) expect.insert(static_cast<std::uint32_t>(j));
     }
-    for (auto k = nl.begin(i); k < nl.end(i); ++k) got.insert(nl.neighbors()[k]);
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) got.insert(nl.neighbor(i, k));
     ASSERT_EQ(got, expect) << "particle " << i;
     ASSERT_EQ(nl.end(i) - nl.begin(i), got.size()) << "particle " << i << " lists a neighbour twice";
     total += got.size();
@@ -116,7 +124,7 @@ TEST(NeighborList, KeptListHoldsEveryPairWithinTheSupport) {
     ++kept;
     for (std::size_t i = 0; i < moved.size(); ++i) {
       std::set<std::uint32_t> listed;
-      for (auto k = nl.begin(i); k < nl.end(i); ++k) listed.insert(nl.neighbors()[k]);
+      for (auto k = nl.begin(i); k < nl.end(i); ++k) listed.insert(nl.neighbor(i, k));
       for (std::size_t j = 0; j < moved.size(); ++j) {
         if (i == j || (moved.phase[i] == Phase::wall && moved.phase[j] == Phase::wall)) continue;
         double dx = moved.x[i] - moved.x[j];
@@ -156,11 +164,11 @@ TEST(NeighborList, RowsStayExactWhenTheListOutgrowsItsRegionsOrTheThreadCountCha
   nl.build(ps);
   expect_brute_force_rows(ps, nl, L, rc + skin);
   EXPECT_GT(nl.pairs(), 3 * sparse);  // far beyond the margin: the restart was taken
-  std::vector<std::uint32_t> two(nl.neighbors(), nl.neighbors() + nl.pairs());
+  const std::vector<std::uint32_t> two = all_rows(nl, ps.size());
   omp_set_num_threads(1);
   nl.build(ps);
   expect_brute_force_rows(ps, nl, L, rc + skin);
-  EXPECT_TRUE(std::equal(two.begin(), two.end(), nl.neighbors())) << "rows differ between 1 and 2 threads";
+  EXPECT_EQ(all_rows(nl, ps.size()), two) << "rows differ between 1 and 2 threads";
   omp_set_num_threads(threads_before);
 }
 
@@ -228,7 +236,7 @@ TEST(NeighborList, HalfSweepHandlesEveryFluidPairOnceWithinNeighbouringStrips) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> handled;
     long long fluid_pairs = 0;
     for (std::uint32_t i = 0; i < ps.size(); ++i) {
-      const auto* nbr = nl.neighbors();
+      auto nbr = [&](std::uint32_t k) { return nl.neighbor(i, k); };
       if (ps.phase[i] == Phase::wall) {
         ASSERT_EQ(nl.ahead_end(i), nl.begin(i));
         ASSERT_EQ(nl.wall_end(i), nl.begin(i));
@@ -238,15 +246,15 @@ TEST(NeighborList, HalfSweepHandlesEveryFluidPairOnceWithinNeighbouringStrips) {
       ASSERT_LE(nl.ahead_end(i), nl.wall_end(i));
       ASSERT_LE(nl.wall_end(i), nl.end(i));
       for (auto k = nl.begin(i); k < nl.ahead_end(i); ++k) {
-        const std::uint32_t j = nbr[k];
+        const std::uint32_t j = nbr(k);
         ASSERT_EQ(ps.phase[j], Phase::fluid);
         ++handled[{std::min(i, j), std::max(i, j)}];
         const int si = strip_of[i], sj = strip_of[j];
         ASSERT_TRUE(si == sj || sj == (si + 1) % S) << "handled pair " << i << ", " << j << " in strips " << si << ", " << sj;
       }
-      for (auto k = nl.ahead_end(i); k < nl.wall_end(i); ++k) ASSERT_EQ(ps.phase[nbr[k]], Phase::wall);
+      for (auto k = nl.ahead_end(i); k < nl.wall_end(i); ++k) ASSERT_EQ(ps.phase[nbr(k)], Phase::wall);
       for (auto k = nl.wall_end(i); k < nl.end(i); ++k) {
-        ASSERT_EQ(ps.phase[nbr[k]], Phase::fluid);
+        ASSERT_EQ(ps.phase[nbr(k)], Phase::fluid);
         ++fluid_pairs;  // each fluid pair is behind in exactly one of its two rows
       }
     }
@@ -274,7 +282,9 @@ TEST(NeighborList, HalfRowsKeepTheHandledAndWallSegmentsOnly) {
   std::size_t behind = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
     auto seg = [&](const NeighborList& nl, std::uint32_t a, std::uint32_t b) {
-      return std::vector<std::uint32_t>(nl.neighbors() + a, nl.neighbors() + b);
+      std::vector<std::uint32_t> r;
+      nl.for_each_entry(i, a, b, [&](std::uint32_t, std::uint32_t j) { r.push_back(j); });
+      return r;
     };
     ASSERT_EQ(seg(half, half.begin(i), half.ahead_end(i)), seg(full, full.begin(i), full.ahead_end(i))) << i;
     ASSERT_EQ(seg(half, half.ahead_end(i), half.wall_end(i)), seg(full, full.ahead_end(i), full.wall_end(i))) << i;
@@ -287,4 +297,35 @@ TEST(NeighborList, HalfRowsKeepTheHandledAndWallSegmentsOnly) {
   }
   EXPECT_GT(behind, 300u);
   EXPECT_EQ(half.pairs() + behind, full.pairs());
+}
+
+// Entries in 2 bytes (neighbor_list.hpp): a set sorted by cell stores each entry as
+// j - i reduced modulo n, and decodes to the same rows as the 32-bit form of an
+// unsorted set -- across the periodic seam too, where j - i is about -n or +n before
+// the reduction. Rows compared through the particles' ids.
+TEST(NeighborList, CompactEntriesDecodeToTheSameRowsAsIndicesAcrossThePeriodicSeam) {
+  const double L = 1.0, ylo = -0.5, yhi = 0.5, rc = 0.07, skin = 0.01;
+  std::mt19937_64 rng(5);
+  const ParticleSet unsorted = random_particles(2000, rng, L, ylo + 1e-6, yhi - 1e-6, 8);
+  ParticleSet sorted = unsorted;
+  NeighborList wide(L, ylo, yhi, rc, skin), compact(L, ylo, yhi, rc, skin);
+  wide.build(unsorted);
+  sorted.permute(compact.cell_order(sorted));
+  compact.build(sorted);
+  EXPECT_FALSE(wide.compact());
+  EXPECT_TRUE(compact.compact());
+  expect_brute_force_rows(sorted, compact, L, rc + skin);
+  // The same neighbours by id, row by row (id i is at index i of the unsorted set).
+  std::size_t seam = 0;
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    const auto id = static_cast<std::size_t>(sorted.id[i]);
+    std::set<int> a, b;
+    compact.for_each_entry(i, compact.begin(i), compact.end(i), [&](std::uint32_t, std::uint32_t j) {
+      a.insert(sorted.id[j]);
+      seam += std::abs(sorted.x[i] - sorted.x[j]) > 0.5 * L;
+    });
+    wide.for_each_entry(id, wide.begin(id), wide.end(id), [&](std::uint32_t, std::uint32_t j) { b.insert(unsorted.id[j]); });
+    ASSERT_EQ(a, b) << "id " << id;
+  }
+  EXPECT_GT(seam, 100u) << "the test should list pairs across the periodic seam";
 }

@@ -84,6 +84,23 @@ void NeighborList::build(const ParticleSet& ps) {
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) cell_items_[fill[column_major_cell(ps.x[i], ps.y[i])]++] = static_cast<std::uint32_t>(i);
   }
+  // Compact entries (header) when every reduced difference j - i fits in 16 bits: in a
+  // set sorted by cell a neighbour lies in i's column or the next one either side, so
+  // |j - i| (mod n) is below the particles of the widest three neighbouring columns
+  // (and never above n / 2).
+  n_ = static_cast<std::int64_t>(n);
+  {
+    std::size_t widest = 0;
+    const int ncx_ = grid_.ncx, ncy_ = grid_.ncy;
+    auto column = [&](int cx) {
+      cx = ((cx % ncx_) + ncx_) % ncx_;
+      return static_cast<std::size_t>(cell_start_[static_cast<std::size_t>((cx + 1) * ncy_)] -
+                                      cell_start_[static_cast<std::size_t>(cx * ncy_)]);
+    };
+    for (int cx = 0; cx < ncx_; ++cx)
+      widest = std::max(widest, ncx_ >= 3 ? column(cx - 1) + column(cx) + column(cx + 1) : n);
+    compact_ = sorted_ && std::min(widest, n / 2 + 1) <= 32767;
+  }
   const double r2max = search_radius_ * search_radius_;
   const double L = grid_.length, halfL = 0.5 * L;
   const int ncx = grid_.ncx, ncy = grid_.ncy;
@@ -205,22 +222,41 @@ void NeighborList::build(const ParticleSet& ps) {
         region_begin_.assign(nt + 1, 0);
         for (std::size_t s = 0; s < nt; ++s)
           region_begin_[s + 1] = region_begin_[s] + block_size_[s] + block_size_[s] / 16 + 256;
-        if (nbr_size_ < region_begin_[nt]) {
+        const bool have = compact_ ? bool(nbr16_) : bool(nbr_);
+        if (!have || nbr_size_ < region_begin_[nt]) {
           nbr_.reset();  // free first: the old rows are not needed
+          nbr16_.reset();
           nbr_size_ = region_begin_[nt];
-          nbr_.reset(new std::uint32_t[nbr_size_]);  // default-initialised: pages untouched until written
+          // default-initialised: pages untouched until written
+          if (compact_) nbr16_.reset(new std::int16_t[nbr_size_]);
+          else nbr_.reset(new std::uint32_t[nbr_size_]);
         }
         overflow = false;
       }
       std::uint32_t* out = nbr_.get();
+      std::int16_t* out16 = nbr16_.get();
       const std::size_t lim = region_begin_[t + 1];
       std::size_t pos = region_begin_[t];
+      const std::int64_t nn = n_, half_n = n_ / 2;
+      std::size_t i_row = 0;  // the row being written (put's i)
       auto put = [&](std::uint32_t j) {
-        if (pos < lim) out[pos] = j;
+        if (pos < lim) {
+          if (out16) {
+            // j - i reduced to (-n/2, n/2] (decode adds it back modulo n); |d| <= 32767
+            // (the bound above)
+            std::int64_t d = static_cast<std::int64_t>(j) - static_cast<std::int64_t>(i_row);
+            if (d > half_n) d -= nn;
+            else if (d < -half_n) d += nn;
+            out16[pos] = static_cast<std::int16_t>(d);
+          } else {
+            out[pos] = j;
+          }
+        }
         ++pos;
       };
       for (std::size_t i = a; i < b; ++i) {
         const std::size_t before = pos;
+        i_row = i;
         if (ps.phase[i] == Phase::fluid) {
           walls.clear();
           behind.clear();
@@ -262,7 +298,8 @@ void NeighborList::build(const ParticleSet& ps) {
       // Close up the regions (block 0 is in place).
       std::size_t to = block_size_[0];
       for (std::size_t s = 1; s < nt; ++s) {
-        std::memmove(nbr_.get() + to, nbr_.get() + region_begin_[s], block_size_[s] * sizeof(std::uint32_t));
+        if (compact_) std::memmove(nbr16_.get() + to, nbr16_.get() + region_begin_[s], block_size_[s] * sizeof(std::int16_t));
+        else std::memmove(nbr_.get() + to, nbr_.get() + region_begin_[s], block_size_[s] * sizeof(std::uint32_t));
         to += block_size_[s];
       }
     }

@@ -29,6 +29,16 @@
 // fluid-fluid pair is listed once, and the list takes about 45 % less memory.
 // The cells are numbered column by column (x-major), and so is cell_order, so that a
 // strip's particles are one contiguous range once the set is sorted.
+//
+// Entries in 2 bytes (COMPACT, the usual case): in a set sorted by cell a neighbour j
+// of i lies in i's cell column or the next one either side, so j - i, reduced modulo
+// the particle count n to (-n/2, n/2], is at most the particles of three columns in
+// size; when that bound fits in 16 bits (up to ~5 000 particles across at a cell of
+// ~3 spacings) each entry stores the reduced difference d and j = i + d (mod n): two
+// compare-and-adds per entry, about 1 % of the benchmark channel's step. Otherwise
+// (or for a set not sorted by cell) entries are 32-bit indices. Either way the rows
+// are the same, entry for entry; the pair loops reach them through for_each_entry /
+// neighbor, which test once per row which form is in use.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -77,8 +87,27 @@ class NeighborList {
   std::uint32_t strip_first(int s) const { return cell_start_[strip_cell_[static_cast<std::size_t>(s)]]; }
   std::uint32_t strip_last(int s) const { return cell_start_[strip_cell_[static_cast<std::size_t>(s) + 1]]; }
   std::uint32_t cell_item(std::uint32_t k) const { return sorted_ ? k : cell_items_[k]; }
-  /// The rows, back to back: row i is [begin(i), end(i)).
-  const std::uint32_t* neighbors() const { return nbr_.get(); }
+  /// Entry k of row i (begin(i) <= k < end(i)): the neighbour's index.
+  std::uint32_t neighbor(std::size_t i, std::uint32_t k) const {
+    if (!compact_) return nbr_[k];
+    return decode(i, nbr16_[k]);
+  }
+  /// f(k, j) for the entries k in [first, last) of row i, j = neighbor(i, k): the one
+  /// loop over a row's entries (the storage form is tested once, not per entry).
+  template <class F>
+  void for_each_entry(std::size_t i, std::uint32_t first, std::uint32_t last, F&& f) const {
+    if (compact_) {
+      // One loop (a second one for rows that cannot wrap made the compiler stop
+      // inlining the larger pair bodies: -20 % on the benchmark channel).
+      const std::int16_t* d = nbr16_.get();
+      for (std::uint32_t k = first; k < last; ++k) f(k, decode(i, d[k]));
+    } else {
+      const std::uint32_t* j = nbr_.get();
+      for (std::uint32_t k = first; k < last; ++k) f(k, j[k]);
+    }
+  }
+  /// True when the last build stored its entries in 2 bytes (see above).
+  bool compact() const { return compact_; }
   /// Listed entries (all rows); the storage behind neighbors() is longer by the margin of the build.
   std::size_t pairs() const { return offsets_.empty() ? 0 : offsets_.back(); }
   long long builds() const { return builds_; }
@@ -86,14 +115,24 @@ class NeighborList {
 
  private:
   std::uint32_t column_major_cell(double x, double y) const;  // cx * ncy + cy
+  /// j = i + d (mod n) of a compact entry (|d| <= n / 2).
+  std::uint32_t decode(std::size_t i, std::int16_t d) const {
+    std::int64_t j = static_cast<std::int64_t>(i) + d;
+    j += j < 0 ? n_ : 0;
+    j -= j >= n_ ? n_ : 0;
+    return static_cast<std::uint32_t>(j);
+  }
   CellGrid grid_;
   double search_radius_, skin_;
   std::vector<std::uint32_t> offsets_, cell_start_, cell_items_;
   std::vector<std::uint8_t> cell_has_wall_;  // 1 for a cell holding a wall particle (build only)
   // The rows: allocated without initialisation, so the unused margin is never touched
-  // (not resident); nbr_size_ entries.
+  // (not resident); nbr_size_ entries, in nbr16_ (compact) or nbr_, the other empty.
   std::unique_ptr<std::uint32_t[]> nbr_;
+  std::unique_ptr<std::int16_t[]> nbr16_;
   std::size_t nbr_size_ = 0;
+  bool compact_ = false;
+  std::int64_t n_ = 0;  // particles at the last build
   // Row segments (see above) as lengths: [begin, begin + ahead_len) handled fluid, then
   // wall_len walls (2 bytes each: a row has tens of entries; build() refuses more than kMaxSegment).
   static constexpr std::size_t kMaxSegment = 65535;

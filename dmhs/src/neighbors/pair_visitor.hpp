@@ -12,7 +12,7 @@
 namespace dmhs {
 
 /// Visit the entries k in [first, last) of particle i's row (NeighborList::begin /
-/// ahead_end / wall_end / end), j = neighbors()[k]: inside(k, j, dx, dy, r2) where j
+/// ahead_end / wall_end / end), j = neighbor(i, k): inside(k, j, dx, dy, r2) where j
 /// lies inside the support, (dx, dy) = r_i - r_j (periodic minimum image along x),
 /// r2 = dx^2 + dy^2 < rc2; outside(k) for an entry in the list's skin only. The
 /// entry index lets a term keep a per-pair value for a later sweep of the same list
@@ -21,13 +21,11 @@ template <class Inside, class Outside>
 inline void for_each_entry_in_segment(const ParticleSet& ps, const NeighborList& nl, std::size_t i,
                                       std::uint32_t first, std::uint32_t last, double rc2, Inside&& inside,
                                       Outside&& outside) {
-  const std::uint32_t* nbr = nl.neighbors();
   const double* x = ps.x.data();
   const double* y = ps.y.data();
   const double L = nl.length(), halfL = 0.5 * L;
   const double xi = x[i], yi = y[i];
-  for (std::uint32_t k = first; k < last; ++k) {
-    const std::uint32_t j = nbr[k];
+  nl.for_each_entry(i, first, last, [&](std::uint32_t k, std::uint32_t j) {
     double dx = xi - x[j];
     if (dx > halfL) dx -= L;
     else if (dx < -halfL) dx += L;
@@ -35,7 +33,7 @@ inline void for_each_entry_in_segment(const ParticleSet& ps, const NeighborList&
     const double r2 = dx * dx + dy * dy;
     if (r2 < rc2) inside(k, j, dx, dy, r2);
     else outside(k);
-  }
+  });
 }
 
 /// The same without the entry index: f(j, dx, dy, r2) for the neighbours inside the

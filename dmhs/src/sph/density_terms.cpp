@@ -207,7 +207,6 @@ class Continuity final : public PhysicsTerm {
     const double two_D = 2.0 * diffusivity_;
     const Phase* phase = ps.phase.data();
     const double* rho = ps.rho.data();
-    const std::uint32_t* nbr = nl.neighbors();
     const Rkl1 rkl{stages_};
     // L Y over the fluid-fluid pairs, each once (L is zero on walls):
     //   (L Y)_i = 2 D sum_j V_j (Y_i - Y_j) F_ij.
@@ -219,12 +218,11 @@ class Continuity final : public PhysicsTerm {
         if (phase[i] != Phase::fluid) return;
         const double Yi = Y[i], Vi = V[i];
         double L_i = 0;
-        for (std::uint32_t k = nl.begin(i); k < nl.ahead_end(i); ++k) {
-          const std::uint32_t j = nbr[k];
+        nl.for_each_entry(i, nl.begin(i), nl.ahead_end(i), [&](std::uint32_t k, std::uint32_t j) {
           const double dr = two_D * (Yi - Y[j]) * pair_F_of_entry[k];
           L_i += V[j] * dr;
           L[j] -= Vi * dr;
-        }
+        });
         L[i] += L_i;
       });
     };
