@@ -19,8 +19,6 @@
 // With gradient normalisation both density terms also measure the fourth moment of the
 // kernel gradient and from it the normalisation tensor A_i (sph/moment_tensor.hpp)
 // that the continuity and momentum pair terms are weighted with.
-#include <new>
-#include <type_traits>
 
 #include "core/deterministic_reduce.hpp"
 #include "neighbors/pair_visitor.hpp"
@@ -97,20 +95,26 @@ class Continuity final : public PhysicsTerm {
     const double* wall_wy = ps.wall.wy.data();
     double* drho = ps.drho.data();
     // V_j = m_j / rho_j, once per particle; only the moments and the diffusion use it.
-    // Scratch shared with the other terms: V (n doubles), then the moments T_i (5 n).
-    static_assert(sizeof(FourthMoment) == 5 * sizeof(double) && std::is_trivially_copyable_v<FourthMoment>);
-    // With the diffusion in Runge-Kutta-Legendre stages (split) three more: L rho from
-    // the sweep, then the stage values Y; and behind them the pair weight F of every
-    // handled fluid-fluid entry of the list (0 in the skin), which the stages' sweeps
-    // of the same pairs read instead of recomputing distance, kernel and normalisation
-    // (a 1/16 margin over the entries, so that the buffer seldom grows as the list
-    // does).
+    // Where it lives: three arrays of the set are dead during the density stage and
+    // hold this term's per-particle sums, so that the stage needs 3 n doubles of
+    // scratch fewer (the largest term's scratch sets the run's memory):
+    //   p       pressure: set again by the equation of state at the start of the force
+    //           stage (tait_eos) before anything reads it -> holds V;
+    //   ax, ay  accelerations: last read by the kick and drift before this stage,
+    //           zeroed by the force stage -> hold T_xxxx and T_xxxy.
+    // The other three moment columns are shared scratch (3 n). With the diffusion in
+    // Runge-Kutta-Legendre stages (split) three more: L rho from the sweep, then the
+    // stage values Y; and behind them the pair weight F of every handled fluid-fluid
+    // entry of the list (0 in the skin), which the stages' sweeps of the same pairs read
+    // instead of recomputing distance, kernel and normalisation (a 1/16 margin over the
+    // entries, so that the buffer seldom grows as the list does).
     const bool split = Diffuse && stages_ > 1;
-    const std::size_t per_particle = (Normalize ? 6 : 1) + (split ? 3 : 0);
+    const std::size_t columns = Normalize ? 3 : 0;
+    const std::size_t per_particle = columns + (split ? 3 : 0);
     const std::size_t entries = split ? nl.pairs() : 0;
     double* scratch = nullptr;
-    if constexpr (Normalize || Diffuse) scratch = ctx.scratch_doubles(own_scratch_, per_particle * n + entries + entries / 16);
-    double* Lrho = split ? scratch + (Normalize ? 6 : 1) * n : nullptr;
+    if (per_particle > 0) scratch = ctx.scratch_doubles(own_scratch_, per_particle * n + entries + entries / 16);
+    double* Lrho = split ? scratch + columns * n : nullptr;
     double* pair_F_of_entry = split ? scratch + per_particle * n : nullptr;
     if (split) {
 #pragma omp parallel for schedule(static)
@@ -118,15 +122,15 @@ class Continuity final : public PhysicsTerm {
     }
     double* V = nullptr;
     if constexpr (Normalize || Diffuse) {
-      V = scratch;
+      V = ps.p.data();  // (see above)
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) V[i] = m[i] / rho[i];
     }
-    FourthMoment* T = nullptr;
+    FourthMomentColumns T{};
     if constexpr (Normalize) {
-      T = reinterpret_cast<FourthMoment*>(scratch + n);
+      T = {ps.ax.data(), ps.ay.data(), scratch, scratch + n, scratch + 2 * n};
 #pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) new (&T[i]) FourthMoment{};
+      for (std::size_t i = 0; i < n; ++i) T.zero(i);
     }
     const Phase* phase = ps.phase.data();
     const double two_D = 2.0 * diffusivity_;
@@ -163,7 +167,7 @@ class Continuity final : public PhysicsTerm {
             if constexpr (Normalize) {
               const double F_r2 = -F0 / r2;
               T_i.add_scaled(V[j] * F_r2, dx, dy);
-              T[j].add_scaled(Vi * F_r2, dx, dy);
+              T.add_scaled(j, Vi * F_r2, dx, dy);
             }
           },
           [&](std::uint32_t k) {
@@ -178,7 +182,7 @@ class Continuity final : public PhysicsTerm {
                           });
       drho[i] += drho_i;
       if (split) Lrho[i] += Lrho_i;
-      if constexpr (Normalize) T[i] += T_i;
+      if constexpr (Normalize) T.add(i, T_i);
     });
     if constexpr (Diffuse)
       if (split) diffusion_stages(ps, nl, ctx.dt, V, pair_F_of_entry, Lrho, Lrho + n, Lrho + 2 * n);
@@ -186,7 +190,7 @@ class Continuity final : public PhysicsTerm {
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
         if (phase[i] != Phase::fluid) continue;
-        const NormTensor A = normalisation_tensor(T[i]);
+        const NormTensor A = normalisation_tensor(T.at(i));
         ps.norm_xx[i] = A.xx;
         ps.norm_xy[i] = A.xy;
         ps.norm_yy[i] = A.yy;
@@ -251,8 +255,8 @@ class Continuity final : public PhysicsTerm {
   Kernel k_;
   double diffusivity_;                 // delta h c0 [m^2/s]
   int stages_;                         // Runge-Kutta-Legendre stages of the diffusion (1: in the sweep, forward Euler)
-  // Used when the step has no shared scratch: V = m / rho per particle [m^2 per
-  // depth], then T_i, summed by the sweep (A_i follows once it is complete).
+  // Used when the step has no shared scratch: three columns of the moments T_i, summed
+  // by the sweep (A_i follows once it is complete), then the RKL stage values.
   StepScratch own_scratch_;
 };
 

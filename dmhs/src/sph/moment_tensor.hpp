@@ -63,6 +63,30 @@ struct FourthMoment {
   double isotropic() const { return 0.5 * (xxxx + 2.0 * xxyy + yyyy); }
 };
 
+/// The fourth moments of many particles, one array per component, so that a term can
+/// place each column wherever memory is free (continuity: in arrays of the particle set
+/// that are dead during the density stage). The same arithmetic as FourthMoment.
+struct FourthMomentColumns {
+  double *xxxx, *xxxy, *xxyy, *xyyy, *yyyy;
+  void add_scaled(std::size_t j, double q, double dx, double dy) const {
+    const double x2 = dx * dx, y2 = dy * dy, xy = dx * dy;
+    xxxx[j] += q * x2 * x2;
+    xxxy[j] += q * x2 * xy;
+    xxyy[j] += q * x2 * y2;
+    xyyy[j] += q * xy * y2;
+    yyyy[j] += q * y2 * y2;
+  }
+  void add(std::size_t j, const FourthMoment& t) const {
+    xxxx[j] += t.xxxx;
+    xxxy[j] += t.xxxy;
+    xxyy[j] += t.xxyy;
+    xyyy[j] += t.xyyy;
+    yyyy[j] += t.yyyy;
+  }
+  void zero(std::size_t j) const { xxxx[j] = xxxy[j] = xxyy[j] = xyyy[j] = yyyy[j] = 0.0; }
+  FourthMoment at(std::size_t j) const { return {xxxx[j], xxxy[j], xxyy[j], xyyy[j], yyyy[j]}; }
+};
+
 /// The normalisation tensor A of a particle (components xx, xy, yy).
 struct NormTensor {
   double xx, xy, yy;
