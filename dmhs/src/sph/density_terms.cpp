@@ -98,18 +98,20 @@ class Continuity final : public PhysicsTerm {
     // Where it lives: three arrays of the set are dead during the density stage and
     // hold this term's per-particle sums, so that the stage needs 3 n doubles of
     // scratch fewer (the largest term's scratch sets the run's memory):
-    //   p       pressure: set again by the equation of state at the start of the force
-    //           stage (tait_eos) before anything reads it -> holds V;
-    //   ax, ay  accelerations: last read by the kick and drift before this stage,
-    //           zeroed by the force stage -> hold T_xxxx and T_xxxy.
-    // The other three moment columns are shared scratch (3 n). With the diffusion in
+    //   p        pressure: set again by the equation of state (fluid) and the wall
+    //            term (walls) in the force stage before anything reads it -> holds V;
+    //   ax, ay   accelerations: last read by the kick and drift before this stage,
+    //            zeroed by the force stage -> hold T_xxxx and T_xxxy of the fluid;
+    //   norm_xy  the fluid's A_xy: not read by this sweep (only A_xx + A_yy is), and
+    //            overwritten from the finished moments at its end -> holds T_xxyy.
+    // The other two moment columns are shared scratch (2 n). With the diffusion in
     // Runge-Kutta-Legendre stages (split) three more: L rho from the sweep, then the
     // stage values Y; and behind them the pair weight F of every handled fluid-fluid
     // entry of the list (0 in the skin), which the stages' sweeps of the same pairs read
     // instead of recomputing distance, kernel and normalisation (a 1/16 margin over the
     // entries, so that the buffer seldom grows as the list does).
     const bool split = Diffuse && stages_ > 1;
-    const std::size_t columns = Normalize ? 3 : 0;
+    const std::size_t columns = Normalize ? 2 : 0;
     const std::size_t per_particle = columns + (split ? 3 : 0);
     const std::size_t entries = split ? nl.pairs() : 0;
     double* scratch = nullptr;
@@ -128,9 +130,10 @@ class Continuity final : public PhysicsTerm {
     }
     FourthMomentColumns T{};
     if constexpr (Normalize) {
-      T = {ps.ax.data(), ps.ay.data(), scratch, scratch + n, scratch + 2 * n};
+      T = {ps.ax.data(), ps.ay.data(), ps.norm_xy.data(), scratch, scratch + n};
 #pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) T.zero(i);
+      for (std::size_t i = 0; i < n; ++i)
+        if (ps.phase[i] == Phase::fluid) T.zero(i);  // walls keep their A (norm_xy included)
     }
     const Phase* phase = ps.phase.data();
     const double two_D = 2.0 * diffusivity_;

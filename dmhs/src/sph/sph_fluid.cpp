@@ -53,8 +53,11 @@ class SphFluid final : public PhysicsTerm {
     const double* Ayy = ps.norm_yy.data();
     // p / rho^2, V = m / rho and 2 mu / rho of every particle, once per step instead of
     // once per pair.
-    double* P = ctx.scratch_doubles(own_scratch_, 3 * n);  // shared with the other terms
-    double* V = P + n;
+    // P lives in drho, dead during the force stage (the density stage sets it again
+    // from zero before reading it); V and 2 mu / rho in the scratch shared with the
+    // other terms.
+    double* P = ps.drho.data();
+    double* V = ctx.scratch_doubles(own_scratch_, 2 * n);
     double* visc = V + n;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
@@ -165,7 +168,8 @@ class SphFluid final : public PhysicsTerm {
   double mu_;
   bool moving_leaflets_;
   double pb_;                   // transport-velocity background pressure p_b [Pa] (Transport only)
-  StepScratch own_scratch_;  // used when the step has no shared scratch: P = p / rho^2 [m^5 kg^-1 s^-2], V = m / rho [m^2 per depth], 2 mu / rho [m^2/s]
+  StepScratch own_scratch_;  // used when the step has no shared scratch: V = m / rho [m^2 per depth], 2 mu / rho [m^2/s]
+                             // (P = p / rho^2 [m^5 kg^-1 s^-2] is kept in drho)
 };
 
 std::unique_ptr<PhysicsTerm> sph_fluid(const ResolvedScene& rs, bool transport) {
