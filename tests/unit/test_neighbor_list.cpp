@@ -68,18 +68,34 @@ TEST(NeighborList, MatchesBruteForceWithPeriodicX) {
   nl.build(ps);
   expect_brute_force_rows(ps, nl, L, rc + skin);
   EXPECT_FALSE(nl.needs_rebuild(ps));
-  // One particle moved by 0.6 skin: no distance changed by more than that, the list
-  // still holds every pair within rc (the test below); by 1.1 skin it may not.
-  const double x3 = ps.x[3];
-  ps.x[3] = std::fmod(x3 + 0.6 * skin, L);
+  // One fluid particle drifted by 0.6 skin (the others by 0: a velocity box [0, 0.6
+  // skin] per unit time): no distance changed by more than that, the list still holds
+  // every pair within rc (the test below); by 1.1 skin it may not.
+  const std::size_t f = static_cast<std::size_t>(std::find(ps.phase.begin(), ps.phase.end(), Phase::fluid) - ps.phase.begin());
+  const double xf = ps.x[f];
+  ps.x[f] = std::fmod(xf + 0.6 * skin, L);
+  nl.add_fluid_drift(1.0, 0.0, 0.6 * skin, 0.0, 0.0);
   EXPECT_FALSE(nl.needs_rebuild(ps));
-  ps.x[3] = std::fmod(x3 + 1.1 * skin, L);
+  nl.build(ps);
+  ps.x[f] = std::fmod(ps.x[f] + 1.1 * skin, L);
+  nl.add_fluid_drift(1.0, 0.0, 1.1 * skin, 0.0, 0.0);
   EXPECT_TRUE(nl.needs_rebuild(ps));
-  // All particles shifted alike by 3 skins (across the periodic end): no pair changed.
-  ps.x[3] = x3;
+  // All particles shifted alike by 3 skins (across the periodic end; the walls
+  // measured, the fluid told): no pair changed.
+  ps.x[f] = xf;
+  ps.permute(nl.cell_order(ps));
+  nl.build(ps);
   ParticleSet shifted = ps;
   for (auto& x : shifted.x) x = std::fmod(x + 3 * skin, L);
+  nl.add_fluid_drift(1.0, 3 * skin, 3 * skin, 0.0, 0.0);
   EXPECT_FALSE(nl.needs_rebuild(shifted));
+  // The walls alone shifted (the fluid at rest): the walls' pairs changed by 3 skins.
+  ParticleSet walls_moved = ps;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.phase[i] == Phase::wall) walls_moved.x[i] = std::fmod(ps.x[i] + 3 * skin, L);
+  nl.build(ps);
+  nl.add_fluid_drift(1.0, 0.0, 0.0, 0.0, 0.0);
+  EXPECT_TRUE(nl.needs_rebuild(walls_moved));
 
   // The same on a set not sorted by cell (the build keeps its own table of the
   // particles cell by cell then): the rows, and every particle in exactly one strip.
@@ -97,7 +113,8 @@ TEST(NeighborList, MatchesBruteForceWithPeriodicX) {
 // The rebuild test is exact about what matters: whenever it says the list can be
 // kept, every pair now within rc is in the list. Random displacements, some shared
 // by all particles (a bulk flow), some only by the fluid (walls at rest), of sizes
-// around the skin; checked by brute force each time.
+// around the skin; the fluid's told as one drift (the box of its displacements per
+// unit time), the walls' measured; checked by brute force each time.
 TEST(NeighborList, KeptListHoldsEveryPairWithinTheSupport) {
   const double L = 1.0, ylo = -0.5, yhi = 0.5, rc = 0.08, skin = 0.02;
   std::mt19937_64 rng(7);
@@ -111,12 +128,21 @@ TEST(NeighborList, KeptListHoldsEveryPairWithinTheSupport) {
     ParticleSet moved = ps;
     const double bulk_x = 2 * skin * unit(rng), bulk_y = 0.5 * skin * unit(rng), own = 0.6 * skin * std::abs(unit(rng));
     const bool walls_rest = trial % 2 == 0;
+    double x_lo = 1e9, x_hi = -1e9, y_lo = 1e9, y_hi = -1e9;
     for (std::size_t i = 0; i < moved.size(); ++i) {
       const bool still = walls_rest && moved.phase[i] == Phase::wall;
       const double dx = still ? 0 : bulk_x + own * unit(rng), dy = still ? 0 : bulk_y + own * unit(rng);
       moved.x[i] = std::fmod(moved.x[i] + dx + L, L);
       moved.y[i] += dy;
+      if (moved.phase[i] == Phase::fluid) {
+        x_lo = std::min(x_lo, dx);
+        x_hi = std::max(x_hi, dx);
+        y_lo = std::min(y_lo, dy);
+        y_hi = std::max(y_hi, dy);
+      }
     }
+    nl.build(ps);  // a fresh start for each trial
+    nl.add_fluid_drift(1.0, x_lo, x_hi, y_lo, y_hi);
     if (nl.needs_rebuild(moved)) {
       ++rebuilt;
       continue;

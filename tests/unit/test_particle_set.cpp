@@ -68,27 +68,50 @@ TEST(ParticleSet, WallFieldsFollowTheirParticlesThroughAPermutation) {
   EXPECT_EQ(ps.face(w), 9.0);
 }
 
-TEST(ParticleSet, SkinTestWithSinglePrecisionPositionsStillCatchesTheLimitingMove) {
-  // Positions far from the origin (x ~ 10 m) make the float rounding of the stored
-  // positions large (up to 2^-24 x 10 m = 6e-7 m, 6 % of the skin here). One particle
-  // moves by m relative to the other, so 2 max_k |d_k - s| = m: every move beyond the
-  // skin must trigger a rebuild (a test on the rounded positions without the rounding
-  // margin misses some of those just over it), and a move of half the skin never.
-  const double skin = 1e-5, radius = 0.05;
+// The skin test keeps no position per fluid particle: it bounds the fluid's
+// displacements by the drifts it is told (neighbors/neighbor_list.cpp). Many small
+// drifts with random velocities, far from the origin (x ~ 10 m, where rounding is
+// largest): whenever the test keeps the list, no pair's distance has changed by the
+// skin or more; and it keeps the list while the bound allows -- here, a flow whose
+// velocities spread over a box of half-diagonal h keeps it for skin / (2 h) of time.
+TEST(ParticleSet, SkinTestFromTheDriftsKeepsTheListOnlyWhilePairsMovedLessThanTheSkin) {
+  const double skin = 1e-5, radius = 0.05, dt = 1e-3;
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> at(0.0, 1e-3), over(1.0, 1.1), under(0.0, 0.5);
-  for (int trial = 0; trial < 400; ++trial) {
+  std::uniform_real_distribution<double> at(0.0, 1e-3), unit(-1.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
     ParticleSet ps;
-    ps.resize(2);
-    ps.x = {10.0 + at(rng), 10.0 + at(rng)};
-    ps.y = {0.5 + at(rng), 0.5};
+    ps.resize(8);
+    for (std::size_t k = 0; k < ps.size(); ++k) {
+      ps.x[k] = 10.0 + at(rng);
+      ps.y[k] = 0.5 + at(rng);
+    }
     NeighborList nl(20.0, 0.4, 0.6, radius, skin);
     nl.build(ps);
-    ASSERT_FALSE(nl.needs_rebuild(ps));
-    const double x1 = ps.x[1];
-    const bool beyond = trial % 2 == 0;
-    const double m = (beyond ? over(rng) : under(rng)) * skin;
-    ps.x[1] = x1 + m;
-    EXPECT_EQ(nl.needs_rebuild(ps), beyond) << "relative move " << m / skin << " skin, trial " << trial;
+    const std::vector<double> x0 = ps.x, y0 = ps.y;
+    const double cx = 1e-3 * unit(rng), spread = 2e-4 * (1.5 + unit(rng));  // bulk velocity and spread [m/s]
+    double half_diagonal = 0;
+    int kept_steps = 0;
+    for (int step = 0; step < 400; ++step) {
+      double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
+      for (std::size_t k = 0; k < ps.size(); ++k) {
+        const double tx = cx + spread * unit(rng), ty = spread * unit(rng);
+        ps.x[k] += dt * tx;
+        ps.y[k] += dt * ty;
+        lo_x = std::min(lo_x, tx), hi_x = std::max(hi_x, tx), lo_y = std::min(lo_y, ty), hi_y = std::max(hi_y, ty);
+      }
+      nl.add_fluid_drift(dt, lo_x, hi_x, lo_y, hi_y);
+      half_diagonal = std::max(half_diagonal, std::hypot(0.5 * (hi_x - lo_x), 0.5 * (hi_y - lo_y)));
+      double worst = 0;  // largest change of a pair distance so far
+      for (std::size_t i = 0; i < ps.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+          worst = std::max(worst, std::abs(std::hypot(ps.x[i] - ps.x[j], ps.y[i] - ps.y[j]) -
+                                            std::hypot(x0[i] - x0[j], y0[i] - y0[j])));
+      if (nl.needs_rebuild(ps)) break;
+      ASSERT_LT(worst, skin) << "trial " << trial << ", step " << step << ": list kept after a pair moved the skin";
+      ++kept_steps;
+    }
+    // Kept at least as long as the largest box allows: 2 R = 2 (steps dt h) <= skin.
+    EXPECT_GE(kept_steps + 1, static_cast<int>(std::floor(skin / (2.0 * dt * half_diagonal))) - 1) << "trial " << trial;
+    EXPECT_LT(kept_steps, 400) << "trial " << trial << ": the drifts should have forced a rebuild";
   }
 }

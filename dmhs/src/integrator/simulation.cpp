@@ -5,6 +5,7 @@
 #include "particles/valve_particles.hpp"
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace dmhs {
 
@@ -160,13 +161,19 @@ void Simulation::step(double dt) {
   const std::size_t n = ps_.size();
   const double half = 0.5 * dt;
   const double L = shape_.length();
-#pragma omp parallel for schedule(static)
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  double tx_min = inf, tx_max = -inf, ty_min = inf, ty_max = -inf;  // the drift's velocity box (skin test)
+#pragma omp parallel for schedule(static) reduction(min : tx_min, ty_min) reduction(max : tx_max, ty_max)
   for (std::size_t i = 0; i < n; ++i) {
     if (ps_.phase[i] != Phase::fluid) continue;
     ps_.vx[i] += half * ps_.ax[i];
     ps_.vy[i] += half * ps_.ay[i];
     // Transport velocity v~ = v^{n+1/2} + dt/2 b^n (b = 0 without the transport-velocity term).
     const double tx = ps_.vx[i] + half * ps_.bx[i], ty = ps_.vy[i] + half * ps_.by[i];
+    tx_min = std::min(tx_min, tx);
+    tx_max = std::max(tx_max, tx);
+    ty_min = std::min(ty_min, ty);
+    ty_max = std::max(ty_max, ty);
     double x = ps_.x[i] + dt * tx;
     if (x >= L) x -= L;
     else if (x < 0.0) x += L;
@@ -177,6 +184,7 @@ void Simulation::step(double dt) {
     ps_.ux[i] = ps_.vx[i] + half * ps_.ax[i];
     ps_.uy[i] = ps_.vy[i] + half * ps_.ay[i];
   }
+  nl_.add_fluid_drift(dt, tx_min, tx_max, ty_min, ty_max);
   if (leaflets_) {
     leaflets_->kick(half);
     leaflets_->advance(dt);

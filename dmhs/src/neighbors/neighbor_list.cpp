@@ -308,19 +308,33 @@ void NeighborList::build(const ParticleSet& ps) {
     throw std::runtime_error(fmt::format("a neighbour row segment holds more than {} particles (the support spans "
                                          "hundreds of spacings): numerics.support_factor is far too large",
                                          kMaxSegment));
-  // The positions of this build, in single precision: rounding moves them by at most
-  // half a unit in the last place, 2^-24 |x| (needs_rebuild allows for it).
-  x0_.resize(n);
-  y0_.resize(n);
+  // The skin test's start (needs_rebuild): the walls' positions, no fluid drift yet.
+  walls_.clear();
+  wall_x0_.clear();
+  wall_y0_.clear();
   double extent = 0;
-#pragma omp parallel for schedule(static) reduction(max : extent)
   for (std::size_t i = 0; i < n; ++i) {
-    x0_[i] = static_cast<float>(ps.x[i]);
-    y0_[i] = static_cast<float>(ps.y[i]);
     extent = std::max({extent, std::abs(ps.x[i]), std::abs(ps.y[i])});
+    if (ps.phase[i] != Phase::wall) continue;
+    walls_.push_back(static_cast<std::uint32_t>(i));
+    wall_x0_.push_back(ps.x[i]);
+    wall_y0_.push_back(ps.y[i]);
   }
-  rounding_ = std::ldexp(extent, -24);
+  drift_sx_ = drift_sy_ = drift_r_ = 0;
+  rounding_ = std::ldexp(std::max(extent, grid_.length), -52);
+  built_ = true;
   ++builds_;
+}
+
+void NeighborList::add_fluid_drift(double dt, double tx_min, double tx_max, double ty_min, double ty_max) {
+  // No fluid: empty boxes. (A non-finite velocity makes s and R NaN: no rebuild is
+  // asked for -- none could be built -- and the stability guard stops the run.)
+  if (tx_min > tx_max || ty_min > ty_max) return;
+  drift_sx_ += dt * 0.5 * (tx_min + tx_max);
+  drift_sy_ += dt * 0.5 * (ty_min + ty_max);
+  // |t_k - c| <= the box's half-diagonal; each drifted coordinate is rounded once
+  // (and once more at the periodic wrap): 2 ulps of the largest position per axis.
+  drift_r_ += std::abs(dt) * std::hypot(0.5 * (tx_max - tx_min), 0.5 * (ty_max - ty_min)) + 2.0 * std::sqrt(2.0) * rounding_;
 }
 
 void half_row_misuse(std::size_t i) {
@@ -333,43 +347,31 @@ bool NeighborList::needs_rebuild(const ParticleSet& ps) const {
   // A listed pair stays valid while its distance has changed by less than the skin.
   // With d_k the displacement of particle k since the build and any common shift s,
   //   | |r_ij| - |r_ij^0| | <= |d_i - d_j| = |(d_i - s) - (d_j - s)| <= 2 max_k |d_k - s|,
-  // so the list is rebuilt once 2 max_k |d_k - s| exceeds the skin. s = 0 is the usual
-  // test; s = the centre of the displacements' bounding box halves the bound when the
-  // whole flow moves one way (walls at rest, the bulk flowing: a channel rebuilds half
-  // as often).
-  if (x0_.size() != ps.size()) return true;
-  // Each displacement is known to within the rounding of the stored positions, up to
-  // sqrt(2) r per particle: the test below keeps 2 (max_k |d_k - s| + sqrt(2) r) <= skin.
-  const double reach = 0.5 * skin_ - std::sqrt(2.0) * rounding_;
-  if (reach <= 0) return true;
+  // so the list is rebuilt once 2 max_k |d_k - s| may exceed the skin. The fluid moves
+  // only by the integrator's drifts, dt t_k per step (add_fluid_drift): with c the
+  // centre and h the half-diagonal of a drift's velocity box, |t_k - c| <= h, so for
+  // s = sum dt c every fluid displacement has |d_k - s| <= R = sum dt h -- an exact
+  // bound without a stored position per particle (8 bytes each in single precision
+  // before). A flow that moves one way (walls at rest, the bulk flowing) gets the
+  // small R of its velocity spread, not of its speed. The walls (leaflet copies move
+  // with their beads) are measured against the same s from their positions at the
+  // build.
+  if (!built_) return true;
+  const double reach = 0.5 * skin_;
+  if (drift_r_ > reach) return true;
   const double lim2 = reach * reach;
   const double L = grid_.length, halfL = 0.5 * L;
-  const std::size_t n = ps.size();
-  auto displacement_x = [&](std::size_t i) {
-    double dx = ps.x[i] - x0_[i];
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const std::uint32_t i = walls_[w];
+    if (i >= ps.size()) return true;
+    double dx = ps.x[i] - wall_x0_[w];
     if (dx > halfL) dx -= L;
     else if (dx < -halfL) dx += L;
-    return dx;
-  };
-  if (n == 0) return false;
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  double xlo = inf, xhi = -inf, ylo = inf, yhi = -inf;
-#pragma omp parallel for schedule(static) reduction(min : xlo, ylo) reduction(max : xhi, yhi)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = displacement_x(i), dy = ps.y[i] - y0_[i];
-    xlo = std::min(xlo, dx);
-    xhi = std::max(xhi, dx);
-    ylo = std::min(ylo, dy);
-    yhi = std::max(yhi, dy);
+    dx -= drift_sx_;
+    const double dy = ps.y[i] - wall_y0_[w] - drift_sy_;
+    if (dx * dx + dy * dy > lim2) return true;
   }
-  const double sx = 0.5 * (xlo + xhi), sy = 0.5 * (ylo + yhi);
-  int moved = 0;
-#pragma omp parallel for schedule(static) reduction(| : moved)
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = displacement_x(i) - sx, dy = ps.y[i] - y0_[i] - sy;
-    moved |= (dx * dx + dy * dy > lim2) ? 1 : 0;
-  }
-  return moved != 0;
+  return false;
 }
 
 }  // namespace dmhs

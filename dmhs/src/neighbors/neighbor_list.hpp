@@ -66,10 +66,16 @@ class NeighborList {
   /// order[0, ps.size()).
   void cell_order(const ParticleSet& ps, std::uint32_t* order) const;
   std::vector<std::uint32_t> cell_order(const ParticleSet& ps) const;
-  /// Build the list for the current positions and remember them for the skin test.
+  /// Build the list for the current positions (and remember the walls' for the skin
+  /// test).
   void build(const ParticleSet& ps);
+  /// Report a drift of the fluid: every fluid particle k moved by dt (tx_k, ty_k), with
+  /// tx_k in [tx_min, tx_max] and ty_k in [ty_min, ty_max] (the integrator's drift: the
+  /// only way the fluid moves between builds). Walls (leaflet copies) are measured.
+  void add_fluid_drift(double dt, double tx_min, double tx_max, double ty_min, double ty_max);
   /// True once some pair's distance may have changed by more than the skin since the
-  /// last build (2 max_k |d_k - s| > skin, displacements d_k about their common centre s).
+  /// last build: 2 max_k |d_k - s| > skin for the displacements d_k and a common shift
+  /// s (see needs_rebuild in the .cpp).
   bool needs_rebuild(const ParticleSet& ps) const;
 
   std::uint32_t begin(std::size_t i) const { return offsets_[i]; }
@@ -140,8 +146,15 @@ class NeighborList {
   bool sorted_ = false;  // the set was sorted by cell at the last build (cell_items_ not kept)
   std::vector<std::uint32_t> strip_cell_;  // first cell (x-major) of each strip, and ncx * ncy at the end
   int strips_ = 1;
-  std::vector<float> x0_, y0_;  // positions at the last build (single precision: the skin test only)
-  double rounding_ = 0;         // their rounding bound [m]
+  // The skin test's memory (needs_rebuild): the walls' positions at the last build, and
+  // the fluid drifts reported since -- the sum s of dt times the centre of each drift's
+  // velocity box and the sum R of dt times its half-diagonal (plus the positions'
+  // rounding), so that every fluid displacement satisfies |d_k - s| <= R.
+  std::vector<std::uint32_t> walls_;
+  std::vector<double> wall_x0_, wall_y0_;
+  double drift_sx_ = 0, drift_sy_ = 0, drift_r_ = 0;
+  double rounding_ = 0;  // rounding of one drift of a position, 2^-52 max |x| [m]
+  bool built_ = false;
   std::vector<std::size_t> block_size_, region_begin_;  // per thread block of rows: entries last build, region in nbr_ (see build)
   std::vector<LeafletFrame> leaflets_;
   bool cut_through_ = false;  // some frame cuts fluid-fluid pairs
