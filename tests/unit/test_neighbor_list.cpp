@@ -74,11 +74,11 @@ TEST(NeighborList, MatchesBruteForceWithPeriodicX) {
   const std::size_t f = static_cast<std::size_t>(std::find(ps.phase.begin(), ps.phase.end(), Phase::fluid) - ps.phase.begin());
   const double xf = ps.x[f];
   ps.x[f] = std::fmod(xf + 0.6 * skin, L);
-  nl.add_fluid_drift(1.0, 0.0, 0.6 * skin, 0.0, 0.0);
+  nl.add_fluid_drift(1.0, 0.3 * skin, 0.0, 0.3 * skin);
   EXPECT_FALSE(nl.needs_rebuild(ps));
   nl.build(ps);
   ps.x[f] = std::fmod(ps.x[f] + 1.1 * skin, L);
-  nl.add_fluid_drift(1.0, 0.0, 1.1 * skin, 0.0, 0.0);
+  nl.add_fluid_drift(1.0, 0.55 * skin, 0.0, 0.55 * skin);
   EXPECT_TRUE(nl.needs_rebuild(ps));
   // All particles shifted alike by 3 skins (across the periodic end; the walls
   // measured, the fluid told): no pair changed.
@@ -87,14 +87,14 @@ TEST(NeighborList, MatchesBruteForceWithPeriodicX) {
   nl.build(ps);
   ParticleSet shifted = ps;
   for (auto& x : shifted.x) x = std::fmod(x + 3 * skin, L);
-  nl.add_fluid_drift(1.0, 3 * skin, 3 * skin, 0.0, 0.0);
+  nl.add_fluid_drift(1.0, 3 * skin, 0.0, 0.0);
   EXPECT_FALSE(nl.needs_rebuild(shifted));
   // The walls alone shifted (the fluid at rest): the walls' pairs changed by 3 skins.
   ParticleSet walls_moved = ps;
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.phase[i] == Phase::wall) walls_moved.x[i] = std::fmod(ps.x[i] + 3 * skin, L);
   nl.build(ps);
-  nl.add_fluid_drift(1.0, 0.0, 0.0, 0.0, 0.0);
+  nl.add_fluid_drift(1.0, 0.0, 0.0, 0.0);
   EXPECT_TRUE(nl.needs_rebuild(walls_moved));
 
   // The same on a set not sorted by cell (the build keeps its own table of the
@@ -142,7 +142,16 @@ TEST(NeighborList, KeptListHoldsEveryPairWithinTheSupport) {
       }
     }
     nl.build(ps);  // a fresh start for each trial
-    nl.add_fluid_drift(1.0, x_lo, x_hi, y_lo, y_hi);
+    // centre: the box's; radius: the largest distance of a fluid displacement from it
+    const double cx = 0.5 * (x_lo + x_hi), cy = 0.5 * (y_lo + y_hi);
+    double r = 0;
+    for (std::size_t i = 0; i < moved.size(); ++i)
+      if (moved.phase[i] == Phase::fluid) {
+        double dx = moved.x[i] - ps.x[i];
+        dx -= L * std::round(dx / L);
+        r = std::max(r, std::hypot(dx - cx, moved.y[i] - ps.y[i] - cy));
+      }
+    nl.add_fluid_drift(1.0, cx, cy, r);
     if (nl.needs_rebuild(moved)) {
       ++rebuilt;
       continue;

@@ -73,7 +73,7 @@ TEST(ParticleSet, WallFieldsFollowTheirParticlesThroughAPermutation) {
 // drifts with random velocities, far from the origin (x ~ 10 m, where rounding is
 // largest): whenever the test keeps the list, no pair's distance has changed by the
 // skin or more; and it keeps the list while the bound allows -- here, a flow whose
-// velocities spread over a box of half-diagonal h keeps it for skin / (2 h) of time.
+// velocities lie within h of the centre told keeps it for skin / (2 h) of time.
 TEST(ParticleSet, SkinTestFromTheDriftsKeepsTheListOnlyWhilePairsMovedLessThanTheSkin) {
   const double skin = 1e-5, radius = 0.05, dt = 1e-3;
   std::mt19937 rng(3);
@@ -89,18 +89,18 @@ TEST(ParticleSet, SkinTestFromTheDriftsKeepsTheListOnlyWhilePairsMovedLessThanTh
     nl.build(ps);
     const std::vector<double> x0 = ps.x, y0 = ps.y;
     const double cx = 1e-3 * unit(rng), spread = 2e-4 * (1.5 + unit(rng));  // bulk velocity and spread [m/s]
-    double half_diagonal = 0;
+    double h_max = 0;
     int kept_steps = 0;
     for (int step = 0; step < 400; ++step) {
-      double lo_x = 1e9, hi_x = -1e9, lo_y = 1e9, hi_y = -1e9;
+      double r = 0;  // the velocities' largest distance from the centre (cx, 0)
       for (std::size_t k = 0; k < ps.size(); ++k) {
         const double tx = cx + spread * unit(rng), ty = spread * unit(rng);
         ps.x[k] += dt * tx;
         ps.y[k] += dt * ty;
-        lo_x = std::min(lo_x, tx), hi_x = std::max(hi_x, tx), lo_y = std::min(lo_y, ty), hi_y = std::max(hi_y, ty);
+        r = std::max(r, std::hypot(tx - cx, ty));
       }
-      nl.add_fluid_drift(dt, lo_x, hi_x, lo_y, hi_y);
-      half_diagonal = std::max(half_diagonal, std::hypot(0.5 * (hi_x - lo_x), 0.5 * (hi_y - lo_y)));
+      nl.add_fluid_drift(dt, cx, 0.0, r);
+      h_max = std::max(h_max, r);
       double worst = 0;  // largest change of a pair distance so far
       for (std::size_t i = 0; i < ps.size(); ++i)
         for (std::size_t j = 0; j < i; ++j)
@@ -111,7 +111,7 @@ TEST(ParticleSet, SkinTestFromTheDriftsKeepsTheListOnlyWhilePairsMovedLessThanTh
       ++kept_steps;
     }
     // Kept at least as long as the largest box allows: 2 R = 2 (steps dt h) <= skin.
-    EXPECT_GE(kept_steps + 1, static_cast<int>(std::floor(skin / (2.0 * dt * half_diagonal))) - 1) << "trial " << trial;
+    EXPECT_GE(kept_steps + 1, static_cast<int>(std::floor(skin / (2.0 * dt * h_max))) - 1) << "trial " << trial;
     EXPECT_LT(kept_steps, 400) << "trial " << trial << ": the drifts should have forced a rebuild";
   }
 }

@@ -161,9 +161,13 @@ void Simulation::step(double dt) {
   const std::size_t n = ps_.size();
   const double half = 0.5 * dt;
   const double L = shape_.length();
+  // The drift's velocities for the skin test (NeighborList::add_fluid_drift): their
+  // largest distance from the centre of the last drift's velocity box, and this
+  // drift's box (the next centre).
   constexpr double inf = std::numeric_limits<double>::infinity();
-  double tx_min = inf, tx_max = -inf, ty_min = inf, ty_max = -inf;  // the drift's velocity box (skin test)
-#pragma omp parallel for schedule(static) reduction(min : tx_min, ty_min) reduction(max : tx_max, ty_max)
+  double tx_min = inf, tx_max = -inf, ty_min = inf, ty_max = -inf, r2 = 0;
+  const double cx = drift_cx_, cy = drift_cy_;
+#pragma omp parallel for schedule(static) reduction(min : tx_min, ty_min) reduction(max : tx_max, ty_max, r2)
   for (std::size_t i = 0; i < n; ++i) {
     if (ps_.phase[i] != Phase::fluid) continue;
     ps_.vx[i] += half * ps_.ax[i];
@@ -174,6 +178,7 @@ void Simulation::step(double dt) {
     tx_max = std::max(tx_max, tx);
     ty_min = std::min(ty_min, ty);
     ty_max = std::max(ty_max, ty);
+    r2 = std::max(r2, (tx - cx) * (tx - cx) + (ty - cy) * (ty - cy));
     double x = ps_.x[i] + dt * tx;
     if (x >= L) x -= L;
     else if (x < 0.0) x += L;
@@ -184,7 +189,11 @@ void Simulation::step(double dt) {
     ps_.ux[i] = ps_.vx[i] + half * ps_.ax[i];
     ps_.uy[i] = ps_.vy[i] + half * ps_.ay[i];
   }
-  nl_.add_fluid_drift(dt, tx_min, tx_max, ty_min, ty_max);
+  nl_.add_fluid_drift(dt, cx, cy, std::sqrt(r2));
+  if (tx_min <= tx_max) {
+    drift_cx_ = 0.5 * (tx_min + tx_max);
+    drift_cy_ = 0.5 * (ty_min + ty_max);
+  }
   if (leaflets_) {
     leaflets_->kick(half);
     leaflets_->advance(dt);

@@ -108,6 +108,7 @@ class Simulation {
   LeafletCrossings crossings_;
   bool continuity_;
   double t_ = 0, gx_ = 0;
+  double drift_cx_ = 0, drift_cy_ = 0;  // centre of the last drift's velocity box [m/s] (the skin test's next centre)
   long long step_ = 0;
 };
 

@@ -326,15 +326,14 @@ void NeighborList::build(const ParticleSet& ps) {
   ++builds_;
 }
 
-void NeighborList::add_fluid_drift(double dt, double tx_min, double tx_max, double ty_min, double ty_max) {
-  // No fluid: empty boxes. (A non-finite velocity makes s and R NaN: no rebuild is
-  // asked for -- none could be built -- and the stability guard stops the run.)
-  if (tx_min > tx_max || ty_min > ty_max) return;
-  drift_sx_ += dt * 0.5 * (tx_min + tx_max);
-  drift_sy_ += dt * 0.5 * (ty_min + ty_max);
-  // |t_k - c| <= the box's half-diagonal; each drifted coordinate is rounded once
-  // (and once more at the periodic wrap): 2 ulps of the largest position per axis.
-  drift_r_ += std::abs(dt) * std::hypot(0.5 * (tx_max - tx_min), 0.5 * (ty_max - ty_min)) + 2.0 * std::sqrt(2.0) * rounding_;
+void NeighborList::add_fluid_drift(double dt, double cx, double cy, double radius) {
+  // (A non-finite velocity makes s and R NaN: no rebuild is asked for -- none could be
+  // built -- and the stability guard stops the run.)
+  drift_sx_ += dt * cx;
+  drift_sy_ += dt * cy;
+  // Each drifted coordinate is rounded once (and once more at the periodic wrap): 2 ulps
+  // of the largest position per axis.
+  drift_r_ += std::abs(dt) * radius + 2.0 * std::sqrt(2.0) * rounding_;
 }
 
 void half_row_misuse(std::size_t i) {
@@ -348,9 +347,9 @@ bool NeighborList::needs_rebuild(const ParticleSet& ps) const {
   // With d_k the displacement of particle k since the build and any common shift s,
   //   | |r_ij| - |r_ij^0| | <= |d_i - d_j| = |(d_i - s) - (d_j - s)| <= 2 max_k |d_k - s|,
   // so the list is rebuilt once 2 max_k |d_k - s| may exceed the skin. The fluid moves
-  // only by the integrator's drifts, dt t_k per step (add_fluid_drift): with c the
-  // centre and h the half-diagonal of a drift's velocity box, |t_k - c| <= h, so for
-  // s = sum dt c every fluid displacement has |d_k - s| <= R = sum dt h -- an exact
+  // only by the integrator's drifts, dt t_k per step (add_fluid_drift): with a centre
+  // c and a radius h of a drift's velocities, |t_k - c| <= h, so for s = sum dt c
+  // every fluid displacement has |d_k - s| <= R = sum dt h -- an exact
   // bound without a stored position per particle (8 bytes each in single precision
   // before). A flow that moves one way (walls at rest, the bulk flowing) gets the
   // small R of its velocity spread, not of its speed. The walls (leaflet copies move

@@ -69,10 +69,11 @@ class NeighborList {
   /// Build the list for the current positions (and remember the walls' for the skin
   /// test).
   void build(const ParticleSet& ps);
-  /// Report a drift of the fluid: every fluid particle k moved by dt (tx_k, ty_k), with
-  /// tx_k in [tx_min, tx_max] and ty_k in [ty_min, ty_max] (the integrator's drift: the
-  /// only way the fluid moves between builds). Walls (leaflet copies) are measured.
-  void add_fluid_drift(double dt, double tx_min, double tx_max, double ty_min, double ty_max);
+  /// Report a drift of the fluid: every fluid particle k moved by dt (tx_k, ty_k) with
+  /// |(tx_k, ty_k) - (cx, cy)| <= radius, for any centre c the caller chooses (the
+  /// integrator's drift: the only way the fluid moves between builds). Walls (leaflet
+  /// copies) are measured.
+  void add_fluid_drift(double dt, double cx, double cy, double radius);
   /// True once some pair's distance may have changed by more than the skin since the
   /// last build: 2 max_k |d_k - s| > skin for the displacements d_k and a common shift
   /// s (see needs_rebuild in the .cpp).
@@ -147,9 +148,9 @@ class NeighborList {
   std::vector<std::uint32_t> strip_cell_;  // first cell (x-major) of each strip, and ncx * ncy at the end
   int strips_ = 1;
   // The skin test's memory (needs_rebuild): the walls' positions at the last build, and
-  // the fluid drifts reported since -- the sum s of dt times the centre of each drift's
-  // velocity box and the sum R of dt times its half-diagonal (plus the positions'
-  // rounding), so that every fluid displacement satisfies |d_k - s| <= R.
+  // the fluid drifts reported since -- the sum s of dt times each drift's centre and
+  // the sum R of dt times its radius (plus the positions' rounding), so that every
+  // fluid displacement satisfies |d_k - s| <= R.
   std::vector<std::uint32_t> walls_;
   std::vector<double> wall_x0_, wall_y0_;
   double drift_sx_ = 0, drift_sy_ = 0, drift_r_ = 0;
