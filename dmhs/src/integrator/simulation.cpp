@@ -254,6 +254,10 @@ void Simulation::restore(ParticleSet ps, double t, long long step, const std::ve
 }
 
 void Simulation::refresh_forces() {
+  // The skin test's drift centre is not in a checkpoint: start it afresh here, where a
+  // run writing a checkpoint and the run resumed from it both pass, so that both
+  // rebuild their lists at the same steps.
+  drift_cx_ = drift_cy_ = 0.0;
   update_neighbors(true);
   density_stage(rs_.derived.dt, false);
   force_stage(rs_.derived.dt);
