@@ -10,6 +10,12 @@ namespace dmhs {
 enum class Phase : std::uint8_t { fluid = 0, wall = 1 };
 
 struct ParticleSet {
+  // Every array holds what its comment says between the integrator's stages. Within a
+  // stage some are borrowed as a term's per-particle sums (memory: the largest term's
+  // scratch sets a run's peak): in the density stage p, ax, ay and the fluid's norm_xy
+  // (continuity, sph/density_terms.cpp), in the force stage drho (momentum,
+  // sph/sph_fluid.cpp). A new term reading one of those inside that stage must move
+  // the borrower's sums elsewhere first.
   // Kinematics [m], [m/s], [m/s^2]
   std::vector<double> x, y, vx, vy, ax, ay;
   // Velocity seen by the viscous term: fluid -> predicted v(t+dt); wall -> ghost

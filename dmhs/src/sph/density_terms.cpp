@@ -95,9 +95,10 @@ class Continuity final : public PhysicsTerm {
     const double* wall_wy = ps.wall.wy.data();
     double* drho = ps.drho.data();
     // V_j = m_j / rho_j, once per particle; only the moments and the diffusion use it.
-    // Where it lives: three arrays of the set are dead during the density stage and
-    // hold this term's per-particle sums, so that the stage needs 3 n doubles of
-    // scratch fewer (the largest term's scratch sets the run's memory):
+    // Where it lives: four arrays of the set are dead during the density stage (or,
+    // norm_xy, not read by it) and hold this term's per-particle sums, so that the stage
+    // needs 4 n doubles of scratch fewer (the largest term's scratch sets the run's
+    // memory):
     //   p        pressure: set again by the equation of state (fluid) and the wall
     //            term (walls) in the force stage before anything reads it -> holds V;
     //   ax, ay   accelerations: last read by the kick and drift before this stage,
@@ -258,7 +259,7 @@ class Continuity final : public PhysicsTerm {
   Kernel k_;
   double diffusivity_;                 // delta h c0 [m^2/s]
   int stages_;                         // Runge-Kutta-Legendre stages of the diffusion (1: in the sweep, forward Euler)
-  // Used when the step has no shared scratch: three columns of the moments T_i, summed
+  // Used when the step has no shared scratch: two columns of the moments T_i, summed
   // by the sweep (A_i follows once it is complete), then the RKL stage values.
   StepScratch own_scratch_;
 };
