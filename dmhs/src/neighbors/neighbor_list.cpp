@@ -91,14 +91,14 @@ void NeighborList::build(const ParticleSet& ps) {
   n_ = static_cast<std::int64_t>(n);
   {
     std::size_t widest = 0;
-    const int ncx_ = grid_.ncx, ncy_ = grid_.ncy;
+    const int cols = grid_.ncx, rows = grid_.ncy;
     auto column = [&](int cx) {
-      cx = ((cx % ncx_) + ncx_) % ncx_;
-      return static_cast<std::size_t>(cell_start_[static_cast<std::size_t>((cx + 1) * ncy_)] -
-                                      cell_start_[static_cast<std::size_t>(cx * ncy_)]);
+      cx = ((cx % cols) + cols) % cols;
+      return static_cast<std::size_t>(cell_start_[static_cast<std::size_t>((cx + 1) * rows)] -
+                                      cell_start_[static_cast<std::size_t>(cx * rows)]);
     };
-    for (int cx = 0; cx < ncx_; ++cx)
-      widest = std::max(widest, ncx_ >= 3 ? column(cx - 1) + column(cx) + column(cx + 1) : n);
+    for (int cx = 0; cx < cols; ++cx)
+      widest = std::max(widest, cols >= 3 ? column(cx - 1) + column(cx) + column(cx + 1) : n);
     compact_ = sorted_ && std::min(widest, n / 2 + 1) <= 32767;
   }
   const double r2max = search_radius_ * search_radius_;
