@@ -138,6 +138,18 @@ int cmd_run(const std::string& scene, const std::vector<std::string>& sets, cons
   if (resume && !fs::exists(out / "checkpoint.bin"))
     throw dmhs::SceneError(fmt::format("--resume: {} has no checkpoint.bin (set run.checkpoint_interval > 0)",
                                        out.string()));
+  // A run continues only with the scene (and --set values) it was started with: the
+  // checkpoint's state, snapshots and time grid belong to that scene. Refused here,
+  // before the set-up and before anything in --out is touched.
+  if (resume && !dmhs::resumable_run(out, rs)) {
+    std::string diff = dmhs::scene_differences(out, rs);
+    if (!diff.empty()) diff = ": " + diff;
+    else if (fs::exists(out / "scene.resolved.toml")) diff = " (only derived values differ: another dmhs version)";
+    else diff = " (it has no scene.resolved.toml)";
+    throw dmhs::SceneError(fmt::format("--resume: {} holds a run of another scene{}; resume with the scene file and "
+                                       "--set values it was started with (its {}), or start anew with --overwrite",
+                                       out.string(), diff, (out / "scene.resolved.toml").string()));
+  }
   if (!resume && overwrite && fs::exists(out)) {
     fs::remove_all(out / "snapshots");
     for (const char* f : {"metrics.json", "probes.csv", "profiles.csv", "particles.pvd", "failure.txt",

@@ -36,4 +36,16 @@ PY
 if "$dmhs" run "$scene" --out "$out" --quiet 2>/dev/null; then echo "re-run not refused"; exit 1; fi
 "$dmhs" run "$scene" --out "$out" --quiet --overwrite
 ls "$out"/.*.tmp >/dev/null 2>&1 && { echo "temporary files left"; exit 1; }
+# --resume with another scene than the run's is refused before anything is touched
+# (exit 1), naming the keys that differ; with the same scene it continues.
+ck=$out/resume
+"$dmhs" run "$scene" --out "$ck" --quiet --set run.checkpoint_interval=0.025
+cp "$ck/scene.resolved.toml" "$out/resolved.before"
+cp "$ck/metrics.json" "$out/metrics.before"
+if err=$("$dmhs" run "$scene" --out "$ck" --quiet --resume --set run.checkpoint_interval=0.025 \
+  --set run.end_time=0.1 2>&1); then echo "resume with another end time not refused"; exit 1; fi
+grep -q "holds a run of another scene: run.end_time = 0.1 (the run's: 0.05" <<<"$err" || { echo "refusal does not name the key: $err"; exit 1; }
+cmp -s "$ck/scene.resolved.toml" "$out/resolved.before" || { echo "refused resume changed scene.resolved.toml"; exit 1; }
+cmp -s "$ck/metrics.json" "$out/metrics.before" || { echo "refused resume changed metrics.json"; exit 1; }
+"$dmhs" run "$scene" --out "$ck" --quiet --resume --set run.checkpoint_interval=0.025
 echo ok

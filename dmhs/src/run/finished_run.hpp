@@ -22,4 +22,10 @@ std::optional<nlohmann::json> finished_run_metrics(const std::filesystem::path& 
 /// True when dir holds a checkpoint of the same resolved scene (a run to resume).
 bool resumable_run(const std::filesystem::path& dir, const ResolvedScene& rs);
 
+/// Where rs differs from the resolved scene of the run in dir, in words: up to
+/// `most` input keys "section.key = <rs's value> (the run's: <its value>)", the
+/// [derived] section left out (it follows from the inputs); "" when dir has no
+/// scene.resolved.toml or only derived values differ.
+std::string scene_differences(const std::filesystem::path& dir, const ResolvedScene& rs, int most = 4);
+
 }  // namespace dmhs

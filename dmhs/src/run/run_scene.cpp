@@ -139,10 +139,6 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
     return k < static_cast<long long>(s.reference.times.size()) ? s.reference.times[k] : 1e300;
   };
 
-  if (write) {
-    fs::create_directories(out / "snapshots");
-    write_text_atomic(out / "scene.resolved.toml", resolved_scene_toml(rs));
-  }
   const FlowMeasures initial = measure_flow(sim.particles(), s.fluid.density, d.dx);
 
   if (opt.resume) {
@@ -165,6 +161,11 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
     profiles_csv = saved["profiles_csv"].get<std::string>();
     if (saved.contains("leaflets_csv")) leaflets_csv = saved["leaflets_csv"].get<std::string>();
     if (valve && saved.contains("valve")) valve->restore(saved["valve"]);
+  }
+  // (after the checkpoint's checks: a refused resume leaves the run's files as they were)
+  if (write) {
+    fs::create_directories(out / "snapshots");
+    write_text_atomic(out / "scene.resolved.toml", resolved_scene_toml(rs));
   }
 
   auto record_probe = [&]() {
