@@ -45,6 +45,7 @@ LeafletCoupling::LeafletCoupling(std::vector<MassSpringChain> chains, const std:
     : chains_(std::move(chains)), rest_(rest_frames), p_(p) {
   if (chains_.size() != rest_.size()) throw std::invalid_argument("one rest frame per leaflet chain");
   if (p_.substeps < 1) throw std::invalid_argument("leaflet coupling needs at least one chain step per fluid step");
+  box_.resize(chains_.size());
   // Rest arc positions a_i of the beads along their frames.
   std::vector<std::vector<double>>& bead_a = bead_a_;
   bead_a.resize(chains_.size());
@@ -89,14 +90,41 @@ void LeafletCoupling::chain_forces() {
   const double rc = p_.contact_distance, kc = p_.contact_stiffness;
   if (!(rc > 0 && kc > 0)) return;
   // Leaflet-leaflet: f_a = 2 k_c (r_c - r) (X_a - X_b) / r, f_b = -f_a.
+  // Two prefilters skip what cannot touch, without changing any force: chains whose
+  // bounding boxes lie r_c or more apart (an open valve: every pair), and pairs with
+  // dx^2 + dy^2 >= r_c^2 (1 + 1e-12) (the margin covers the rounding of the squares
+  // against hypot, so that every pair with hypot < r_c is still evaluated as before).
+  const double rc2 = rc * rc * (1.0 + 1e-12);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < chains_.size(); ++k) {
+    const auto& c = chains_[k];
+    auto& b = box_[k];  // x_min, x_max, y_min, y_max
+    if (c.size() == 0) {
+      b = {kInf, -kInf, kInf, -kInf};  // apart from everything
+      continue;
+    }
+    b = {c.x[0], c.x[0], c.y[0], c.y[0]};
+    for (std::size_t i = 1; i < c.size(); ++i) {
+      b[0] = std::min(b[0], c.x[i]);
+      b[1] = std::max(b[1], c.x[i]);
+      b[2] = std::min(b[2], c.y[i]);
+      b[3] = std::max(b[3], c.y[i]);
+    }
+  }
   for (std::size_t k = 0; k < chains_.size(); ++k)
     for (std::size_t m = k + 1; m < chains_.size(); ++m) {
       auto& A = chains_[k];
       auto& B = chains_[m];
+      const auto& a = box_[k];
+      const auto& b = box_[m];
+      const double gap_x = std::max({0.0, a[0] - b[1], b[0] - a[1]}), gap_y = std::max({0.0, a[2] - b[3], b[2] - a[3]});
+      if (gap_x * gap_x + gap_y * gap_y >= rc2) continue;
       for (std::size_t i = 0; i < A.size(); ++i)
         for (std::size_t j = 0; j < B.size(); ++j) {
           if (A.fixed[i] && B.fixed[j]) continue;
-          const double dx = A.x[i] - B.x[j], dy = A.y[i] - B.y[j], r = std::hypot(dx, dy);
+          const double dx = A.x[i] - B.x[j], dy = A.y[i] - B.y[j];
+          if (dx * dx + dy * dy >= rc2) continue;
+          const double r = std::hypot(dx, dy);
           if (r >= rc || r == 0) continue;
           const double f = 2.0 * kc * (rc - r) / r;
           A.fx[i] += f * dx;

@@ -120,6 +120,7 @@ class LeafletCoupling {
   std::vector<std::vector<double>> clearance_;  // wall-contact range of each bead [m]
   LeafletCouplingParams p_;
   long long contacts_ = 0;
+  std::vector<std::array<double, 4>> box_;  // each chain's bounding box (contact prefilter; chain_forces)
 };
 
 }  // namespace dmhs::membrane
