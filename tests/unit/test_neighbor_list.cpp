@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <random>
 #include <map>
 #include <set>
@@ -176,6 +178,188 @@ TEST(NeighborList, KeptListHoldsEveryPairWithinTheSupport) {
   EXPECT_GT(rebuilt, 5);
 }
 
+
+// The cell-by-cell skin test (NeighborList::add_cell_drift): in a shear flow the whole
+// fluid's velocity spread would end the list after a few steps, while each pair of
+// neighbouring cells has moved apart only by the shear across a cell or two. Kept for
+// several times as many steps, the list must still hold every pair within the support
+// at every step it is kept (walls at rest among the fluid: their cells bound them by
+// the cell's own drift); a wall that moved turns the cell test off.
+TEST(NeighborList, CellDriftsKeepAShearedListLongerAndItStillHoldsEveryPairWithinTheSupport) {
+  const double L = 1.0, ylo = -0.5, yhi = 0.5, rc = 0.04, skin = 0.01;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  ParticleSet ps = random_particles(1600, rng, L, ylo + 0.02, yhi - 0.02, 10);
+  // walls: a band at rest along the line where the shear flow below is at rest too
+  for (std::size_t i = 0; i < ps.size(); ++i) ps.phase[i] = std::abs(ps.y[i]) < 0.015 ? Phase::wall : Phase::fluid;
+  NeighborList nl(L, ylo, yhi, rc, skin);
+  ps.permute(nl.cell_order(ps));
+  nl.build(ps);
+  ASSERT_TRUE(nl.sorted_for(ps));
+  const std::size_t n = ps.size();
+  std::vector<char> listed(n * n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) {
+      const std::uint32_t j = nl.neighbor(i, k);
+      listed[i * n + j] = listed[j * n + i] = 1;
+    }
+  // Couette flow u = gamma y (1e-3 per step at the edges) with a little noise; dt = 1.
+  const double gamma = 2e-3, noise = 2e-5;
+  double R_whole = 0;
+  int kept = 0, kept_by_whole = -1;
+  for (int step = 0; step < 200; ++step) {
+    std::vector<double> tx(n, 0.0), ty(n, 0.0);
+    double x_lo = 1e9, x_hi = -1e9, y_lo = 1e9, y_hi = -1e9;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (ps.phase[i] != Phase::fluid) continue;
+      tx[i] = gamma * ps.y[i] + noise * unit(rng);
+      ty[i] = noise * unit(rng);
+      x_lo = std::min(x_lo, tx[i]);
+      x_hi = std::max(x_hi, tx[i]);
+      y_lo = std::min(y_lo, ty[i]);
+      y_hi = std::max(y_hi, ty[i]);
+    }
+    const double cx = 0.5 * (x_lo + x_hi), cy = 0.5 * (y_lo + y_hi);
+    double r = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (ps.phase[i] == Phase::fluid) r = std::max(r, std::hypot(tx[i] - cx, ty[i] - cy));
+    for (std::uint32_t c = 0; c < nl.cells(); ++c) {
+      double a = 1e9, b = -1e9, e = 1e9, f = -1e9;
+      for (std::uint32_t i = nl.cell_begin(c); i < nl.cell_end(c); ++i) {
+        if (ps.phase[i] != Phase::fluid) continue;
+        a = std::min(a, tx[i]);
+        b = std::max(b, tx[i]);
+        e = std::min(e, ty[i]);
+        f = std::max(f, ty[i]);
+      }
+      if (a <= b) nl.add_cell_drift(c, 1.0, 0.5 * (a + b), 0.5 * (e + f), 0.5 * std::hypot(b - a, f - e) * (1 + 1e-12) + 1e-18);
+    }
+    nl.add_fluid_drift(1.0, cx, cy, r);
+    nl.end_cell_drifts();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (ps.phase[i] != Phase::fluid) continue;  // walls at rest (exactly)
+      ps.x[i] = std::fmod(ps.x[i] + tx[i] + L, L);
+      ps.y[i] += ty[i];
+    }
+    R_whole += r;
+    // The whole fluid's bound alone (walls at rest, so also |s| <= skin / 2 for them).
+    if (kept_by_whole < 0 && (2 * R_whole > skin || std::hypot(cx, cy) * (step + 1) > 0.5 * skin)) kept_by_whole = step;
+    if (nl.needs_rebuild(ps)) break;
+    ++kept;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < i; ++j) {
+        if (ps.phase[i] == Phase::wall && ps.phase[j] == Phase::wall) continue;
+        double dx = ps.x[i] - ps.x[j];
+        dx -= L * std::round(dx / L);
+        const double dy = ps.y[i] - ps.y[j];
+        if (dx * dx + dy * dy < rc * rc) {
+          ASSERT_TRUE(listed[i * n + j]) << "step " << step << ": pair " << i << ", " << j << " missed";
+        }
+      }
+  }
+  std::printf("cell skin test: list kept %d steps (the whole fluid's bound alone: %d)\n", kept, kept_by_whole);
+  ASSERT_GE(kept_by_whole, 1);
+  // Cells two rows apart (w = 0.05, the threshold there still the skin: w = r_c + skin)
+  // part by 2 gamma w = 2e-4 per step and spread by gamma w / 2 each, 3e-4 in all
+  // (plus the noise) against the whole spread 1.9e-3: the list should last about six
+  // times longer; at least three.
+  EXPECT_GE(kept, 3 * kept_by_whole) << "kept " << kept << " steps; the whole fluid's bound " << kept_by_whole;
+  EXPECT_LT(kept, 200) << "the shear should have forced a rebuild";
+
+  // A wall that moved (a leaflet copy) leaves only the whole fluid's bound.
+  ps.permute(nl.cell_order(ps));
+  nl.build(ps);
+  for (std::uint32_t c = 0; c < nl.cells(); ++c) nl.add_cell_drift(c, 1.0, 0.0, 0.0, 0.0);
+  nl.add_fluid_drift(1.0, 0.0, 0.0, 0.6 * skin);  // past the whole bound, nothing moved per cell
+  nl.end_cell_drifts();
+  EXPECT_FALSE(nl.needs_rebuild(ps)) << "every cell at rest: no pair can have moved";
+  for (std::size_t i = 0; i < n; ++i)
+    if (ps.phase[i] == Phase::wall) {
+      ps.y[i] += 1e-9;
+      break;
+    }
+  EXPECT_TRUE(nl.needs_rebuild(ps)) << "a moved wall must leave the cell test off";
+}
+
+// The same test where it is tight: rows of cells sliding past each other (each cell row
+// a plug flow of its own speed, which jumps from row to row), so that the cell bound is
+// the rows' relative displacement itself. Over many starts the list must hold every
+// pair within the support whenever it is kept (a bound without the cells' relative
+// drift, or without their spreads, fails this).
+TEST(NeighborList, CellDriftsNeverKeepAListPastAPairThatCameWithinTheSupport) {
+  const double L = 0.5, ylo = -0.125, yhi = 0.125, rc = 0.04, skin = 0.01;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  int kept = 0, trials_kept = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    ParticleSet ps = random_particles(900, rng, L, ylo, yhi, 1);
+    for (auto& phase : ps.phase) phase = Phase::fluid;
+    NeighborList nl(L, ylo, yhi, rc, skin);
+    ps.permute(nl.cell_order(ps));
+    nl.build(ps);
+    const std::size_t n = ps.size();
+    std::vector<char> listed(n * n, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (auto k = nl.begin(i); k < nl.end(i); ++k) {
+        const std::uint32_t j = nl.neighbor(i, k);
+        listed[i * n + j] = listed[j * n + i] = 1;
+      }
+    const double wy = (yhi - ylo) / 5;  // five cell rows of r_c + skin
+    std::vector<double> row_u(5);
+    for (double& u : row_u) u = 1e-3 * unit(rng);
+    int kept_here = 0;
+    for (int step = 0; step < 100; ++step) {
+      std::vector<double> tx(n), ty(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const int row = std::clamp(static_cast<int>((ps.y[i] - ylo) / wy), 0, 4);
+        tx[i] = row_u[static_cast<std::size_t>(row)] + 1e-5 * unit(rng);
+        ty[i] = 1e-5 * unit(rng);
+      }
+      double x_lo = 1e9, x_hi = -1e9, y_lo = 1e9, y_hi = -1e9;
+      for (std::size_t i = 0; i < n; ++i) {
+        x_lo = std::min(x_lo, tx[i]);
+        x_hi = std::max(x_hi, tx[i]);
+        y_lo = std::min(y_lo, ty[i]);
+        y_hi = std::max(y_hi, ty[i]);
+      }
+      for (std::uint32_t c = 0; c < nl.cells(); ++c) {
+        double a = 1e9, b = -1e9, e = 1e9, f = -1e9;
+        for (std::uint32_t i = nl.cell_begin(c); i < nl.cell_end(c); ++i) {
+          a = std::min(a, tx[i]);
+          b = std::max(b, tx[i]);
+          e = std::min(e, ty[i]);
+          f = std::max(f, ty[i]);
+        }
+        if (a <= b) nl.add_cell_drift(c, 1.0, 0.5 * (a + b), 0.5 * (e + f), 0.5 * std::hypot(b - a, f - e) * (1 + 1e-12) + 1e-18);
+      }
+      const double cx = 0.5 * (x_lo + x_hi), cy = 0.5 * (y_lo + y_hi);
+      double r = 0;
+      for (std::size_t i = 0; i < n; ++i) r = std::max(r, std::hypot(tx[i] - cx, ty[i] - cy));
+      nl.add_fluid_drift(1.0, cx, cy, r);
+      nl.end_cell_drifts();
+      for (std::size_t i = 0; i < n; ++i) {
+        ps.x[i] = std::fmod(ps.x[i] + tx[i] + L, L);
+        ps.y[i] += ty[i];
+      }
+      if (nl.needs_rebuild(ps)) break;
+      ++kept_here;
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < i; ++j) {
+          double dx = ps.x[i] - ps.x[j];
+          dx -= L * std::round(dx / L);
+          const double dy = ps.y[i] - ps.y[j];
+          if (dx * dx + dy * dy < rc * rc) {
+            ASSERT_TRUE(listed[i * n + j]) << "trial " << trial << ", step " << step << ": pair " << i << ", " << j << " missed";
+          }
+        }
+    }
+    EXPECT_LT(kept_here, 100) << "trial " << trial << ": the sliding rows should have forced a rebuild";
+    kept += kept_here;
+    trials_kept += kept_here > 0;
+  }
+  EXPECT_GT(trials_kept, 10);  // the kept branch was exercised
+  std::printf("sliding rows: lists kept %d steps over 20 starts\n", kept);
+}
 
 // The rows are written into per-thread regions sized from the previous build plus a
 // margin (1/16 + 256 entries). A list that grows beyond that margin (here: the

@@ -163,33 +163,57 @@ void Simulation::step(double dt) {
   const double L = shape_.length();
   // The drift's velocities for the skin test (NeighborList::add_fluid_drift): their
   // largest distance from the centre of the last drift's velocity box, and this
-  // drift's box (the next centre).
+  // drift's box (the next centre). The loop runs cell by cell over the build's cells
+  // (the set is sorted by cell at each build), so that each cell's velocity box is
+  // reported too (NeighborList::add_cell_drift: centre and half diagonal); the whole
+  // set's bound alone would be the fluid's full velocity spread for every pair.
   constexpr double inf = std::numeric_limits<double>::infinity();
   double tx_min = inf, tx_max = -inf, ty_min = inf, ty_max = -inf, r2 = 0;
   const double cx = drift_cx_, cy = drift_cy_;
+  const bool by_cells = nl_.sorted_for(ps_);
+  constexpr std::size_t kChunk = 1024;  // (a set not sorted by cell: chunks of particles)
+  const std::size_t groups = by_cells ? nl_.cells() : (n + kChunk - 1) / kChunk;
 #pragma omp parallel for schedule(static) reduction(min : tx_min, ty_min) reduction(max : tx_max, ty_max, r2)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (ps_.phase[i] != Phase::fluid) continue;
-    ps_.vx[i] += half * ps_.ax[i];
-    ps_.vy[i] += half * ps_.ay[i];
-    // Transport velocity v~ = v^{n+1/2} + dt/2 b^n (b = 0 without the transport-velocity term).
-    const double tx = ps_.vx[i] + half * ps_.bx[i], ty = ps_.vy[i] + half * ps_.by[i];
-    tx_min = std::min(tx_min, tx);
-    tx_max = std::max(tx_max, tx);
-    ty_min = std::min(ty_min, ty);
-    ty_max = std::max(ty_max, ty);
-    r2 = std::max(r2, (tx - cx) * (tx - cx) + (ty - cy) * (ty - cy));
-    double x = ps_.x[i] + dt * tx;
-    if (x >= L) x -= L;
-    else if (x < 0.0) x += L;
-    ps_.x[i] = x;
-    ps_.y[i] += dt * ty;
-    // Continuity sees the velocity the particles move with (formed again from v and b
-    // in the density stage); viscosity the predicted end-of-step velocity.
-    ps_.ux[i] = ps_.vx[i] + half * ps_.ax[i];
-    ps_.uy[i] = ps_.vy[i] + half * ps_.ay[i];
+  for (std::size_t g = 0; g < groups; ++g) {
+    const std::uint32_t c = static_cast<std::uint32_t>(g);
+    const std::size_t first = by_cells ? nl_.cell_begin(c) : g * kChunk;
+    const std::size_t last = by_cells ? nl_.cell_end(c) : std::min(n, first + kChunk);
+    double bx_min = inf, bx_max = -inf, by_min = inf, by_max = -inf;  // this cell's box
+    for (std::size_t i = first; i < last; ++i) {
+      if (ps_.phase[i] != Phase::fluid) continue;
+      ps_.vx[i] += half * ps_.ax[i];
+      ps_.vy[i] += half * ps_.ay[i];
+      // Transport velocity v~ = v^{n+1/2} + dt/2 b^n (b = 0 without the transport-velocity term).
+      const double tx = ps_.vx[i] + half * ps_.bx[i], ty = ps_.vy[i] + half * ps_.by[i];
+      bx_min = std::min(bx_min, tx);
+      bx_max = std::max(bx_max, tx);
+      by_min = std::min(by_min, ty);
+      by_max = std::max(by_max, ty);
+      r2 = std::max(r2, (tx - cx) * (tx - cx) + (ty - cy) * (ty - cy));
+      double x = ps_.x[i] + dt * tx;
+      if (x >= L) x -= L;
+      else if (x < 0.0) x += L;
+      ps_.x[i] = x;
+      ps_.y[i] += dt * ty;
+      // Continuity sees the velocity the particles move with (formed again from v and b
+      // in the density stage); viscosity the predicted end-of-step velocity.
+      ps_.ux[i] = ps_.vx[i] + half * ps_.ax[i];
+      ps_.uy[i] = ps_.vy[i] + half * ps_.ay[i];
+    }
+    if (bx_min > bx_max) continue;  // no fluid here
+    tx_min = std::min(tx_min, bx_min);
+    tx_max = std::max(tx_max, bx_max);
+    ty_min = std::min(ty_min, by_min);
+    ty_max = std::max(ty_max, by_max);
+    if (by_cells) {
+      // |t - centre| <= half the box's diagonal; the margin covers the rounding of both.
+      const double size = std::max({std::abs(bx_min), std::abs(bx_max), std::abs(by_min), std::abs(by_max)});
+      const double radius = 0.5 * std::hypot(bx_max - bx_min, by_max - by_min) * (1.0 + 1e-12) + 1e-15 * size;
+      nl_.add_cell_drift(c, dt, 0.5 * (bx_min + bx_max), 0.5 * (by_min + by_max), radius);
+    }
   }
   nl_.add_fluid_drift(dt, cx, cy, std::sqrt(r2));
+  if (by_cells) nl_.end_cell_drifts();
   if (tx_min <= tx_max) {
     drift_cx_ = 0.5 * (tx_min + tx_max);
     drift_cy_ = 0.5 * (ty_min + ty_max);

@@ -321,6 +321,10 @@ void NeighborList::build(const ParticleSet& ps) {
     wall_y0_.push_back(ps.y[i]);
   }
   drift_sx_ = drift_sy_ = drift_r_ = 0;
+  cell_sx_.assign(nc, 0.0);
+  cell_sy_.assign(nc, 0.0);
+  cell_r_.assign(nc, 0.0);
+  fluid_drifts_ = cell_drifts_ = 0;
   rounding_ = std::ldexp(std::max(extent, grid_.length), -52);
   built_ = true;
   ++builds_;
@@ -329,6 +333,7 @@ void NeighborList::build(const ParticleSet& ps) {
 void NeighborList::add_fluid_drift(double dt, double cx, double cy, double radius) {
   // (A non-finite velocity makes s and R NaN: no rebuild is asked for -- none could be
   // built -- and the stability guard stops the run.)
+  ++fluid_drifts_;
   drift_sx_ += dt * cx;
   drift_sy_ += dt * cy;
   // Each drifted coordinate is rounded once (and once more at the periodic wrap): 2 ulps
@@ -357,20 +362,89 @@ bool NeighborList::needs_rebuild(const ParticleSet& ps) const {
   // build.
   if (!built_) return true;
   const double reach = 0.5 * skin_;
-  if (drift_r_ > reach) return true;
+  bool whole_ok = !(drift_r_ > reach);
   const double lim2 = reach * reach;
   const double L = grid_.length, halfL = 0.5 * L;
+  double wall_dev2 = 0;  // max_w |d_w - s|^2
+  bool walls_moved = false;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const std::uint32_t i = walls_[w];
     if (i >= ps.size()) return true;
     double dx = ps.x[i] - wall_x0_[w];
     if (dx > halfL) dx -= L;
     else if (dx < -halfL) dx += L;
+    double dy = ps.y[i] - wall_y0_[w];
+    walls_moved = walls_moved || dx != 0 || dy != 0;
     dx -= drift_sx_;
-    const double dy = ps.y[i] - wall_y0_[w] - drift_sy_;
-    if (dx * dx + dy * dy > lim2) return true;
+    dy -= drift_sy_;
+    const double dev2 = dx * dx + dy * dy;
+    if (dev2 > lim2) whole_ok = false;
+    wall_dev2 = std::max(wall_dev2, dev2);
   }
-  return false;
+  if (whole_ok) return false;
+  // The whole fluid's bound has run out. With every drift also reported cell by cell
+  // (a sorted set, walls at rest, at least five cell columns so that no two offsets
+  // below reach the same cell) each pair is bounded by its own two cells instead.
+  const bool by_cells = sorted_ && grid_.ncx >= 5 && fluid_drifts_ > 0 && cell_drifts_ == fluid_drifts_ && !walls_moved;
+  if (!by_cells) return true;
+  // Every pair's displacement difference is at most G (fluid-fluid 2R, fluid-wall
+  // R + |d_w - s|): the cells need to show only what G cannot.
+  const double G = std::max(2.0 * drift_r_, drift_r_ + std::sqrt(wall_dev2));
+  return cells_need_rebuild(G);
+}
+
+bool NeighborList::cells_need_rebuild(double G) const {
+  // Particles p of cell a and q of cell b (cells of the build): with S_a, R_a the sums
+  // of a's drifts (add_cell_drift), |d_p - S_a| <= R_a for its fluid and |d_w - S_a| =
+  // |S_a| for a wall at rest, so with Q_a = max(R_a, |S_a| if a holds a wall)
+  //   |d_p - d_q| <= Q_a + |S_a - S_b| + Q_b.
+  // A pair that was not listed was more than the search radius r_s = r_c + skin apart,
+  // and at least D_ab, the distance between the two cells' boxes; it can be within the
+  // support r_c now only if |d_p - d_q| > T_ab = max(r_s, D_ab) - r_c. Cells more than
+  // two columns or rows apart have D_ab >= 2 w_min; G covers them where G <= T there.
+  const int ncx = grid_.ncx, ncy = grid_.ncy;
+  const double wx = 1.0 / grid_.inv_wx, wy = 1.0 / grid_.inv_wy, rs = search_radius_, rc = search_radius_ - skin_;
+  auto threshold = [&](int ox, int oy) {
+    const double D = std::hypot(std::max(0, std::abs(ox) - 1) * wx, std::max(0, std::abs(oy) - 1) * wy);
+    return std::max(rs, D) - rc;
+  };
+  if (G > std::max(rs, 2.0 * std::min(wx, wy)) - rc) return true;
+  // The offsets (ox, oy) of a 5 x 5 block, each unordered pair of cells once, and the
+  // cell itself; only those whose threshold G does not already meet.
+  struct Offset {
+    int ox, oy;
+    double T;
+  };
+  Offset offsets[13];
+  int m = 0;
+  for (int ox = 0; ox <= 2; ++ox)
+    for (int oy = -2; oy <= 2; ++oy) {
+      if (ox == 0 && oy < 0) continue;
+      const double T = threshold(ox, oy);
+      if (G > T) offsets[m++] = {ox, oy, T};
+    }
+  const std::uint32_t nc = grid_.cells();
+  auto Q = [&](std::uint32_t c) {
+    return cell_has_wall_[c] ? std::max(cell_r_[c], std::hypot(cell_sx_[c], cell_sy_[c])) : cell_r_[c];
+  };
+  bool rebuild = false;
+#pragma omp parallel for schedule(static) reduction(|| : rebuild)
+  for (std::uint32_t a = 0; a < nc; ++a) {
+    if (cell_start_[a] == cell_start_[a + 1]) continue;  // an empty cell has no pairs
+    const int ax = static_cast<int>(a) / ncy, ay = static_cast<int>(a) % ncy;
+    const double Qa = Q(a);
+    for (int k = 0; k < m; ++k) {
+      const int by = ay + offsets[k].oy;
+      if (by < 0 || by >= ncy) continue;
+      int bx = ax + offsets[k].ox;
+      if (bx >= ncx) bx -= ncx;
+      const std::uint32_t b = static_cast<std::uint32_t>(bx * ncy + by);
+      if (cell_start_[b] == cell_start_[b + 1]) continue;
+      const double bound = Qa + Q(b) + std::hypot(cell_sx_[a] - cell_sx_[b], cell_sy_[a] - cell_sy_[b]);
+      if (bound > offsets[k].T) rebuild = true;
+    }
+  }
+  return rebuild;
 }
 
 }  // namespace dmhs

@@ -39,6 +39,7 @@
 // (or for a set not sorted by cell) entries are 32-bit indices. Either way the rows
 // are the same, entry for entry; the pair loops reach them through for_each_entry /
 // neighbor, which test once per row which form is in use.
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -74,9 +75,29 @@ class NeighborList {
   /// integrator's drift: the only way the fluid moves between builds). Walls (leaflet
   /// copies) are measured.
   void add_fluid_drift(double dt, double cx, double cy, double radius);
+  /// The same drift cell by cell (a set sorted by cell at the build, as Simulation keeps
+  /// it): every fluid particle k of the build's cell c (particles [cell_begin(c),
+  /// cell_end(c))) moved by dt t_k with |t_k - (cx, cy)| <= radius. A drift reported for
+  /// every cell and then closed by end_cell_drifts() (beside add_fluid_drift, which stays
+  /// required) lets needs_rebuild bound each pair by its two cells' spreads instead of
+  /// the whole fluid's: in a shear flow a list lasts several times longer. Each cell is
+  /// reported by one thread (cells are independent).
+  void add_cell_drift(std::uint32_t c, double dt, double cx, double cy, double radius) {
+    cell_sx_[c] += dt * cx;
+    cell_sy_[c] += dt * cy;
+    cell_r_[c] += std::abs(dt) * radius + 2.0 * std::sqrt(2.0) * rounding_;
+  }
+  void end_cell_drifts() { ++cell_drifts_; }
+  std::uint32_t cells() const { return grid_.cells(); }
+  std::uint32_t cell_begin(std::uint32_t c) const { return cell_start_[c]; }
+  std::uint32_t cell_end(std::uint32_t c) const { return cell_start_[c + 1]; }
+  /// The set was sorted by cell at the last build of ps.size() particles (the cell
+  /// ranges above are particle indices).
+  bool sorted_for(const ParticleSet& ps) const { return built_ && sorted_ && static_cast<std::int64_t>(ps.size()) == n_; }
   /// True once some pair's distance may have changed by more than the skin since the
   /// last build: 2 max_k |d_k - s| > skin for the displacements d_k and a common shift
-  /// s (see needs_rebuild in the .cpp).
+  /// s, unless the cells' drifts show that no pair can have come within the support
+  /// (see needs_rebuild in the .cpp).
   bool needs_rebuild(const ParticleSet& ps) const;
 
   std::uint32_t begin(std::size_t i) const { return offsets_[i]; }
@@ -132,7 +153,7 @@ class NeighborList {
   CellGrid grid_;
   double search_radius_, skin_;
   std::vector<std::uint32_t> offsets_, cell_start_, cell_items_;
-  std::vector<std::uint8_t> cell_has_wall_;  // 1 for a cell holding a wall particle (build only)
+  std::vector<std::uint8_t> cell_has_wall_;  // 1 for a cell holding a wall particle (build, skin test)
   // The rows: allocated without initialisation, so the unused margin is never touched
   // (not resident); nbr_size_ entries, in nbr16_ (compact) or nbr_, the other empty.
   std::unique_ptr<std::uint32_t[]> nbr_;
@@ -154,6 +175,13 @@ class NeighborList {
   std::vector<std::uint32_t> walls_;
   std::vector<double> wall_x0_, wall_y0_;
   double drift_sx_ = 0, drift_sy_ = 0, drift_r_ = 0;
+  // ... and per cell of the build (add_cell_drift): the sums S_c = sum dt c and R_c =
+  // sum dt h of its fluid's drifts; drifts reported whole and cell by cell since.
+  std::vector<double> cell_sx_, cell_sy_, cell_r_;
+  long long fluid_drifts_ = 0, cell_drifts_ = 0;
+  /// The cell bound (needs_rebuild): false when every pair of cells shows that no pair
+  /// of particles can have come within the support.
+  bool cells_need_rebuild(double global_bound) const;
   double rounding_ = 0;  // rounding of one drift of a position, 2^-52 max |x| [m]
   bool built_ = false;
   std::vector<std::size_t> block_size_, region_begin_;  // per thread block of rows: entries last build, region in nbr_ (see build)
