@@ -59,6 +59,33 @@ void expect_brute_force_rows(const ParticleSet& ps, const NeighborList& nl, doub
   }
   EXPECT_EQ(nl.pairs(), total);
 }
+/// listed[i n + j] = 1 for every pair (i, j) in nl's rows (both orders).
+std::vector<char> listed_pairs(const NeighborList& nl, std::size_t n) {
+  std::vector<char> listed(n * n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto k = nl.begin(i); k < nl.end(i); ++k) {
+      const std::uint32_t j = nl.neighbor(i, k);
+      listed[i * n + j] = listed[j * n + i] = 1;
+    }
+  return listed;
+}
+
+/// Reports a drift of dt = 1 with velocities (tx, ty) cell by cell, as the integrator
+/// does: each build cell's fluid velocity box (centre, half diagonal).
+void report_cell_drifts(NeighborList& nl, const ParticleSet& ps, const std::vector<double>& tx,
+                        const std::vector<double>& ty) {
+  for (std::uint32_t c = 0; c < nl.cells(); ++c) {
+    double a = 1e9, b = -1e9, e = 1e9, f = -1e9;
+    for (std::uint32_t i = nl.cell_begin(c); i < nl.cell_end(c); ++i) {
+      if (ps.phase[i] != Phase::fluid) continue;
+      a = std::min(a, tx[i]);
+      b = std::max(b, tx[i]);
+      e = std::min(e, ty[i]);
+      f = std::max(f, ty[i]);
+    }
+    if (a <= b) nl.add_cell_drift(c, 1.0, 0.5 * (a + b), 0.5 * (e + f), 0.5 * std::hypot(b - a, f - e) * (1 + 1e-12) + 1e-18);
+  }
+}
 }  // namespace
 
 TEST(NeighborList, MatchesBruteForceWithPeriodicX) {
@@ -197,12 +224,7 @@ TEST(NeighborList, CellDriftsKeepAShearedListLongerAndItStillHoldsEveryPairWithi
   nl.build(ps);
   ASSERT_TRUE(nl.sorted_for(ps));
   const std::size_t n = ps.size();
-  std::vector<char> listed(n * n, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (auto k = nl.begin(i); k < nl.end(i); ++k) {
-      const std::uint32_t j = nl.neighbor(i, k);
-      listed[i * n + j] = listed[j * n + i] = 1;
-    }
+  const std::vector<char> listed = listed_pairs(nl, n);
   // Couette flow u = gamma y (1e-3 per step at the edges) with a little noise; dt = 1.
   const double gamma = 2e-3, noise = 2e-5;
   double R_whole = 0;
@@ -223,17 +245,7 @@ TEST(NeighborList, CellDriftsKeepAShearedListLongerAndItStillHoldsEveryPairWithi
     double r = 0;
     for (std::size_t i = 0; i < n; ++i)
       if (ps.phase[i] == Phase::fluid) r = std::max(r, std::hypot(tx[i] - cx, ty[i] - cy));
-    for (std::uint32_t c = 0; c < nl.cells(); ++c) {
-      double a = 1e9, b = -1e9, e = 1e9, f = -1e9;
-      for (std::uint32_t i = nl.cell_begin(c); i < nl.cell_end(c); ++i) {
-        if (ps.phase[i] != Phase::fluid) continue;
-        a = std::min(a, tx[i]);
-        b = std::max(b, tx[i]);
-        e = std::min(e, ty[i]);
-        f = std::max(f, ty[i]);
-      }
-      if (a <= b) nl.add_cell_drift(c, 1.0, 0.5 * (a + b), 0.5 * (e + f), 0.5 * std::hypot(b - a, f - e) * (1 + 1e-12) + 1e-18);
-    }
+    report_cell_drifts(nl, ps, tx, ty);
     nl.add_fluid_drift(1.0, cx, cy, r);
     nl.end_cell_drifts();
     for (std::size_t i = 0; i < n; ++i) {
@@ -298,12 +310,7 @@ TEST(NeighborList, CellDriftsNeverKeepAListPastAPairThatCameWithinTheSupport) {
     ps.permute(nl.cell_order(ps));
     nl.build(ps);
     const std::size_t n = ps.size();
-    std::vector<char> listed(n * n, 0);
-    for (std::size_t i = 0; i < n; ++i)
-      for (auto k = nl.begin(i); k < nl.end(i); ++k) {
-        const std::uint32_t j = nl.neighbor(i, k);
-        listed[i * n + j] = listed[j * n + i] = 1;
-      }
+    const std::vector<char> listed = listed_pairs(nl, n);
     const double wy = (yhi - ylo) / 5;  // five cell rows of r_c + skin
     std::vector<double> row_u(5);
     for (double& u : row_u) u = 1e-3 * unit(rng);
@@ -322,16 +329,7 @@ TEST(NeighborList, CellDriftsNeverKeepAListPastAPairThatCameWithinTheSupport) {
         y_lo = std::min(y_lo, ty[i]);
         y_hi = std::max(y_hi, ty[i]);
       }
-      for (std::uint32_t c = 0; c < nl.cells(); ++c) {
-        double a = 1e9, b = -1e9, e = 1e9, f = -1e9;
-        for (std::uint32_t i = nl.cell_begin(c); i < nl.cell_end(c); ++i) {
-          a = std::min(a, tx[i]);
-          b = std::max(b, tx[i]);
-          e = std::min(e, ty[i]);
-          f = std::max(f, ty[i]);
-        }
-        if (a <= b) nl.add_cell_drift(c, 1.0, 0.5 * (a + b), 0.5 * (e + f), 0.5 * std::hypot(b - a, f - e) * (1 + 1e-12) + 1e-18);
-      }
+      report_cell_drifts(nl, ps, tx, ty);
       const double cx = 0.5 * (x_lo + x_hi), cy = 0.5 * (y_lo + y_hi);
       double r = 0;
       for (std::size_t i = 0; i < n; ++i) r = std::max(r, std::hypot(tx[i] - cx, ty[i] - cy));
