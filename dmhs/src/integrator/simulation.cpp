@@ -208,7 +208,8 @@ void Simulation::step(double dt) {
     if (by_cells) {
       // |t - centre| <= half the box's diagonal; the margin covers the rounding of both.
       const double size = std::max({std::abs(bx_min), std::abs(bx_max), std::abs(by_min), std::abs(by_max)});
-      const double radius = 0.5 * std::hypot(bx_max - bx_min, by_max - by_min) * (1.0 + 1e-12) + 1e-15 * size;
+      const double ex = bx_max - bx_min, ey = by_max - by_min;
+      const double radius = 0.5 * std::sqrt(ex * ex + ey * ey) * (1.0 + 1e-12) + 1e-15 * size;
       nl_.add_cell_drift(c, dt, 0.5 * (bx_min + bx_max), 0.5 * (by_min + by_max), radius);
     }
   }

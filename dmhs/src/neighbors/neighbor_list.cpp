@@ -424,8 +424,13 @@ bool NeighborList::cells_need_rebuild(double G) const {
       if (G > T) offsets[m++] = {ox, oy, T};
     }
   const std::uint32_t nc = grid_.cells();
+  // (Distances as sqrt of the squares, not hypot: this runs for every cell pair at
+  // every step once the whole bound is out; the relative margins cover the rounding,
+  // always towards a rebuild.)
   auto Q = [&](std::uint32_t c) {
-    return cell_has_wall_[c] ? std::max(cell_r_[c], std::hypot(cell_sx_[c], cell_sy_[c])) : cell_r_[c];
+    if (!cell_has_wall_[c]) return cell_r_[c];
+    const double S = std::sqrt(cell_sx_[c] * cell_sx_[c] + cell_sy_[c] * cell_sy_[c]) * (1.0 + 1e-12);
+    return std::max(cell_r_[c], S);
   };
   bool rebuild = false;
 #pragma omp parallel for schedule(static) reduction(|| : rebuild)
@@ -440,8 +445,10 @@ bool NeighborList::cells_need_rebuild(double G) const {
       if (bx >= ncx) bx -= ncx;
       const std::uint32_t b = static_cast<std::uint32_t>(bx * ncy + by);
       if (cell_start_[b] == cell_start_[b + 1]) continue;
-      const double bound = Qa + Q(b) + std::hypot(cell_sx_[a] - cell_sx_[b], cell_sy_[a] - cell_sy_[b]);
-      if (bound > offsets[k].T) rebuild = true;
+      // Q_a + Q_b + |S_a - S_b| > T, compared as |S_a - S_b|^2 > (T - Q_a - Q_b)^2
+      const double room = offsets[k].T - Qa - Q(b);
+      const double ex = cell_sx_[a] - cell_sx_[b], ey = cell_sy_[a] - cell_sy_[b];
+      if (room < 0 || (ex * ex + ey * ey) * (1.0 + 1e-12) > room * room) rebuild = true;
     }
   }
   return rebuild;
