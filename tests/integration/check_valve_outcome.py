@@ -24,9 +24,12 @@ is evaluated over the cycles after the first (the start-up from rest):
 
 Paper (Ariane et al. 2017, Figs 5-6): intermediate opens, closes, is not reversed;
 soft is reversed by the backflow; hard does not open fully and its tips slide past
-each other. The test asserts the criteria it is given and prints every measure.
+each other. The test asserts the criteria it is given and prints every measure;
+where the step followed the leaflets' gap (metrics.json dt_apart_s), a valve that
+closes must have taken some steps at the film step.
 """
 import csv
+import json
 import math
 import sys
 import tomllib
@@ -82,6 +85,16 @@ def main(run_dir, wanted):
     seen = {"opens": opens, "closes": closes, "reversed": reversed_, "slides": slides}
     print("  " + ", ".join(f"{k} {v}" for k, v in seen.items()))
     failed = [w for w in wanted if seen[w.removeprefix("not_")] == w.startswith("not_")]
+    # The step regime (numerics.leaflet_gap_step): a valve that closes has had its two
+    # leaflets within the film gap, so some steps must have been taken at the film step.
+    with open(f"{run_dir}/metrics.json") as f:
+        metrics = json.load(f)
+    if "dt_apart_s" in metrics:
+        fraction = metrics["film_step_fraction"]
+        print(f"  step: {metrics['dt_s']:.4g} s within the film gap {metrics['film_gap_m']:.4g} m "
+              f"({fraction:.3f} of the steps), {metrics['dt_apart_s']:.4g} s apart")
+        if closes and not fraction > 0:
+            failed.append("film step (the valve closed without a step at the film step)")
     if failed:
         sys.exit(f"FAIL: not as expected: {', '.join(failed)}")
     print("PASS: " + ", ".join(wanted))

@@ -141,6 +141,43 @@ TEST(FlexibleValve, RestoredStateIsWatchedAfreshByTheCrossingMonitor) {
   EXPECT_EQ(sim.crossings().total(), 0) << "a restored state was judged against the faces of the start";
 }
 
+// The step regime (numerics.leaflet_gap_step, integrator/simulation.hpp): the valve at
+// rest (surface gap 4.4 mm between the tips, film gap 2 r_c + dx = 3.1 mm at 50
+// across) steps at dt_apart; with the lower leaflet's beads moved up until the
+// surfaces are half the film gap apart it steps at the film step dt, and the step
+// counts as one.
+TEST(FlexibleValve, TheFilmStepHoldsOnlyWhileTwoLeafletsAreWithinTheFilmGap) {
+  const ResolvedScene rs = load_scene("valve_hard.toml", kShort);
+  const DerivedParameters& d = rs.derived;
+  ASSERT_GT(d.film_gap, 0.0);
+  ASSERT_GT(d.dt_apart, d.dt);
+  Simulation sim(rs, [](double) { return 0.0; });
+  ASSERT_NE(sim.leaflets(), nullptr);
+  const double t = rs.scene.valve.leaflet_thickness;
+  ASSERT_GT(sim.leaflets()->minimum_gap() - t, d.film_gap) << "the valve must rest open wider than the film gap";
+  EXPECT_EQ(sim.next_step_size(), d.dt_apart);
+  sim.step(d.dt_apart);
+  EXPECT_EQ(sim.film_steps(), 0);
+  // Leaflet state: per chain x, y, vx, vy, fx, fy (LeafletCoupling::state); raise the
+  // lower chain (k = 1) rigidly.
+  std::vector<double> state = sim.leaflets()->state();
+  const std::size_t n0 = sim.leaflets()->chains()[0].size(), n1 = sim.leaflets()->chains()[1].size();
+  const double lift = sim.leaflets()->minimum_gap() - (t + 0.5 * d.film_gap);
+  for (std::size_t i = 0; i < n1; ++i) state[6 * n0 + n1 + i] += lift;
+  sim.restore(sim.particles(), sim.time(), sim.steps(), state);
+  EXPECT_NEAR(sim.leaflets()->minimum_gap() - t, 0.5 * d.film_gap, 1e-9);
+  EXPECT_EQ(sim.next_step_size(), d.dt);
+  sim.step(d.dt);
+  EXPECT_EQ(sim.film_steps(), 1);
+  // Off: the film step throughout.
+  std::vector<std::string> off = kShort;
+  off.push_back("numerics.leaflet_gap_step=false");
+  const ResolvedScene rs_off = load_scene("valve_hard.toml", off);
+  Simulation sim_off(rs_off, [](double) { return 0.0; });
+  EXPECT_EQ(sim_off.next_step_size(), rs_off.derived.dt);
+  EXPECT_EQ(rs_off.derived.dt, d.dt);
+}
+
 // The pressure level of a valve at rest. Continuity density drifts off the area the
 // particles fill (measured without the hold: the mean pressure of this scene fell from
 // 2000 Pa to 1652 Pa in 0.02 s); the volume hold keeps sum m/rho = M/rho0, so that with

@@ -285,10 +285,11 @@ TEST(LeafletCoupling, SubCyclingKeepsAStiffChainStableWhereOneStepPerFluidStepIs
   MassSpringChain c = free_chain(0.0, 0.0, 20, l, 0.1, {1e4, 1e-3});
   for (std::size_t i = 0; i < c.size(); ++i) c.y[i] = 1e-5 * std::sin(3.0 * static_cast<double>(i));
   const double limit = stable_time_step(c), dt = 4.0 * limit;
-  auto energy_growth = [&](int substeps) {
+  auto energy_growth = [&](int substeps, double chain_dt_limit = 0.0) {
     LeafletCouplingParams p;
     p.period = 1.0;
     p.substeps = substeps;
+    p.chain_dt_limit = chain_dt_limit;
     ParticleSet none;
     LeafletCoupling cp({c}, {straight_leaflet_frame(0, 0, 1, 0, 19 * l)}, none, p);
     auto energy = [&]() {
@@ -303,6 +304,35 @@ TEST(LeafletCoupling, SubCyclingKeepsAStiffChainStableWhereOneStepPerFluidStepIs
   EXPECT_NEAR(energy_growth(resolver_substeps), 1.0, 0.125);
   const double unstable = energy_growth(1);
   EXPECT_FALSE(unstable < 1e3) << "one chain step per fluid step must blow up, energy x" << unstable;
+  // A fluid step longer than the one the sub-steps were derived for (the leaflets-apart
+  // regime): with the chain's limit given, advance() takes the sub-steps that step needs.
+  EXPECT_NEAR(energy_growth(1, 0.5 * limit), 1.0, 0.125);
+}
+
+TEST(LeafletCoupling, BeadsWithinAgreesWithTheSmallestBeadDistance) {
+  // beads_within(r) (the step regime's test, bounding boxes first) must say exactly
+  // whether minimum_gap() < r, for chains far apart, overlapping in x only, and
+  // crossing each other.
+  const double l = 5e-4;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-2e-4, 2e-4);
+  for (double offset : {5e-3, 2e-3, 1e-3, 4e-4, 0.0}) {
+    MassSpringChain a = free_chain(0.0, offset, 16, l, 0.2, {10.0, 1e-6});
+    MassSpringChain b = free_chain(3e-3, -offset, 16, l, 0.2, {10.0, 1e-6});
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      a.y[i] += jitter(rng);
+      b.y[i] += jitter(rng);
+    }
+    LeafletCouplingParams p;
+    p.period = 1.0;
+    ParticleSet none;
+    LeafletCoupling cp({a, b}, {straight_leaflet_frame(0, offset, 1, 0, 15 * l), straight_leaflet_frame(3e-3, -offset, 1, 0, 15 * l)},
+                       none, p);
+    const double g = cp.minimum_gap();
+    for (double f : {0.5, 0.99, 1.01, 2.0})
+      EXPECT_EQ(cp.beads_within(f * g), f * g > g) << "offset " << offset << ", r = " << f << " x the gap " << g;
+    EXPECT_FALSE(cp.beads_within(g));  // strictly closer than r
+  }
 }
 
 TEST(LeafletCrossings, ThroughTheLeafletCountsRoundTheTipDoesNot) {

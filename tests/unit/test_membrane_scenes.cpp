@@ -4,6 +4,7 @@
 // not consistent), and the membrane inputs are read and checked.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "scene/resolved_scene.hpp"
@@ -92,6 +93,32 @@ TEST(MembraneScenes, ExplicitCouplingLimitsTheStepOfALightLeaflet) {
   EXPECT_EQ(d.dt_limited_by, "added mass");
   EXPECT_DOUBLE_EQ(d.dt, d.dt_added_mass);
   EXPECT_TRUE(std::isinf(load("valve_fixed_0.2.toml").derived.dt_added_mass));
+}
+
+TEST(MembraneScenes, TheStepFollowsTheLeafletsGapWithTheOneLeafletLimitWhileApart) {
+  // The pair mode needs the fluid film between two leaflets; apart, a leaflet meets
+  // the one-leaflet mode omega / sqrt(2), whose limit is sqrt(2) dt_added_mass. The
+  // step while apart is the smallest of the other limits and that one, and the film
+  // gap is two kernel supports and a spacing. Off (numerics.leaflet_gap_step = false)
+  // or with an explicit dt the step is one.
+  const ResolvedScene light = load("valve_hard.toml", {"membrane.density=150.0"});
+  const DerivedParameters& d = light.derived;
+  EXPECT_NEAR(d.dt_added_mass_apart / d.dt_added_mass, std::sqrt(2.0), 1e-12);
+  const double expected =
+      std::min({d.dt_acoustic, d.dt_viscous, d.dt_force, d.dt_diffusion, d.dt_added_mass_apart});
+  ASSERT_GT(expected, d.dt * (1 + 1e-9)) << "the scene must gain from the regime for this check";
+  EXPECT_DOUBLE_EQ(d.dt_apart, expected);
+  EXPECT_DOUBLE_EQ(d.film_gap, 2.0 * d.support + d.dx);
+  const ResolvedScene off = load("valve_hard.toml", {"membrane.density=150.0", "numerics.leaflet_gap_step=false"});
+  EXPECT_DOUBLE_EQ(off.derived.dt_apart, off.derived.dt);
+  EXPECT_DOUBLE_EQ(off.derived.film_gap, 0.0);
+  EXPECT_DOUBLE_EQ(off.derived.dt, d.dt);
+  const ResolvedScene fixed = load("valve_hard.toml", {"membrane.density=150.0", "numerics.dt=1e-6"});
+  EXPECT_DOUBLE_EQ(fixed.derived.dt_apart, 1e-6);
+  // A half step factor halves both.
+  const ResolvedScene half = load("valve_hard.toml", {"membrane.density=150.0", "numerics.dt_factor=0.5"});
+  EXPECT_NEAR(half.derived.dt_apart, 0.5 * d.dt_apart, 1e-12 * d.dt_apart);
+  EXPECT_DOUBLE_EQ(load("valve_fixed_0.2.toml").derived.dt_apart, load("valve_fixed_0.2.toml").derived.dt);
 }
 
 TEST(MembraneScenes, MembraneThicknessIsCheckedAgainstTheOtherInputs) {

@@ -48,6 +48,7 @@ std::optional<membrane::LeafletCoupling> leaflets_for(const ResolvedScene& rs, c
   p.contact_stiffness = m.contact_stiffness;
   p.wall_clearance = m.wall_clearance;
   p.substeps = m.substeps;
+  p.chain_dt_limit = m.dt_limit;
   p.period = rs.derived.length;
   p.walls = shape.valve();
   return membrane::LeafletCoupling(std::move(chains), frames, ps, p);
@@ -90,10 +91,25 @@ void Simulation::start() {
   for (const auto& name : terms_for(rs_)) terms_.push_back(registry.create(name, rs_));
   // Half rows unless a term sums whole neighbourhoods (the outputs use half sweeps).
   nl_.set_full_rows(std::any_of(terms_.begin(), terms_.end(), [](const auto& t) { return t->needs_full_rows(); }));
+  choose_regime();
   update_neighbors(true);
   density_stage(rs_.derived.dt, false);
   force_stage(rs_.derived.dt);
   watch_crossings();
+}
+
+void Simulation::choose_regime() {
+  const DerivedParameters& d = rs_.derived;
+  regime_dt_ = d.dt;
+  if (leaflets_ && d.film_gap > 0 && d.dt_apart > d.dt &&
+      !leaflets_->beads_within(d.film_gap + rs_.scene.valve.leaflet_thickness))
+    regime_dt_ = d.dt_apart;
+  transport_scale_ = regime_dt_ == d.dt ? 1.0 : d.dt / regime_dt_;
+}
+
+double Simulation::next_step_size() {
+  choose_regime();
+  return regime_dt_;
 }
 
 void Simulation::watch_crossings() {
@@ -136,7 +152,7 @@ void Simulation::density_stage(double dt, bool integrate) {
   const std::size_t n = ps_.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) ps_.drho[i] = 0.0;
-  const StepContext ctx{t_, dt, forcing_.gx(t_), 0.0, nl_, &scratch_};
+  const StepContext ctx = context(dt, forcing_.gx(t_));
   for (auto& term : terms_)
     if (term->stage() == Stage::density) term->apply(ps_, ctx);
   if (integrate && continuity_) {
@@ -151,7 +167,7 @@ void Simulation::force_stage(double dt) {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) ps_.ax[i] = ps_.ay[i] = 0.0;
   gx_ = forcing_.gx(t_);
-  const StepContext ctx{t_, dt, gx_, 0.0, nl_, &scratch_};
+  const StepContext ctx = context(dt, gx_);
   for (auto& term : terms_)
     if (term->stage() == Stage::force) term->apply(ps_, ctx);
   if (leaflets_) leaflets_->gather_fluid_forces(ps_);
@@ -226,6 +242,7 @@ void Simulation::step(double dt) {
   }
   t_ += dt;
   ++step_;
+  if (regime_dt_ == rs_.derived.dt && rs_.derived.dt_apart > rs_.derived.dt) ++film_steps_;
   update_neighbors(false);
   density_stage(dt, true);
   force_stage(dt);
@@ -283,6 +300,7 @@ void Simulation::refresh_forces() {
   // run writing a checkpoint and the run resumed from it both pass, so that both
   // rebuild their lists at the same steps.
   drift_cx_ = drift_cy_ = 0.0;
+  choose_regime();
   update_neighbors(true);
   density_stage(rs_.derived.dt, false);
   force_stage(rs_.derived.dt);

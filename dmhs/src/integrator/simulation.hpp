@@ -19,6 +19,13 @@
 // (sub-cycled) during the drift, and their copies are placed on the new shape before
 // the neighbour list and the density and force stages see them. Every step the
 // fluid particles are checked for leaflet crossings (integrator/leaflet_crossings.hpp).
+//
+// The step regime (flexible leaflets, numerics.leaflet_gap_step): next_step_size()
+// gives the scene's dt while two leaflets' surfaces are within the film gap of each
+// other (beads closer than film_gap + t), else the longer dt_apart (scene/resolve.cpp:
+// the added-mass limit of two leaflets closing on a fluid film against that of one);
+// the transport velocity's p_b follows the regime (p_b dt held). The regime is a
+// function of the bead positions alone, so a resumed run takes the same steps.
 #include <array>
 #include <memory>
 #include <optional>
@@ -48,6 +55,12 @@ class Simulation {
   Simulation(const ResolvedScene& rs, ParticleSet ps, std::optional<membrane::LeafletCoupling> leaflets);
 
   void step(double dt);
+  /// The step the current state allows (see above; the scene's dt without flexible
+  /// leaflets or without the gap step), and the regime for the next step(): call it
+  /// before each step.
+  double next_step_size();
+  /// Steps taken (this object) at the scene's film step while dt_apart was longer.
+  long long film_steps() const { return film_steps_; }
 
   const ResolvedScene& scene() const { return rs_; }
   const ParticleSet& particles() const { return ps_; }
@@ -95,6 +108,8 @@ class Simulation {
   void force_stage(double dt);
   void watch_crossings();
   void start();  // the terms, the first neighbour list and the forces at t = 0
+  void choose_regime();  // regime_dt_ and transport_scale_ from the bead positions
+  StepContext context(double dt, double gx) { return {t_, dt, gx, 0.0, nl_, &scratch_, transport_scale_}; }
 
   ResolvedScene rs_;
   DomainShape shape_;
@@ -110,6 +125,9 @@ class Simulation {
   double t_ = 0, gx_ = 0;
   double drift_cx_ = 0, drift_cy_ = 0;  // centre of the last drift's velocity box [m/s] (the skin test's next centre)
   long long step_ = 0;
+  double regime_dt_ = 0;          // the step of the current regime [s] (next_step_size)
+  double transport_scale_ = 1.0;  // dt / regime_dt_ (StepContext::transport_scale)
+  long long film_steps_ = 0;
 };
 
 }  // namespace dmhs

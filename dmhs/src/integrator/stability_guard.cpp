@@ -19,6 +19,9 @@ StabilityGuard::StabilityGuard(const ResolvedScene& rs, DomainShape g)
       u_max_(rs.derived.u_max),
       flexible_leaflets_(rs.scene.membrane.model == MembraneModel::mass_spring),
       coupling_dt_omega_(flexible_leaflets_ ? kAddedMassStepFactor * rs.derived.dt / rs.derived.dt_added_mass : 0.0),
+      apart_dt_omega_(flexible_leaflets_ && rs.derived.dt_apart > rs.derived.dt
+                          ? kAddedMassStepFactor * rs.derived.dt_apart / rs.derived.dt_added_mass_apart
+                          : 0.0),
       penetration_tolerance_(0.25 * rs.derived.dx),
       dt_over_limit_(rs.derived.dt / rs.derived.dt_limit),
       dt_limited_by_(rs.derived.dt_limited_by),
@@ -48,11 +51,17 @@ std::optional<Diagnosis> StabilityGuard::check_leaflets(const ParticleSet& ps, c
 }
 
 std::string StabilityGuard::leaflet_cause() const {
+  const std::string apart =
+      apart_dt_omega_ > 0
+          ? fmt::format(" within the film gap; apart, the step follows numerics.leaflet_gap_step with dt omega_1 = {:.3g}, "
+                        "omega_1 = omega / sqrt(2) (false keeps the film step throughout)",
+                        apart_dt_omega_)
+          : std::string();
   return fmt::format("the explicitly coupled leaflet is unstable when it is light against the fluid it moves (added "
-                     "mass): dt omega = {:.3g} here, omega = c0 sqrt(2 rho_f / (dx rho_s d)) (the derived step keeps it "
-                     "at {:g}; runs failed from 0.34) -- lower numerics.dt_factor, raise membrane.density, or check "
+                     "mass): dt omega = {:.3g} here{}, omega = c0 sqrt(2 rho_f / (dx rho_s d)) (the derived step keeps "
+                     "it at {:g}; runs failed from 0.34) -- lower numerics.dt_factor, raise membrane.density, or check "
                      "the chain's sub-steps and dashpots in `dmhs check`",
-                     coupling_dt_omega_, kAddedMassStepFactor);
+                     coupling_dt_omega_, apart, kAddedMassStepFactor);
 }
 
 StabilityGuard::Cause StabilityGuard::likely_cause(const ParticleSet& ps, const std::string& kind) const {

@@ -167,9 +167,12 @@ void LeafletCoupling::kick(double h) {
 }
 
 void LeafletCoupling::advance(double dt) {
-  const double h = dt / p_.substeps;
+  int substeps = p_.substeps;
+  if (p_.chain_dt_limit > 0)
+    substeps = std::max(substeps, static_cast<int>(std::ceil(dt / p_.chain_dt_limit - 1e-9)));
+  const double h = dt / substeps;
   // Velocity Verlet over all chains at once (contact couples them).
-  for (int s = 0; s < p_.substeps; ++s) {
+  for (int s = 0; s < substeps; ++s) {
     for (auto& c : chains_) {
       membrane::kick(c, 0.5 * h);
       drift(c, h);
@@ -291,6 +294,26 @@ double LeafletCoupling::minimum_gap() const {
         for (std::size_t j = 0; j < chains_[m].size(); ++j)
           g = std::min(g, std::hypot(chains_[k].x[i] - chains_[m].x[j], chains_[k].y[i] - chains_[m].y[j]));
   return g;
+}
+
+bool LeafletCoupling::beads_within(double r) const {
+  const double r2 = r * r;
+  for (std::size_t k = 0; k < chains_.size(); ++k)
+    for (std::size_t m = k + 1; m < chains_.size(); ++m) {
+      const auto &a = chains_[k], &b = chains_[m];
+      if (a.size() == 0 || b.size() == 0) continue;
+      const auto [ax0, ax1] = std::minmax_element(a.x.begin(), a.x.end());
+      const auto [ay0, ay1] = std::minmax_element(a.y.begin(), a.y.end());
+      const auto [bx0, bx1] = std::minmax_element(b.x.begin(), b.x.end());
+      const auto [by0, by1] = std::minmax_element(b.y.begin(), b.y.end());
+      if (*bx0 - *ax1 >= r || *ax0 - *bx1 >= r || *by0 - *ay1 >= r || *ay0 - *by1 >= r) continue;
+      for (std::size_t i = 0; i < a.size(); ++i)
+        for (std::size_t j = 0; j < b.size(); ++j) {
+          const double dx = a.x[i] - b.x[j], dy = a.y[i] - b.y[j];
+          if (dx * dx + dy * dy < r2) return true;
+        }
+    }
+  return false;
 }
 
 std::vector<double> LeafletCoupling::state() const {

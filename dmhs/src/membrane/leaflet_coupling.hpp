@@ -63,7 +63,8 @@ struct LeafletCouplingParams {
   double contact_distance = 0;   // r_c [m]
   double contact_stiffness = 0;  // k_c [N/m^2 per depth: J/m per m^2]
   double wall_clearance = 0;     // bead-wall contact range [m] (capped at 0.9 x the rest distance)
-  int substeps = 1;              // chain steps per fluid step
+  int substeps = 1;              // chain steps per fluid step (at the scene's step dt)
+  double chain_dt_limit = 0;     // the chain's own step limit [s]: a longer fluid step takes more chain steps (0: substeps always)
   double period = 0;             // periodic length along x [m]
   const ValveGeometry* walls = nullptr;  // wall contact against these walls (null: none)
 };
@@ -77,7 +78,8 @@ class LeafletCoupling {
 
   /// V += h F_fluid / M on the free beads (a half kick: h = dt / 2).
   void kick(double h);
-  /// Internal and contact forces over dt in `substeps` velocity-Verlet steps.
+  /// Internal and contact forces over dt in velocity-Verlet steps: `substeps`, or
+  /// ceil(dt / chain_dt_limit) where that is more (a step longer than the scene's dt).
   void advance(double dt);
   /// Positions and velocities (vx, vy: the beads' velocities after advance(), before
   /// the closing half kick) of every copy from its beads (bx, by, the wall
@@ -95,6 +97,9 @@ class LeafletCoupling {
   std::array<double, 2> momentum() const;
   /// Smallest distance between beads of different leaflets [m] (the opening).
   double minimum_gap() const;
+  /// True when two beads of different leaflets lie closer than r [m] (bounding boxes
+  /// first: the open valve costs four comparisons).
+  bool beads_within(double r) const;
   int substeps() const { return p_.substeps; }
   /// Contact forces acted in the last step.
   long long contact_events() const { return contacts_; }

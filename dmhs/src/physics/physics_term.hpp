@@ -22,6 +22,10 @@ struct StepContext {
   const NeighborList& neighbors;
   // Shared scratch of the terms (physics/step_scratch.hpp); null: a term uses its own.
   StepScratch* scratch = nullptr;
+  // The transport velocity's background pressure is derived for the scene's step dt
+  // (p_b dt held, scene/resolve.cpp); a step regime of another length dt' (flexible
+  // leaflets apart, integrator/simulation.hpp) scales it by dt / dt'.
+  double transport_scale = 1.0;
   /// `count` doubles of scratch: the shared buffer, else the term's own `fallback`.
   double* scratch_doubles(StepScratch& fallback, std::size_t count) const {
     return (scratch ? *scratch : fallback).doubles(count);

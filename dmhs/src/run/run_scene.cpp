@@ -272,7 +272,7 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   // shortened for it), so that a resumed run follows the same time grid.
   while (sim.time() < t_end - eps && sim.time() < opt.stop_at - eps) {
     const double t_event = std::min({snapshot_time(next_snapshot), reference ? reference_time(next_reference) : 1e300, t_end});
-    const double h = std::min(d.dt, t_event - sim.time());
+    const double h = std::min(sim.next_step_size(), t_event - sim.time());
     sim.step(h);
     const bool at_event = sim.time() >= t_event - eps;
     if (sim.steps() % s.numerics.guard_interval == 0 || at_event) {
@@ -342,6 +342,12 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   m["simulated_seconds_per_wall_second"] = wall > 0 ? (sim.time() - time_at_start) / wall : 0.0;
   m["dt_s"] = d.dt;
   m["dt_over_limit"] = d.dt / d.dt_limit;
+  if (d.dt_apart > d.dt) {
+    // The step followed the leaflets' gap (numerics.leaflet_gap_step).
+    m["dt_apart_s"] = d.dt_apart;
+    m["film_gap_m"] = d.film_gap;
+    m["film_step_fraction"] = steps_run > 0 ? static_cast<double>(sim.film_steps()) / static_cast<double>(steps_run) : 0.0;
+  }
   m["beyond_limits"] = s.numerics.beyond_limits;
   m["dt_limited_by"] = d.dt_limited_by;
   m["neighbor_list_builds"] = sim.neighbors().builds();

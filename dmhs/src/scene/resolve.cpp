@@ -404,13 +404,26 @@ ResolvedScene resolve(const Scene& scene) {
   // dt omega_pair = 0.34 (6.04e-6 s) and ran through at 0.25 (4.42e-6 s), 0.23
   // (4.0e-6 s) and 0.11 (forward Euler, 2.01e-6 s); at 25 across the three valves ran
   // two cycles at 0.35 (session 28).
+  //
+  // The pair mode needs the film: fluid within reach of both leaflets' faces, i.e. a
+  // surface gap below two kernel supports. With numerics.leaflet_gap_step (default) the
+  // step follows the gap (integrator/simulation.cpp, chosen before each step from the
+  // beads): the pair limit while two leaflets are within film_gap = 2 r_c + dx of each
+  // other (one spacing of margin: at 1 m/s a leaflet closes a spacing in ~40 steps),
+  // the one-leaflet limit 0.25 / omega = sqrt(2) dt_added_mass otherwise. The open
+  // valve then runs at the next limit (density diffusion at 100 across: 6.04e-6 s
+  // instead of 4.42e-6 s), which session 28 ran to the first closure and the hard valve
+  // through two cycles; a leaflet against the channel wall meets the one-leaflet mode
+  // (the wall does not move).
   const bool flexible_leaflets = s.geometry == GeometryKind::valve && s.membrane.model == MembraneModel::mass_spring;
-  d.dt_added_mass = kInf;
+  d.dt_added_mass = d.dt_added_mass_apart = kInf;
   if (flexible_leaflets) {
     d.membrane = resolve_membrane(s, d.dx, d.u_max);
     const double m_s = d.membrane.mass_per_length;  // [kg/m^2]
     d.dt_added_mass = kAddedMassStepFactor * std::sqrt(d.dx * m_s / (2.0 * s.fluid.density)) / d.sound_speed;
+    d.dt_added_mass_apart = std::sqrt(2.0) * d.dt_added_mass;
   }
+  const bool gap_step = flexible_leaflets && num.leaflet_gap_step && !num.dt;
 
   // The other limits (Morris, Fox & Zhu 1997), and for the explicit density diffusion
   // 80 % of the forward-Euler bound dt <= 2 / (D lambda_max) of the lattice Laplacian
@@ -444,7 +457,10 @@ ResolvedScene resolve(const Scene& scene) {
   d.dt_viscous = num.cfl_viscous * d.h * d.h / d.nu;
   d.dt_force = d.max_acceleration > 0 ? num.cfl_force * std::sqrt(d.h / d.max_acceleration) : kInf;
   const double dt_diffusion_euler = diffusivity > 0 ? 1.6 / (diffusivity * d.laplacian_eigenvalue) : kInf;
-  const double dt_other = std::min({d.dt_acoustic, d.dt_viscous, d.dt_force, d.dt_added_mass});
+  // (The stages are derived for the larger of the two steps where the step follows the
+  // leaflets' gap, so that one stage count serves both.)
+  const double dt_other =
+      std::min({d.dt_acoustic, d.dt_viscous, d.dt_force, gap_step ? d.dt_added_mass_apart : d.dt_added_mass});
   d.diffusion_stages = num.diffusion_stages ? *num.diffusion_stages
                        : dt_diffusion_euler < dt_other
                            ? std::min(Rkl1::stages_for(dt_other / dt_diffusion_euler), kMaxDerivedDiffusionStages)
@@ -465,6 +481,15 @@ ResolvedScene resolve(const Scene& scene) {
     d.dt = *num.dt;
   } else {
     d.dt = num.dt_factor * d.dt_limit;
+  }
+  d.dt_apart = d.dt;
+  d.film_gap = 0;
+  if (gap_step) {
+    const double limit_apart = std::min({d.dt_acoustic, d.dt_viscous, d.dt_force, d.dt_diffusion, d.dt_added_mass_apart});
+    if (limit_apart > d.dt_limit) {
+      d.dt_apart = num.dt_factor * limit_apart;
+      d.film_gap = 2.0 * d.support + d.dx;
+    }
   }
   // The transport velocity shifts a particle by dt^2/2 b per step, i.e. it regularises
   // at a rate proportional to p_b dt. Its background pressure rho0 c0^2 (Adami et al.)

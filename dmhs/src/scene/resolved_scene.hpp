@@ -113,7 +113,13 @@ struct DerivedParameters {
   double dt_added_mass = 0;      // explicit fluid-leaflet coupling limit [s] (inf without flexible leaflets)
   double dt_limit = 0;           // min of the five [s]
   std::string dt_limited_by;     // "acoustic", "viscous", "force", "density diffusion" or "added mass"
-  double dt = 0;                 // time step used [s]
+  double dt = 0;                 // time step used [s] (with flexible leaflets: while two leaflets are within film_gap)
+  // Flexible leaflets with numerics.leaflet_gap_step: the step while no two leaflets
+  // are within film_gap of each other (the one-leaflet added-mass limit holds then);
+  // = dt otherwise.
+  double dt_apart = 0;           // [s]
+  double dt_added_mass_apart = 0;  // the one-leaflet added-mass limit sqrt(2) dt_added_mass [s] (inf without leaflets)
+  double film_gap = 0;           // surface gap between two leaflets below which dt holds [m] (0: always)
   long long steps = 0;
   long long n_fluid = 0, n_wall = 0;
   double cost_particle_steps = 0;

@@ -119,6 +119,11 @@ struct NumericsSpec {
   std::optional<int> relaxation_steps;   // particle set-up relaxation next to curved walls; derived when absent
   std::optional<int> density_relaxation_steps;  // set-up density equalisation after it; derived when absent
   int guard_interval = 10;               // steps between stability checks
+  // Flexible leaflets: the step follows the leaflets' gap (scene/resolve.cpp): the
+  // added-mass limit of two leaflets closing on a fluid film only while two leaflets
+  // are within the film gap, the one-leaflet limit otherwise. false: the film limit
+  // throughout.
+  bool leaflet_gap_step = true;
   // Stability maps only (issue 8): lets dt_factor (up to 8), Mach (up to 1) and an
   // explicit dt go past the limits the scene check otherwise enforces, so that a map
   // can find where the method fails. The run is marked as such in `dmhs check` and

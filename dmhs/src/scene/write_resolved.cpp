@@ -1,6 +1,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <sstream>
@@ -70,6 +71,7 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                       {"skin_factor", n.skin_factor},
                                       {"max_density_deviation", n.max_density_deviation},
                                       {"guard_interval", n.guard_interval},
+                                      {"leaflet_gap_step", n.leaflet_gap_step},
                                       {"beyond_limits", n.beyond_limits}});
   if (valve) {
     root["numerics"].as_table()->insert("relaxation_steps", d.relaxation_steps);
@@ -141,6 +143,9 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                      {"dt_force", std::isinf(d.dt_force) ? -1.0 : d.dt_force},
                                      {"dt_density_diffusion", std::isinf(d.dt_diffusion) ? -1.0 : d.dt_diffusion},
                                      {"dt_added_mass", std::isinf(d.dt_added_mass) ? -1.0 : d.dt_added_mass},
+                                     {"dt_added_mass_apart", std::isinf(d.dt_added_mass_apart) ? -1.0 : d.dt_added_mass_apart},
+                                     {"dt_apart", d.dt_apart},
+                                     {"film_gap", d.film_gap},
                                      {"laplacian_max_eigenvalue", d.laplacian_eigenvalue},
                                      {"gradient_max_symbol", d.gradient_symbol},
                                      {"dt_limit", d.dt_limit},
@@ -233,6 +238,11 @@ std::string describe(const ResolvedScene& rs) {
     line(fmt::format("                  added mass (explicit leaflet coupling) {:.4g} s = {:g} sqrt(dx rho_s d / "
                      "(2 rho_f)) / c0",
                      d.dt_added_mass, kAddedMassStepFactor));
+  if (d.film_gap > 0)
+    line(fmt::format("                  the step follows the leaflets' gap (numerics.leaflet_gap_step): dt = {:.4g} s "
+                     "while two leaflets are within {:.3g} m (2 r_c + dx) of each other, else {:.4g} s (one-leaflet "
+                     "added mass {:.4g} s = sqrt(2) x the above)",
+                     d.dt, d.film_gap, d.dt_apart, d.dt_added_mass_apart));
   line(fmt::format("                  acoustic = {:.3g} h/(c0 + u_max) ({}), the Verlet bound of the lattice's "
                    "acoustic modes {:.3g} h/(c0 + u_max)",
                    d.cfl_acoustic, s.numerics.cfl_acoustic ? "numerics.cfl_acoustic" : "half",
@@ -273,8 +283,12 @@ std::string describe(const ResolvedScene& rs) {
                                        : fmt::format("statistical steadiness (two {:g} s windows within {:g} %)",
                                                      d.steady_window, 100 * s.averaging.steady_tolerance),
                      d.average_interval));
-  line(fmt::format("  run             end time {:g} s = {:.3g} D^2/nu, {} steps, cost {:.4g} particle-steps",
-                   s.run.end_time, s.run.end_time / d.viscous_time, d.steps, d.cost_particle_steps));
+  line(fmt::format("  run             end time {:g} s = {:.3g} D^2/nu, {}{} steps, cost {}{:.4g} particle-steps",
+                   s.run.end_time, s.run.end_time / d.viscous_time, d.film_gap > 0 ? "at most " : "", d.steps,
+                   d.film_gap > 0 ? "at most " : "", d.cost_particle_steps));
+  if (d.film_gap > 0)
+    line(fmt::format("                  ({} steps if the leaflets never come within the film gap)",
+                     static_cast<long long>(std::ceil(s.run.end_time / d.dt_apart - 1e-9))));
   if (d.u_max / d.sound_speed > 0.1 + 1e-9)
     line(fmt::format("  WARNING         Mach {:.3g} > 0.1: compressibility errors and instability are likely",
                      d.u_max / d.sound_speed));

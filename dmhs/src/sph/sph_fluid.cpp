@@ -134,11 +134,12 @@ class SphFluid final : public PhysicsTerm {
     });
     if constexpr (Transport) {
       // b_i = -(p_b / m_i) sum_j (V_i^2 + V_j^2) F_ij r_ij, the sum complete now.
+      const double pb = pb_ * ctx.transport_scale;
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i)
         if (ps.phase[i] == Phase::fluid) {
-          bx[i] = pb_ / m[i] * bx[i];
-          by[i] = pb_ / m[i] * by[i];
+          bx[i] = pb / m[i] * bx[i];
+          by[i] = pb / m[i] * by[i];
         }
     }
     if (!moving_leaflets_) return;

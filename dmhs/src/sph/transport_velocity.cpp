@@ -85,11 +85,12 @@ class TransportVelocity final : public PhysicsTerm {
       bx[i] += bxi;
       by[i] += byi;
     });
+    const double pb = pb_ * ctx.transport_scale;
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i)
       if (ps.phase[i] == Phase::fluid) {
-        bx[i] = pb_ / m[i] * bx[i];
-        by[i] = pb_ / m[i] * by[i];
+        bx[i] = pb / m[i] * bx[i];
+        by[i] = pb / m[i] * by[i];
       }
   }
 
