@@ -158,12 +158,13 @@ TEST(FlexibleValve, TheFilmStepHoldsOnlyWhileTwoLeafletsAreWithinTheFilmGap) {
   EXPECT_EQ(sim.next_step_size(), d.dt_apart);
   sim.step(d.dt_apart);
   EXPECT_EQ(sim.film_steps(), 0);
-  // Leaflet state: per chain x, y, vx, vy, fx, fy (LeafletCoupling::state); raise the
-  // lower chain (k = 1) rigidly.
+  // Leaflet state: per chain x, y, vx, vy, fx, fy and the impedance step's seen
+  // velocities and impulses in transit (six more arrays; LeafletCoupling::state); raise
+  // the lower chain (k = 1) rigidly.
   std::vector<double> state = sim.leaflets()->state();
   const std::size_t n0 = sim.leaflets()->chains()[0].size(), n1 = sim.leaflets()->chains()[1].size();
   const double lift = sim.leaflets()->minimum_gap() - (t + 0.5 * d.film_gap);
-  for (std::size_t i = 0; i < n1; ++i) state[6 * n0 + n1 + i] += lift;
+  for (std::size_t i = 0; i < n1; ++i) state[12 * n0 + n1 + i] += lift;
   sim.restore(sim.particles(), sim.time(), sim.steps(), state);
   EXPECT_NEAR(sim.leaflets()->minimum_gap() - t, 0.5 * d.film_gap, 1e-9);
   EXPECT_EQ(sim.next_step_size(), d.dt);

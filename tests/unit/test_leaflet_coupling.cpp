@@ -16,7 +16,9 @@
 //    tip is not; fluid pairs across the centre line are cut from the neighbour list.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <random>
 
@@ -100,10 +102,18 @@ ResolvedScene box_scene() {
   return rs;
 }
 
-}  // namespace
+/// The closed box of the momentum test with a free leaflet: its transverse kick, the
+/// fluid's seeded random field, and the coupling with or without the impedance step.
+struct BoxRun {
+  ResolvedScene rs;
+  std::unique_ptr<Simulation> sim;
+  double scale = 0;  // sum of |m v| over the fluid at the start
+};
 
-TEST(LeafletCoupling, TotalMomentumOfFluidAndFreeLeafletIsConservedToRoundOff) {
-  ResolvedScene rs = box_scene();
+BoxRun box_run(double leaflet_density_ratio, bool impedance, double leaflet_velocity = 0.05, double U = 0.1) {
+  BoxRun out;
+  ResolvedScene& rs = out.rs;
+  rs = box_scene();
   const double dx = rs.derived.dx, Lx = rs.derived.length, H = rs.scene.channel.half_width;
   rs.scene.valve.leaflet_thickness = 2 * dx;  // the plate below (the crossing monitor's thickness)
   const double a0 = 0.3 * Lx, Lp = 0.4 * Lx, rho0 = rs.scene.fluid.density;
@@ -111,7 +121,6 @@ TEST(LeafletCoupling, TotalMomentumOfFluidAndFreeLeafletIsConservedToRoundOff) {
   // A seeded random velocity field in the fluid and a transverse kick to the leaflet.
   std::mt19937_64 rng(7);
   std::normal_distribution<double> n01(0.0, 1.0);
-  const double U = 0.1;
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (ps.phase[i] == Phase::fluid) {
       ps.vx[i] = ps.ux[i] = U * (std::sin(2 * M_PI * ps.y[i] / H) + 0.3 * n01(rng));
@@ -119,20 +128,37 @@ TEST(LeafletCoupling, TotalMomentumOfFluidAndFreeLeafletIsConservedToRoundOff) {
     }
   const int beads = static_cast<int>(std::lround(Lp / dx)) + 1;
   // A soft leaflet of the plate's size, denser than the fluid displaced (1/4 of it).
-  MassSpringChain c = free_chain(a0, 0.0, beads, Lp / (beads - 1), 0.25 * rho0 * 2 * dx, {200.0, 1e-5});
-  for (std::size_t i = 0; i < c.size(); ++i) c.vy[i] = 0.5 * U * std::sin(M_PI * static_cast<double>(i) / (beads - 1));
+  const double m_s = leaflet_density_ratio * rho0 * 2 * dx;  // [kg/m^2]
+  MassSpringChain c = free_chain(a0, 0.0, beads, Lp / (beads - 1), m_s, {200.0, 1e-5});
+  for (std::size_t i = 0; i < c.size(); ++i)
+    c.vy[i] = leaflet_velocity * std::sin(M_PI * static_cast<double>(i) / (beads - 1));
   LeafletCouplingParams p;
   p.period = Lx;
   p.substeps = 2;
+  // zeta = 2 rho_f c0 / m_s (scene/resolve.cpp)
+  if (impedance) p.impedance_rate = 2.0 * rho0 * rs.derived.sound_speed / m_s;
   const auto frame = straight_leaflet_frame(a0, 0.0, 1.0, 0.0, Lp);
   LeafletCoupling coupling({c}, {frame}, ps, p);
-  Simulation sim(rs, std::move(ps), std::move(coupling));
+  out.sim = std::make_unique<Simulation>(rs, std::move(ps), std::move(coupling));
+  const ParticleSet& q = out.sim->particles();
+  for (std::size_t i = 0; i < q.size(); ++i)
+    if (q.phase[i] == Phase::fluid) out.scale += q.m[i] * std::hypot(q.vx[i], q.vy[i]);
+  return out;
+}
+
+}  // namespace
+
+// A soft leaflet of the plate's size, denser than the fluid it displaces (1/4 of it),
+// with the explicit half kicks and with the impedance step (whose impedance term's
+// impulse goes back to the fluid: momentum exact too).
+class MomentumInTheBox : public ::testing::TestWithParam<bool> {};
+
+TEST_P(MomentumInTheBox, TotalMomentumOfFluidAndFreeLeafletIsConservedToRoundOff) {
+  BoxRun run = box_run(0.25, GetParam(), 0.05, 0.1);
+  Simulation& sim = *run.sim;
+  const ResolvedScene& rs = run.rs;
+  const double scale = run.scale;
   const auto p0 = sim.momentum();
-  // Scale of the momentum that is moving about: sum of |m v|.
-  double scale = 0;
-  for (std::size_t i = 0; i < sim.particles().size(); ++i)
-    if (sim.particles().phase[i] == Phase::fluid)
-      scale += sim.particles().m[i] * std::hypot(sim.particles().vx[i], sim.particles().vy[i]);
   double exchanged = 0;  // momentum the fluid gave the leaflet, to show the test has teeth
   const auto q0 = sim.leaflets()->momentum();
   for (int s = 0; s < 300; ++s) {
@@ -147,6 +173,9 @@ TEST(LeafletCoupling, TotalMomentumOfFluidAndFreeLeafletIsConservedToRoundOff) {
   // The copies moved with the leaflet.
   EXPECT_EQ(sim.crossings().total(), 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(LeafletCoupling, MomentumInTheBox, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& p) { return p.param ? std::string("ImpedanceStep") : std::string("ExplicitKicks"); });
 
 TEST(LeafletCoupling, CopiesKeepTheirOffsetAlongTheNormalOfABentChain) {
   // Copies at s = +-0.5 mm of a chain bent into a quarter circle of radius R: each

@@ -50,6 +50,7 @@ std::optional<membrane::LeafletCoupling> leaflets_for(const ResolvedScene& rs, c
   p.substeps = m.substeps;
   p.chain_dt_limit = m.dt_limit;
   p.period = rs.derived.length;
+  p.impedance_rate = m.impedance_rate;
   p.walls = shape.valve();
   return membrane::LeafletCoupling(std::move(chains), frames, ps, p);
 }
@@ -246,6 +247,9 @@ void Simulation::step(double dt) {
   update_neighbors(false);
   density_stage(dt, true);
   force_stage(dt);
+  // The impedance term's impulse on the beads during this step's advance, back to the
+  // fluid next to them before the fluid's closing kick (membrane/leaflet_coupling.hpp).
+  if (leaflets_) leaflets_->return_reaction(ps_, nl_, rs_.derived.support);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     if (ps_.phase[i] != Phase::fluid) continue;

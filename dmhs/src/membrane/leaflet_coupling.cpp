@@ -4,6 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
+
+#include "neighbors/pair_visitor.hpp"
 
 namespace dmhs::membrane {
 
@@ -57,6 +60,9 @@ LeafletCoupling::LeafletCoupling(std::vector<MassSpringChain> chains, const std:
       if (!(bead_a[k][i] > bead_a[k][i - 1])) throw std::invalid_argument("leaflet chain not ordered along its frame");
     ffx_.emplace_back(c.size(), 0.0);
     ffy_.emplace_back(c.size(), 0.0);
+    seen_vx_.emplace_back(c.vx);
+    seen_vy_.emplace_back(c.vy);
+    for (auto* v : {&owed_x_, &owed_y_, &react_x_, &react_y_}) v->emplace_back(c.size(), 0.0);
     std::vector<double> clr(c.size(), p_.wall_clearance);
     if (p_.walls)
       for (std::size_t i = 0; i < c.size(); ++i)
@@ -156,12 +162,38 @@ void LeafletCoupling::chain_forces() {
 }
 
 void LeafletCoupling::kick(double h) {
+  const bool impedance = p_.impedance_rate > 0;
   for (std::size_t k = 0; k < chains_.size(); ++k) {
     auto& c = chains_[k];
     for (std::size_t i = 0; i < c.size(); ++i) {
       if (c.fixed[i]) continue;
+      if (impedance) {  // recorded; advance() applies it
+        owed_x_[k][i] += h * ffx_[k][i];
+        owed_y_[k][i] += h * ffy_[k][i];
+        continue;
+      }
       c.vx[i] += h * ffx_[k][i] / c.mass[i];
       c.vy[i] += h * ffy_[k][i] / c.mass[i];
+    }
+  }
+}
+
+void LeafletCoupling::impedance_kick(double h, double inv_dt) {
+  // V' = (V + h (f + G) / M + a V_seen) / (1 + a), a = h zeta, G = owed / dt the
+  // recorded fluid impulse as a force; the impedance term's impulse -a M (V' - V_seen)
+  // is kept for the fluid (return_reaction).
+  const double a = h * p_.impedance_rate;
+  for (std::size_t k = 0; k < chains_.size(); ++k) {
+    auto& c = chains_[k];
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (c.fixed[i]) continue;
+      const double M = c.mass[i], q = h / M;
+      const double vx = (c.vx[i] + q * (c.fx[i] + inv_dt * owed_x_[k][i]) + a * seen_vx_[k][i]) / (1.0 + a);
+      const double vy = (c.vy[i] + q * (c.fy[i] + inv_dt * owed_y_[k][i]) + a * seen_vy_[k][i]) / (1.0 + a);
+      react_x_[k][i] -= a * M * (vx - seen_vx_[k][i]);
+      react_y_[k][i] -= a * M * (vy - seen_vy_[k][i]);
+      c.vx[i] = vx;
+      c.vy[i] = vy;
     }
   }
 }
@@ -171,6 +203,22 @@ void LeafletCoupling::advance(double dt) {
   if (p_.chain_dt_limit > 0)
     substeps = std::max(substeps, static_cast<int>(std::ceil(dt / p_.chain_dt_limit - 1e-9)));
   const double h = dt / substeps;
+  if (p_.impedance_rate > 0) {
+    // The same velocity-Verlet steps with the fluid's recorded impulse as a constant
+    // force and the impedance term in every half kick; the record is used up.
+    const double inv_dt = 1.0 / dt;
+    for (int s = 0; s < substeps; ++s) {
+      impedance_kick(0.5 * h, inv_dt);
+      for (auto& c : chains_) drift(c, h);
+      chain_forces();
+      impedance_kick(0.5 * h, inv_dt);
+    }
+    for (std::size_t k = 0; k < chains_.size(); ++k) {
+      std::fill(owed_x_[k].begin(), owed_x_[k].end(), 0.0);
+      std::fill(owed_y_[k].begin(), owed_y_[k].end(), 0.0);
+    }
+    return;
+  }
   // Velocity Verlet over all chains at once (contact couples them).
   for (int s = 0; s < substeps; ++s) {
     for (auto& c : chains_) {
@@ -228,6 +276,8 @@ void LeafletCoupling::gather_fluid_forces(const ParticleSet& ps) {
   for (std::size_t k = 0; k < chains_.size(); ++k) {
     std::fill(ffx_[k].begin(), ffx_[k].end(), 0.0);
     std::fill(ffy_[k].begin(), ffy_[k].end(), 0.0);
+    seen_vx_[k] = chains_[k].vx;  // the copies moved with these (place_copies)
+    seen_vy_[k] = chains_[k].vy;
   }
   for (std::size_t q = 0; q < ps.size(); ++q) {
     if (ps.phase[q] != Phase::wall || ps.face(q) == 0.0) continue;
@@ -240,6 +290,55 @@ void LeafletCoupling::gather_fluid_forces(const ParticleSet& ps) {
     ffx_[k][i + 1] += an.wv * Fx;
     ffy_[k][i + 1] += an.wv * Fy;
   }
+}
+
+void LeafletCoupling::return_reaction(ParticleSet& ps, const NeighborList& nl, double rc) {
+  if (!(p_.impedance_rate > 0)) return;
+  const double rc2 = rc * rc;
+  // Pass 1: the fluid neighbours of every copy, and each bead's total weight over its
+  // copies that have some (the weights the fluid force is gathered with).
+  auto& weight = reaction_weight_;
+  weight.resize(chains_.size());
+  for (std::size_t k = 0; k < chains_.size(); ++k) weight[k].assign(chains_[k].size(), 0.0);
+  auto& wet = wet_copies_;  // copies with fluid within rc, and their counts
+  auto& count = wet_counts_;
+  wet.clear();
+  count.clear();
+  for (std::size_t q = 0; q < ps.size(); ++q) {
+    if (ps.phase[q] != Phase::wall || ps.face(q) == 0.0) continue;
+    const Anchor& an = anchor_[static_cast<std::size_t>(ps.id[q])];
+    if (an.leaflet < 0) continue;
+    int n = 0;
+    for_each_in_support(ps, nl, q, rc2, [&](std::uint32_t j, double, double, double) { n += ps.phase[j] == Phase::fluid; });
+    if (n == 0) continue;
+    wet.push_back(static_cast<std::uint32_t>(q));
+    count.push_back(n);
+    const std::size_t k = static_cast<std::size_t>(an.leaflet), i = static_cast<std::size_t>(an.bead);
+    weight[k][i] += 1.0 - an.wv;
+    weight[k][i + 1] += an.wv;
+  }
+  // Pass 2: copy q carries sum_b w_qb R_b / W_b of its beads' impulses R; the fluid
+  // within its reach gets minus that, in equal shares.
+  for (std::size_t m = 0; m < wet.size(); ++m) {
+    const std::size_t q = wet[m];
+    const Anchor& an = anchor_[static_cast<std::size_t>(ps.id[q])];
+    const std::size_t k = static_cast<std::size_t>(an.leaflet), i = static_cast<std::size_t>(an.bead);
+    double cx = 0, cy = 0;
+    for (const auto& [b, w] : {std::pair{i, 1.0 - an.wv}, std::pair{i + 1, an.wv}})
+      if (w > 0 && weight[k][b] > 0) {
+        cx += w * react_x_[k][b] / weight[k][b];
+        cy += w * react_y_[k][b] / weight[k][b];
+      }
+    const double share_x = cx / count[m], share_y = cy / count[m];
+    for_each_in_support(ps, nl, q, rc2, [&](std::uint32_t j, double, double, double) {
+      if (ps.phase[j] != Phase::fluid) return;
+      ps.vx[j] -= share_x / ps.m[j];
+      ps.vy[j] -= share_y / ps.m[j];
+    });
+  }
+  for (std::size_t k = 0; k < chains_.size(); ++k)
+    for (std::size_t b = 0; b < chains_[k].size(); ++b)
+      if (weight[k][b] > 0) react_x_[k][b] = react_y_[k][b] = 0.0;
 }
 
 std::vector<LeafletFrame> LeafletCoupling::frames() const {
@@ -283,6 +382,11 @@ std::array<double, 2> LeafletCoupling::momentum() const {
         p[0] += c.mass[i] * c.vx[i];
         p[1] += c.mass[i] * c.vy[i];
       }
+  for (std::size_t k = 0; k < chains_.size(); ++k)
+    for (std::size_t i = 0; i < chains_[k].size(); ++i) {
+      p[0] += owed_x_[k][i] - react_x_[k][i];
+      p[1] += owed_y_[k][i] - react_y_[k][i];
+    }
   return p;
 }
 
@@ -319,18 +423,20 @@ bool LeafletCoupling::beads_within(double r) const {
 std::vector<double> LeafletCoupling::state() const {
   std::vector<double> s;
   for (std::size_t k = 0; k < chains_.size(); ++k)
-    for (const auto* v : {&chains_[k].x, &chains_[k].y, &chains_[k].vx, &chains_[k].vy, &ffx_[k], &ffy_[k]})
+    for (const auto* v : {&chains_[k].x, &chains_[k].y, &chains_[k].vx, &chains_[k].vy, &ffx_[k], &ffy_[k], &seen_vx_[k],
+                          &seen_vy_[k], &owed_x_[k], &owed_y_[k], &react_x_[k], &react_y_[k]})
       s.insert(s.end(), v->begin(), v->end());
   return s;
 }
 
 void LeafletCoupling::set_state(const std::vector<double>& s) {
   std::size_t need = 0;
-  for (const auto& c : chains_) need += 6 * c.size();
+  for (const auto& c : chains_) need += 12 * c.size();
   if (s.size() != need) throw std::runtime_error("checkpoint: leaflet state does not match the scene's chains");
   std::size_t o = 0;
   for (std::size_t k = 0; k < chains_.size(); ++k)
-    for (auto* v : {&chains_[k].x, &chains_[k].y, &chains_[k].vx, &chains_[k].vy, &ffx_[k], &ffy_[k]}) {
+    for (auto* v : {&chains_[k].x, &chains_[k].y, &chains_[k].vx, &chains_[k].vy, &ffx_[k], &ffy_[k], &seen_vx_[k],
+                          &seen_vy_[k], &owed_x_[k], &owed_y_[k], &react_x_[k], &react_y_[k]}) {
       std::copy(s.begin() + static_cast<std::ptrdiff_t>(o), s.begin() + static_cast<std::ptrdiff_t>(o + v->size()),
                 v->begin());
       o += v->size();

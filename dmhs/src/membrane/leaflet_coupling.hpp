@@ -43,6 +43,31 @@
 // chain's internal and contact forces advance it by `substeps` velocity-Verlet steps
 // of dt / substeps (sub-cycling where the chain's own stability limit is below dt).
 //
+// The impedance step (impedance_rate > 0, numerics.leaflet_impedance). The fluid
+// force F_i reaches a bead once per fluid step, measured with the copies moving at the
+// bead's velocity V_i^seen of that moment. Explicitly coupled, a leaflet light
+// against the fluid it moves is unstable: its velocity change sends a pressure wave
+// into the fluid on both faces, whose force -Z (V - V^seen) (the acoustic impedance
+// Z_i = 2 rho_f c0 l_i of the bead's two faces of length l_i) the bead feels only a
+// step later; for a bead of mass M_i the lag is stable only for dt Z_i / M_i < 2, the
+// forward-Euler bound of a damper (measured: tests/integration/scenes/
+// valve_mass_spring.toml with rho_s = 150 failed between 3.5e-5 and 4.0e-5 s,
+// dt Z / M = 1.6-1.8, where this bound says 2). With the impedance step the chain's
+// sub-steps carry the fluid force with that response in it,
+//     M_i dV_i/dt = f_i + F_i - Z_i (V_i - V_i^seen),
+// the last term implicit in every half kick (zeta = Z_i / M_i = 2 rho_f c0 / m_s is the
+// same for every bead, m_s = rho_s d per area):
+//     V' = (V + h (f + F) / M + h zeta V^seen) / (1 + h zeta).
+// A bead moving as the fluid saw it feels F alone (a leaflet at rest under a steady
+// load holds it exactly); the term is O(dt) otherwise, the fluid's own response to
+// the bead's acceleration within the step, measured again at the next fluid step. Its
+// impulse is given back to the fluid (return_reaction: the fluid particles within the
+// support of the bead's copies, shared equally), so momentum stays conserved to
+// round-off. The fluid's half kicks of F are recorded (kick: owed) and applied during
+// the next advance as the constant force owed / dt, so the chain sees the fluid force
+// continuously (the half kicks would otherwise jump V away from V^seen and the damper
+// would eat a steady load).
+//
 // Contact. Beads of different leaflets closer than the contact distance r_c repel,
 //     E = k_c (r_c - r)^2   for r < r_c,
 // with no attraction (leaflets that touch do not stick) and no friction (they can
@@ -55,6 +80,7 @@
 #include "geometry/valve_geometry.hpp"
 #include "membrane/mass_spring_chain.hpp"
 #include "neighbors/leaflet_faces.hpp"
+#include "neighbors/neighbor_list.hpp"
 #include "particles/particle_set.hpp"
 
 namespace dmhs::membrane {
@@ -66,6 +92,7 @@ struct LeafletCouplingParams {
   int substeps = 1;              // chain steps per fluid step (at the scene's step dt)
   double chain_dt_limit = 0;     // the chain's own step limit [s]: a longer fluid step takes more chain steps (0: substeps always)
   double period = 0;             // periodic length along x [m]
+  double impedance_rate = 0;     // zeta = Z / M of every free bead [1/s] (impedance step, above; 0: explicit half kicks)
   const ValveGeometry* walls = nullptr;  // wall contact against these walls (null: none)
 };
 
@@ -76,11 +103,18 @@ class LeafletCoupling {
   LeafletCoupling(std::vector<MassSpringChain> chains, const std::vector<LeafletFrame>& rest_frames,
                   const ParticleSet& ps, LeafletCouplingParams p);
 
-  /// V += h F_fluid / M on the free beads (a half kick: h = dt / 2).
+  /// The fluid's half kick of the free beads (h = dt / 2): V += h F_fluid / M, or with
+  /// the impedance step the impulse h F_fluid recorded for the next advance.
   void kick(double h);
   /// Internal and contact forces over dt in velocity-Verlet steps: `substeps`, or
-  /// ceil(dt / chain_dt_limit) where that is more (a step longer than the scene's dt).
+  /// ceil(dt / chain_dt_limit) where that is more (a step longer than the scene's dt);
+  /// with the impedance step also the recorded fluid impulse and the impedance term.
   void advance(double dt);
+  /// The impedance term's impulse on the beads since the last call, given to the fluid
+  /// with the opposite sign: each fluid particle within rc of a bead's copies gets its
+  /// equal share of that copy's part as a velocity change (serial, deterministic). A
+  /// bead whose copies have no fluid within reach keeps its impulse for the next call.
+  void return_reaction(ParticleSet& ps, const NeighborList& nl, double rc);
   /// Positions and velocities (vx, vy: the beads' velocities after advance(), before
   /// the closing half kick) of every copy from its beads (bx, by, the wall
   /// acceleration, zero); the density stage that follows sees the copies move with vx, vy.
@@ -93,7 +127,9 @@ class LeafletCoupling {
   const std::vector<MassSpringChain>& chains() const { return chains_; }
   /// Fluid force on the free beads of leaflet k, summed [N/m].
   std::array<double, 2> fluid_force(std::size_t k) const;
-  /// Momentum of the free beads [kg m/s per depth].
+  /// Momentum of the free beads [kg m/s per depth], with the impedance step's impulses
+  /// in transit (the fluid's recorded half kicks, and minus the impedance term's
+  /// impulse not yet returned), so that fluid and leaflets together conserve it.
   std::array<double, 2> momentum() const;
   /// Smallest distance between beads of different leaflets [m] (the opening).
   double minimum_gap() const;
@@ -122,6 +158,15 @@ class LeafletCoupling {
   std::vector<Anchor> anchor_;  // by particle id
   std::vector<std::vector<double>> bead_a_;     // rest arc position of each bead [m]
   std::vector<std::vector<double>> ffx_, ffy_;  // fluid force on each bead [N/m]
+  // The impedance step's memory, per bead: its velocity when ffx, ffy were measured
+  // [m/s]; the fluid's recorded half kicks [kg m/s per depth]; the impedance term's
+  // impulse not yet returned to the fluid [kg m/s per depth].
+  std::vector<std::vector<double>> seen_vx_, seen_vy_, owed_x_, owed_y_, react_x_, react_y_;
+  void impedance_kick(double h, double inv_dt);  // the half kick of the impedance step (above)
+  // return_reaction's scratch (kept, so that a step allocates nothing once warm).
+  std::vector<std::vector<double>> reaction_weight_;
+  std::vector<std::uint32_t> wet_copies_;
+  std::vector<int> wet_counts_;
   std::vector<std::vector<double>> clearance_;  // wall-contact range of each bead [m]
   LeafletCouplingParams p_;
   long long contacts_ = 0;

@@ -348,6 +348,12 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
     m["film_gap_m"] = d.film_gap;
     m["film_step_fraction"] = steps_run > 0 ? static_cast<double>(sim.film_steps()) / static_cast<double>(steps_run) : 0.0;
   }
+  if (s.membrane.model == MembraneModel::mass_spring && valve) {
+    // The fluid-leaflet coupling: the impedance step or the explicit half kicks
+    // (numerics.leaflet_impedance, membrane/leaflet_coupling.hpp).
+    m["leaflet_coupling"] = d.membrane.impedance_rate > 0 ? "impedance" : "explicit";
+    m["leaflet_impedance_rate_per_s"] = d.membrane.impedance_rate;
+  }
   m["beyond_limits"] = s.numerics.beyond_limits;
   m["dt_limited_by"] = d.dt_limited_by;
   m["neighbor_list_builds"] = sim.neighbors().builds();

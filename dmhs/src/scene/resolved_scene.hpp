@@ -22,6 +22,10 @@ struct MembraneDerived {
   double frequency_vacuum = 0;   // first natural frequency of the clamped leaflet in vacuum [Hz]
   double dt_limit = 0;           // the chain's own velocity-Verlet step: half of 2 / omega_max [s]
   int substeps = 1;              // chain steps per fluid step: ceil(dt / dt_limit)
+  // The impedance step (numerics.leaflet_impedance, membrane/leaflet_coupling.hpp):
+  // zeta = Z / M = 2 rho_f c0 / (rho_s d), the acoustic impedance of a bead's two faces
+  // over its mass; 0 with the explicit half kicks.
+  double impedance_rate = 0;     // [1/s]
   // Dashpots of the coupled leaflet (membrane/chain_stiffness.hpp): stiffness-
   // proportional damping beta = 2 zeta / omega_max, c_b = 2 k_b beta, c_a = 2 k_a beta,
   // with omega_max = 2 / (the chain's Gershgorin step) and zeta = 1/2: damping ratio
@@ -57,6 +61,8 @@ struct MembraneDerived {
 /// rho_f / (dx rho_s d)), the two leaflets' relative mode across the fluid between
 /// them (scene/resolve.cpp).
 inline constexpr double kAddedMassStepFactor = 0.25;
+/// The same with the impedance step (numerics.leaflet_impedance; scene/resolve.cpp).
+inline constexpr double kAddedMassStepFactorImpedance = 0.34;
 
 struct DerivedParameters {
   // Lattice and kernel
@@ -111,6 +117,7 @@ struct DerivedParameters {
   int diffusion_stages = 1;      // Runge-Kutta-Legendre stages of the density diffusion (1 = forward Euler)
   double dt_diffusion = 0;       // explicit density-diffusion limit with those stages [s] (inf when delta = 0)
   double dt_added_mass = 0;      // explicit fluid-leaflet coupling limit [s] (inf without flexible leaflets)
+  double added_mass_factor = 0;  // the dt omega it keeps: kAddedMassStepFactor, or kAddedMassStepFactorImpedance with the impedance step
   double dt_limit = 0;           // min of the five [s]
   std::string dt_limited_by;     // "acoustic", "viscous", "force", "density diffusion" or "added mass"
   double dt = 0;                 // time step used [s] (with flexible leaflets: while two leaflets are within film_gap)

@@ -124,6 +124,11 @@ struct NumericsSpec {
   // are within the film gap, the one-leaflet limit otherwise. false: the film limit
   // throughout.
   bool leaflet_gap_step = true;
+  // Flexible leaflets: the impedance step (membrane/leaflet_coupling.hpp): the chain's
+  // sub-steps carry the fluid force with the fluid's acoustic response to the bead's
+  // velocity change in it, which lifts the added-mass limit (scene/resolve.cpp).
+  // false: the explicit half kicks.
+  bool leaflet_impedance = true;
   // Stability maps only (issue 8): lets dt_factor (up to 8), Mach (up to 1) and an
   // explicit dt go past the limits the scene check otherwise enforces, so that a map
   // can find where the method fails. The run is marked as such in `dmhs check` and

@@ -72,6 +72,7 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                       {"max_density_deviation", n.max_density_deviation},
                                       {"guard_interval", n.guard_interval},
                                       {"leaflet_gap_step", n.leaflet_gap_step},
+                                      {"leaflet_impedance", n.leaflet_impedance},
                                       {"beyond_limits", n.beyond_limits}});
   if (valve) {
     root["numerics"].as_table()->insert("relaxation_steps", d.relaxation_steps);
@@ -235,9 +236,14 @@ std::string describe(const ResolvedScene& rs) {
                                      d.diffusion_stages, Rkl1{d.diffusion_stages}.gain())
                        : std::string()));
   if (!std::isinf(d.dt_added_mass))
-    line(fmt::format("                  added mass (explicit leaflet coupling) {:.4g} s = {:g} sqrt(dx rho_s d / "
-                     "(2 rho_f)) / c0",
-                     d.dt_added_mass, kAddedMassStepFactor));
+    line(fmt::format("                  added mass ({} leaflet coupling) {:.4g} s = {:g} sqrt(dx rho_s d / "
+                     "(2 rho_f)) / c0{}",
+                     d.membrane.impedance_rate > 0 ? "impedance-stepped" : "explicit", d.dt_added_mass,
+                     d.added_mass_factor,
+                     d.membrane.impedance_rate > 0
+                         ? fmt::format(" (numerics.leaflet_impedance: zeta = 2 rho_f c0 / (rho_s d) = {:.4g} 1/s)",
+                                       d.membrane.impedance_rate)
+                         : std::string()));
   if (d.film_gap > 0)
     line(fmt::format("                  the step follows the leaflets' gap (numerics.leaflet_gap_step): dt = {:.4g} s "
                      "while two leaflets are within {:.3g} m (2 r_c + dx) of each other, else {:.4g} s (one-leaflet "
