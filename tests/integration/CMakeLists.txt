@@ -43,7 +43,8 @@ add_test(NAME cli_unstable_scene_diagnosed COMMAND ${EXPECT} 3 "sound speed too 
 # session 29: the fluid fails at step 70 with the leaflets below twice its speed).
 # With the impedance step (the default, membrane/leaflet_coupling.hpp) the same
 # light leaflets run: 150 kg/m^3 at its derived step (dt omega <= 0.34) and at 8e-5 s
-# (dt omega = 1.39), where the explicit kicks fail; 1 kg/m^3 at 5.42e-5 s.
+# (dt omega = 1.39), where the explicit kicks fail (at step 50, the leaflets named as
+# the cause); 1 kg/m^3 at 5.42e-5 s.
 set(LIGHT ${SC}/valve_mass_spring.toml --quiet --set run.end_time=0.02)
 set(EXPLICIT --set numerics.leaflet_impedance=false)
 add_test(NAME added_mass_limit_runs_a_light_leaflet COMMAND ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet_limit
@@ -54,7 +55,7 @@ add_test(NAME added_mass_impedance_step_runs_where_explicit_kicks_fail COMMAND $
   --out ${OUT}/light_leaflet_impedance_8e-5 --overwrite --set membrane.density=150.0
   --set numerics.beyond_limits=true --set numerics.dt=8e-5)
 add_test(NAME failure_explicit_kicks_at_the_impedance_steps_test COMMAND ${EXPECT} 3
-  "the time step is .* x its stability limit, the added mass criterion's"
+  "likely cause: the leaflets move at .* a leaflet blow-up -- the explicitly coupled leaflet is unstable"
   ${OUT}/light_leaflet_explicit_8e-5 ${DMHS_BIN} run ${LIGHT} ${EXPLICIT} --out ${OUT}/light_leaflet_explicit_8e-5
   --set membrane.density=150.0 --set numerics.beyond_limits=true --set numerics.dt=8e-5)
 add_test(NAME added_mass_impedance_step_runs_a_leaflet_a_thousand_times_lighter_than_blood COMMAND ${DMHS_BIN} run
