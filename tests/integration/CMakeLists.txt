@@ -31,48 +31,45 @@ add_test(NAME cli_unstable_scene_diagnosed COMMAND ${EXPECT} 3 "sound speed too 
   ${OUT}/unstable ${DMHS_BIN} run ${SC}/base.toml --out ${OUT}/unstable --quiet
   --set numerics.sound_speed=6.25e-7 --set run.end_time=1.0)
 # Failure modes of the stability map (issue 8), each a small scene that must stop with
-# the right diagnosis. The explicitly coupled leaflet (numerics.leaflet_impedance =
-# false) limits the step (added mass: dt omega <= 0.25, omega = c0 sqrt(2 rho_f /
-# (dx rho_s d)), the two leaflets' relative mode; runs failed from 0.34,
-# scene/resolve.cpp): a light leaflet (150 kg/m^3) runs at its derived step and fails
-# at 3 x it (dt omega = 0.75) with that criterion named. Forced past it (beyond_limits)
-# to dt = 5.42e-5 s: a 1 kg/m^3 leaflet (dt omega = 11.3) blows up at once (faster than
-# sound at step 10); at 30 kg/m^3 (dt omega = 2.1) the fluid fails first (density
-# deviation at step 20) with the leaflets named as the cause (at 100 kg/m^3, dt omega
-# = 1.15, the leaflets are no longer named since the tip caps lost their lever,
-# session 29: the fluid fails at step 70 with the leaflets below twice its speed).
-# With the impedance step (the default, membrane/leaflet_coupling.hpp) the same
-# light leaflets run: 150 kg/m^3 at its derived step (dt omega <= 0.34) and at 8e-5 s
-# (dt omega = 1.39), where the explicit kicks fail (at step 50, the leaflets named as
-# the cause); 1 kg/m^3 at 5.42e-5 s.
+# the right diagnosis. The explicit fluid-leaflet coupling limits the step (added
+# mass: dt omega <= 0.25, omega = c0 sqrt(2 rho_f / (dx rho_s d)), the two leaflets'
+# relative mode; runs failed from 0.34, scene/resolve.cpp): a light leaflet
+# (150 kg/m^3) runs at its derived step and fails at 3 x it (dt omega = 0.75) with
+# that criterion named. Forced past it (beyond_limits) to dt = 5.42e-5 s: a 1 kg/m^3
+# leaflet (dt omega = 11.3) blows up at once (faster than sound at step 10); at
+# 30 kg/m^3 (dt omega = 2.1) the fluid fails first (density deviation at step 20)
+# with the leaflets named as the cause (at 100 kg/m^3, dt omega = 1.15, the leaflets
+# are no longer named since the tip caps lost their lever, session 29: the fluid
+# fails at step 70 with the leaflets below twice its speed). With the impedance step
+# (numerics.leaflet_impedance = true, membrane/leaflet_coupling.hpp) the same light
+# leaflets run: 150 kg/m^3 at 8e-5 s (dt omega = 1.39), where the explicit kicks fail
+# (at step 50, the leaflets named as the cause), and 1 kg/m^3 at 5.42e-5 s.
 set(LIGHT ${SC}/valve_mass_spring.toml --quiet --set run.end_time=0.02)
-set(EXPLICIT --set numerics.leaflet_impedance=false)
+set(IMPEDANCE --set numerics.leaflet_impedance=true)
 add_test(NAME added_mass_limit_runs_a_light_leaflet COMMAND ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet_limit
   --overwrite --set membrane.density=150.0)
-add_test(NAME added_mass_explicit_limit_runs_a_light_leaflet COMMAND ${DMHS_BIN} run ${LIGHT} ${EXPLICIT}
-  --out ${OUT}/light_leaflet_explicit_limit --overwrite --set membrane.density=150.0)
-add_test(NAME added_mass_impedance_step_runs_where_explicit_kicks_fail COMMAND ${DMHS_BIN} run ${LIGHT}
+add_test(NAME added_mass_impedance_step_runs_where_explicit_kicks_fail COMMAND ${DMHS_BIN} run ${LIGHT} ${IMPEDANCE}
   --out ${OUT}/light_leaflet_impedance_8e-5 --overwrite --set membrane.density=150.0
   --set numerics.beyond_limits=true --set numerics.dt=8e-5)
 add_test(NAME failure_explicit_kicks_at_the_impedance_steps_test COMMAND ${EXPECT} 3
   "likely cause: the leaflets move at .* a leaflet blow-up -- the explicitly coupled leaflet is unstable"
-  ${OUT}/light_leaflet_explicit_8e-5 ${DMHS_BIN} run ${LIGHT} ${EXPLICIT} --out ${OUT}/light_leaflet_explicit_8e-5
+  ${OUT}/light_leaflet_explicit_8e-5 ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet_explicit_8e-5
   --set membrane.density=150.0 --set numerics.beyond_limits=true --set numerics.dt=8e-5)
 add_test(NAME added_mass_impedance_step_runs_a_leaflet_a_thousand_times_lighter_than_blood COMMAND ${DMHS_BIN} run
-  ${LIGHT} --out ${OUT}/light_leaflet_impedance_1 --overwrite --set membrane.density=1.0
+  ${LIGHT} ${IMPEDANCE} --out ${OUT}/light_leaflet_impedance_1 --overwrite --set membrane.density=1.0
   --set numerics.beyond_limits=true --set numerics.dt=5.42e-5)
 add_test(NAME failure_time_step_beyond_added_mass_limit COMMAND ${EXPECT} 3
   "the time step is 3 x its stability limit, the added mass criterion's"
-  ${OUT}/light_leaflet_3x ${DMHS_BIN} run ${LIGHT} ${EXPLICIT} --out ${OUT}/light_leaflet_3x --set membrane.density=150.0
+  ${OUT}/light_leaflet_3x ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet_3x --set membrane.density=150.0
   --set numerics.beyond_limits=true --set numerics.dt_factor=3)
 add_test(NAME failure_light_leaflet_blows_up COMMAND ${EXPECT} 3 "leaflet blow-up: a leaflet particle moves at .* m/s, faster than the sound speed"
-  ${OUT}/light_leaflet ${DMHS_BIN} run ${LIGHT} ${EXPLICIT} --out ${OUT}/light_leaflet
+  ${OUT}/light_leaflet ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet
   --set membrane.density=1.0 --set numerics.beyond_limits=true --set numerics.dt=5.42e-5)
 add_test(NAME failure_light_leaflet_named_as_cause COMMAND ${EXPECT} 3 "likely cause: the leaflets move at .* a leaflet blow-up -- the explicitly coupled leaflet is unstable"
-  ${OUT}/light_leaflet_30 ${DMHS_BIN} run ${LIGHT} ${EXPLICIT} --out ${OUT}/light_leaflet_30
+  ${OUT}/light_leaflet_30 ${DMHS_BIN} run ${LIGHT} --out ${OUT}/light_leaflet_30
   --set membrane.density=30.0 --set numerics.beyond_limits=true --set numerics.dt=5.42e-5)
-set_tests_properties(added_mass_limit_runs_a_light_leaflet added_mass_explicit_limit_runs_a_light_leaflet
-  added_mass_impedance_step_runs_where_explicit_kicks_fail failure_explicit_kicks_at_the_impedance_steps_test
+set_tests_properties(added_mass_limit_runs_a_light_leaflet added_mass_impedance_step_runs_where_explicit_kicks_fail
+  failure_explicit_kicks_at_the_impedance_steps_test
   added_mass_impedance_step_runs_a_leaflet_a_thousand_times_lighter_than_blood
   failure_time_step_beyond_added_mass_limit PROPERTIES LABELS cli)
 set_tests_properties(failure_light_leaflet_blows_up failure_light_leaflet_named_as_cause PROPERTIES LABELS cli)

@@ -66,12 +66,19 @@ TEST(FlexibleValve, ShortCoupledRunSubCyclesTheChainAndWritesTheLeafletSeries) {
   fs::remove_all(dir);
 }
 
-TEST(FlexibleValve, StoppedAndResumedCoupledRunEndsWhereTheUninterruptedRunEnds) {
-  const fs::path a = fs::temp_directory_path() / "dmhs_flexible_valve_straight";
-  const fs::path b = fs::temp_directory_path() / "dmhs_flexible_valve_resumed";
+// With the explicit half kicks and with the impedance step, whose seen velocities and
+// impulses in transit are in the checkpoint too.
+class ResumedCoupledRun : public ::testing::TestWithParam<bool> {};
+
+TEST_P(ResumedCoupledRun, StoppedAndResumedCoupledRunEndsWhereTheUninterruptedRunEnds) {
+  const std::string tag = GetParam() ? "_impedance" : "";
+  const fs::path a = fs::temp_directory_path() / ("dmhs_flexible_valve_straight" + tag);
+  const fs::path b = fs::temp_directory_path() / ("dmhs_flexible_valve_resumed" + tag);
   fs::remove_all(a);
   fs::remove_all(b);
-  const ResolvedScene rs = load_scene("valve_hard.toml", kShort);
+  std::vector<std::string> sets = kShort;
+  sets.push_back(std::string("numerics.leaflet_impedance=") + (GetParam() ? "true" : "false"));
+  const ResolvedScene rs = load_scene("valve_hard.toml", sets);
   RunOptions o;
   o.out_dir = a;
   const RunResult straight = run_scene(rs, o);
@@ -106,6 +113,11 @@ TEST(FlexibleValve, StoppedAndResumedCoupledRunEndsWhereTheUninterruptedRunEnds)
   fs::remove_all(a);
   fs::remove_all(b);
 }
+
+INSTANTIATE_TEST_SUITE_P(FlexibleValve, ResumedCoupledRun, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& p) {
+                           return p.param ? std::string("ImpedanceStep") : std::string("ExplicitKicks");
+                         });
 
 // A restored state is watched afresh: a particle that faced the upper face of a
 // leaflet at t = 0 and faces the lower one in the restored state (in a real run: it

@@ -79,7 +79,7 @@ TEST(MembraneScenes, HardMembraneSubCyclesItsChainAndReportsIt) {
 
 TEST(MembraneScenes, ExplicitCouplingLimitsTheStepOfALightLeaflet) {
   // The fluid-leaflet coupling's step (added mass, scene/resolve.cpp):
-  // dt omega <= 0.34 (0.25 with the explicit half kicks) with omega = c0 sqrt(2 rho_f / (dx rho_s d)), the two leaflets'
+  // dt omega <= 0.25 with omega = c0 sqrt(2 rho_f / (dx rho_s d)), the two leaflets'
   // relative mode across the fluid between them (reduced mass m_s / 2). A quarter of the
   // leaflet mass halves it; for a light leaflet (here a seventh of the blood's
   // density) it is below the forward-Euler diffusion step and the active limit; a
@@ -89,14 +89,16 @@ TEST(MembraneScenes, ExplicitCouplingLimitsTheStepOfALightLeaflet) {
   EXPECT_NEAR(light.derived.dt_added_mass / heavy.derived.dt_added_mass, 0.5, 1e-12);
   const DerivedParameters& d = light.derived;
   const double omega = d.sound_speed * std::sqrt(2.0 * light.scene.fluid.density / (d.dx * d.membrane.mass_per_length));
-  // With the impedance step (the default; membrane/leaflet_coupling.hpp) the limit is
-  // dt omega <= 0.34, with the explicit half kicks 0.25.
-  EXPECT_NEAR(d.dt_added_mass * omega, 0.34, 1e-12);
-  EXPECT_NEAR(d.membrane.impedance_rate, 2.0 * light.scene.fluid.density * d.sound_speed / d.membrane.mass_per_length,
-              1e-9 * d.membrane.impedance_rate);
-  const ResolvedScene explicit_kicks = load("valve_hard.toml", {"membrane.density=150.0", "numerics.leaflet_impedance=false"});
-  EXPECT_NEAR(explicit_kicks.derived.dt_added_mass * omega, 0.25, 1e-12);
-  EXPECT_EQ(explicit_kicks.derived.membrane.impedance_rate, 0.0);
+  EXPECT_NEAR(d.dt_added_mass * omega, 0.25, 1e-12);
+  // The impedance step (membrane/leaflet_coupling.hpp) keeps the limit (the film mode
+  // sets it) and derives its rate zeta = 2 rho_f c0 / (rho_s d); the explicit kicks
+  // (the default) have none.
+  EXPECT_EQ(d.membrane.impedance_rate, 0.0);
+  const ResolvedScene imp = load("valve_hard.toml", {"membrane.density=150.0", "numerics.leaflet_impedance=true"});
+  EXPECT_NEAR(imp.derived.membrane.impedance_rate,
+              2.0 * imp.scene.fluid.density * imp.derived.sound_speed / imp.derived.membrane.mass_per_length,
+              1e-9 * imp.derived.membrane.impedance_rate);
+  EXPECT_DOUBLE_EQ(imp.derived.dt_added_mass, d.dt_added_mass);
   EXPECT_EQ(d.dt_limited_by, "added mass");
   EXPECT_DOUBLE_EQ(d.dt, d.dt_added_mass);
   EXPECT_TRUE(std::isinf(load("valve_fixed_0.2.toml").derived.dt_added_mass));

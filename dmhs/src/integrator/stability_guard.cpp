@@ -64,8 +64,9 @@ std::string StabilityGuard::leaflet_cause() const {
                      "it at {:g}{}) -- lower numerics.dt_factor, raise membrane.density, or check "
                      "the chain's sub-steps and dashpots in `dmhs check`",
                      coupling_dt_omega_, apart, added_mass_factor_,
-                     impedance_ ? " with the impedance step; runs failed from 0.68"
-                                : "; runs failed from 0.34; numerics.leaflet_impedance lifts it");
+                     impedance_ ? " with the impedance step too; its film runs failed from 0.34"
+                                : "; runs failed from 0.34; numerics.leaflet_impedance holds light leaflets apart "
+                                  "far beyond");
 }
 
 StabilityGuard::Cause StabilityGuard::likely_cause(const ParticleSet& ps, const std::string& kind) const {

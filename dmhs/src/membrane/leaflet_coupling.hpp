@@ -66,7 +66,9 @@
 // round-off. The fluid's half kicks of F are recorded (kick: owed) and applied during
 // the next advance as the constant force owed / dt, so the chain sees the fluid force
 // continuously (the half kicks would otherwise jump V away from V^seen and the damper
-// would eat a steady load).
+// would eat a steady load). What it does not remove is the film of fluid trapped
+// between two closing leaflets (a spring, not a radiating wave): the step limit stays
+// the film's (scene/resolve.cpp), and the step is off by default (session 33).
 //
 // Contact. Beads of different leaflets closer than the contact distance r_c repel,
 //     E = k_c (r_c - r)^2   for r < r_c,

@@ -417,24 +417,24 @@ ResolvedScene resolve(const Scene& scene) {
   // (the wall does not move).
   const bool flexible_leaflets = s.geometry == GeometryKind::valve && s.membrane.model == MembraneModel::mass_spring;
   //
-  // The impedance step (numerics.leaflet_impedance, default; membrane/leaflet_coupling.hpp)
-  // puts the fluid's acoustic response to a bead's velocity change, -Z (V - V_seen) with
-  // Z = 2 rho_f c0 l, implicitly into the chain's sub-steps. Without it the light leaflet
-  // of valve_mass_spring.toml (rho_s = 150) failed between 3.5e-5 and 4.0e-5 s (dt Z / M
-  // = 1.6-1.8; the forward-Euler bound of the lagged damper is 2); with it the same
-  // 0.02 s ran at 8e-5 s (the fluid's own limits fail it at 1.2e-4 s with or without).
-  // The intermediate valve at 25 across (two cycles from rest, fixed step) without it
-  // failed at its first closure at 1.8e-5 s (dt omega_pair = 0.51) and ran at 1.25e-5 s;
-  // with it ran two cycles at 1.8e-5 s (the same outcome: opens 0.566 / closes 0.028 x 2Z,
-  // tips across 0.281 x 2Z, against 0.556 / 0.024 / 0.281 at 1.25e-5 s without) and
-  // failed at 2.4e-5 s (0.68) at its first closure. The limit is again half the lowest
-  // failure: dt omega_pair <= 0.34.
+  // The impedance step (numerics.leaflet_impedance, off by default; membrane/
+  // leaflet_coupling.hpp) puts the fluid's acoustic response to a bead's velocity
+  // change, -Z (V - V_seen) with Z = 2 rho_f c0 l, implicitly into the chain's
+  // sub-steps. Without it the light leaflet of valve_mass_spring.toml (rho_s = 150,
+  // 0.02 s) failed between 3.5e-5 and 4.0e-5 s; with it the same ran at 8e-5 s (dt
+  // omega_pair = 1.39), and a 1 kg/m^3 leaflet at 5.42e-5 s (11.3). It does not remove
+  // the film mode: the intermediate valve at 25 across ran two cycles at 1.8e-5 s (0.51;
+  // the explicit kicks failed there at the first closure) but failed at 2.4e-5 s (0.68);
+  // at 100 across it failed at 1.2e-5 s (0.68, t = 0.4735 s, where the explicit kicks
+  // failed at 0.34) and, at 0.34 (6.01e-6 s), at t = 0.627 s, still folded (the
+  // explicit kicks at 0.25 ran the whole cycle, session 32). So the step keeps
+  // dt omega_pair <= 0.25 with either coupling (session 33).
   d.dt_added_mass = d.dt_added_mass_apart = kInf;
   if (flexible_leaflets) {
     d.membrane = resolve_membrane(s, d.dx, d.u_max);
     const double m_s = d.membrane.mass_per_length;  // [kg/m^2]
     d.membrane.impedance_rate = num.leaflet_impedance ? 2.0 * s.fluid.density * d.sound_speed / m_s : 0.0;
-    d.added_mass_factor = num.leaflet_impedance ? kAddedMassStepFactorImpedance : kAddedMassStepFactor;
+    d.added_mass_factor = kAddedMassStepFactor;
     d.dt_added_mass = d.added_mass_factor * std::sqrt(d.dx * m_s / (2.0 * s.fluid.density)) / d.sound_speed;
     d.dt_added_mass_apart = std::sqrt(2.0) * d.dt_added_mass;
   }

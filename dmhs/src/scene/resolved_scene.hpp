@@ -61,8 +61,6 @@ struct MembraneDerived {
 /// rho_f / (dx rho_s d)), the two leaflets' relative mode across the fluid between
 /// them (scene/resolve.cpp).
 inline constexpr double kAddedMassStepFactor = 0.25;
-/// The same with the impedance step (numerics.leaflet_impedance; scene/resolve.cpp).
-inline constexpr double kAddedMassStepFactorImpedance = 0.34;
 
 struct DerivedParameters {
   // Lattice and kernel
@@ -117,7 +115,7 @@ struct DerivedParameters {
   int diffusion_stages = 1;      // Runge-Kutta-Legendre stages of the density diffusion (1 = forward Euler)
   double dt_diffusion = 0;       // explicit density-diffusion limit with those stages [s] (inf when delta = 0)
   double dt_added_mass = 0;      // explicit fluid-leaflet coupling limit [s] (inf without flexible leaflets)
-  double added_mass_factor = 0;  // the dt omega it keeps: kAddedMassStepFactor, or kAddedMassStepFactorImpedance with the impedance step
+  double added_mass_factor = 0;  // the dt omega it keeps: kAddedMassStepFactor (either coupling; scene/resolve.cpp)
   double dt_limit = 0;           // min of the five [s]
   std::string dt_limited_by;     // "acoustic", "viscous", "force", "density diffusion" or "added mass"
   double dt = 0;                 // time step used [s] (with flexible leaflets: while two leaflets are within film_gap)

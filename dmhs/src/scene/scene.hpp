@@ -126,9 +126,10 @@ struct NumericsSpec {
   bool leaflet_gap_step = true;
   // Flexible leaflets: the impedance step (membrane/leaflet_coupling.hpp): the chain's
   // sub-steps carry the fluid force with the fluid's acoustic response to the bead's
-  // velocity change in it, which lifts the added-mass limit (scene/resolve.cpp).
-  // false: the explicit half kicks.
-  bool leaflet_impedance = true;
+  // velocity change in it (a light leaflet apart from the other runs far past the
+  // explicit kicks' limit; the step limit is the same, set by the two leaflets' film:
+  // scene/resolve.cpp). false (default): the explicit half kicks.
+  bool leaflet_impedance = false;
   // Stability maps only (issue 8): lets dt_factor (up to 8), Mach (up to 1) and an
   // explicit dt go past the limits the scene check otherwise enforces, so that a map
   // can find where the method fails. The run is marked as such in `dmhs check` and
