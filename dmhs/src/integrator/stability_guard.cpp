@@ -18,11 +18,10 @@ StabilityGuard::StabilityGuard(const ResolvedScene& rs, DomainShape g)
       mach_design_(rs.derived.u_max / rs.derived.sound_speed),
       u_max_(rs.derived.u_max),
       flexible_leaflets_(rs.scene.membrane.model == MembraneModel::mass_spring),
-      coupling_dt_omega_(flexible_leaflets_ ? rs.derived.added_mass_factor * rs.derived.dt / rs.derived.dt_added_mass : 0.0),
+      coupling_dt_omega_(flexible_leaflets_ ? kAddedMassStepFactor * rs.derived.dt / rs.derived.dt_added_mass : 0.0),
       apart_dt_omega_(flexible_leaflets_ && rs.derived.dt_apart > rs.derived.dt
-                          ? rs.derived.added_mass_factor * rs.derived.dt_apart / rs.derived.dt_added_mass_apart
+                          ? kAddedMassStepFactor * rs.derived.dt_apart / rs.derived.dt_added_mass_apart
                           : 0.0),
-      added_mass_factor_(rs.derived.added_mass_factor),
       impedance_(rs.derived.membrane.impedance_rate > 0),
       penetration_tolerance_(0.25 * rs.derived.dx),
       dt_over_limit_(rs.derived.dt / rs.derived.dt_limit),
@@ -63,7 +62,7 @@ std::string StabilityGuard::leaflet_cause() const {
                      "mass): dt omega = {:.3g} here{}, omega = c0 sqrt(2 rho_f / (dx rho_s d)) (the derived step keeps "
                      "it at {:g}{}) -- lower numerics.dt_factor, raise membrane.density, or check "
                      "the chain's sub-steps and dashpots in `dmhs check`",
-                     coupling_dt_omega_, apart, added_mass_factor_,
+                     coupling_dt_omega_, apart, kAddedMassStepFactor,
                      impedance_ ? " with the impedance step too; its film runs failed from 0.34"
                                 : "; runs failed from 0.34; numerics.leaflet_impedance holds light leaflets apart "
                                   "far beyond");

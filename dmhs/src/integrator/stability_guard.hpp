@@ -45,7 +45,6 @@ class StabilityGuard {
   bool flexible_leaflets_;
   double coupling_dt_omega_;   // dt c0 sqrt(2 rho_f / (dx rho_s d)): the explicit leaflet coupling's step (added mass)
   double apart_dt_omega_;      // dt_apart c0 sqrt(rho_f / (dx rho_s d)): the same while the leaflets are apart (0: no such step)
-  double added_mass_factor_;   // the dt omega the derived step keeps
   bool impedance_;              // the impedance step is on
   double penetration_tolerance_;  // [m] behind the wall surface (dx/4)
   double dt_over_limit_;          // dt / its stability limit (> 1 only with numerics.beyond_limits)

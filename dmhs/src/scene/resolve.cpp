@@ -434,8 +434,7 @@ ResolvedScene resolve(const Scene& scene) {
     d.membrane = resolve_membrane(s, d.dx, d.u_max);
     const double m_s = d.membrane.mass_per_length;  // [kg/m^2]
     d.membrane.impedance_rate = num.leaflet_impedance ? 2.0 * s.fluid.density * d.sound_speed / m_s : 0.0;
-    d.added_mass_factor = kAddedMassStepFactor;
-    d.dt_added_mass = d.added_mass_factor * std::sqrt(d.dx * m_s / (2.0 * s.fluid.density)) / d.sound_speed;
+    d.dt_added_mass = kAddedMassStepFactor * std::sqrt(d.dx * m_s / (2.0 * s.fluid.density)) / d.sound_speed;
     d.dt_added_mass_apart = std::sqrt(2.0) * d.dt_added_mass;
   }
   const bool gap_step = flexible_leaflets && num.leaflet_gap_step && !num.dt;

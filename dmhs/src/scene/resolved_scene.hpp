@@ -115,7 +115,6 @@ struct DerivedParameters {
   int diffusion_stages = 1;      // Runge-Kutta-Legendre stages of the density diffusion (1 = forward Euler)
   double dt_diffusion = 0;       // explicit density-diffusion limit with those stages [s] (inf when delta = 0)
   double dt_added_mass = 0;      // explicit fluid-leaflet coupling limit [s] (inf without flexible leaflets)
-  double added_mass_factor = 0;  // the dt omega it keeps: kAddedMassStepFactor (either coupling; scene/resolve.cpp)
   double dt_limit = 0;           // min of the five [s]
   std::string dt_limited_by;     // "acoustic", "viscous", "force", "density diffusion" or "added mass"
   double dt = 0;                 // time step used [s] (with flexible leaflets: while two leaflets are within film_gap)

@@ -239,7 +239,7 @@ std::string describe(const ResolvedScene& rs) {
     line(fmt::format("                  added mass ({} leaflet coupling) {:.4g} s = {:g} sqrt(dx rho_s d / "
                      "(2 rho_f)) / c0{}",
                      d.membrane.impedance_rate > 0 ? "impedance-stepped" : "explicit", d.dt_added_mass,
-                     d.added_mass_factor,
+                     kAddedMassStepFactor,
                      d.membrane.impedance_rate > 0
                          ? fmt::format(" (numerics.leaflet_impedance: zeta = 2 rho_f c0 / (rho_s d) = {:.4g} 1/s)",
                                        d.membrane.impedance_rate)
