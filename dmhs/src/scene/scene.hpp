@@ -84,8 +84,7 @@ enum class PressureGauge { absolute, mean };
 
 /// Most Runge-Kutta-Legendre stages of the density diffusion a scene may ask for (a
 /// step 136 x the forward-Euler one; for stability maps), and the most the scene
-/// resolution derives (3, held to kMaxDiffusionLift forward-Euler steps: a longer step
-/// loses accuracy, scene/resolve.cpp).
+/// resolution derives (3 x: more loses accuracy, scene/resolve.cpp).
 inline constexpr int kMaxDiffusionStages = 16;
 inline constexpr int kMaxDerivedDiffusionStages = 3;
 // The largest step, in forward-Euler diffusion steps, that derived diffusion stages

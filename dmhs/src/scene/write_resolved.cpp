@@ -143,7 +143,6 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                      {"dt_viscous", d.dt_viscous},
                                      {"dt_force", std::isinf(d.dt_force) ? -1.0 : d.dt_force},
                                      {"dt_density_diffusion", std::isinf(d.dt_diffusion) ? -1.0 : d.dt_diffusion},
-                                     {"diffusion_lift", d.diffusion_lift},
                                      {"dt_added_mass", std::isinf(d.dt_added_mass) ? -1.0 : d.dt_added_mass},
                                      {"dt_added_mass_apart", std::isinf(d.dt_added_mass_apart) ? -1.0 : d.dt_added_mass_apart},
                                      {"dt_apart", d.dt_apart},
