@@ -8,14 +8,10 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
-#include <string>
 #include <vector>
 
 #include "sph/kernels.hpp"
 #include "sph/lattice_moment.hpp"
-#include "scene/resolved_scene.hpp"
-#include "scene/scene.hpp"
-#include "scene/scene_reader.hpp"
 #include "sph/rkl_stages.hpp"
 
 using namespace dmhs;
@@ -127,50 +123,4 @@ TEST(Rkl1, SmoothModeDecaysAtTheLaplacianRate) {
   // One step's first-order error relative to the decay: (rate tau)^2 / 2 per step,
   // rate tau = 0.08 here.
   EXPECT_NEAR(g[0], exact, steps * 0.5 * std::pow(rate * tau, 2) * exact) << rate * tau;
-}
-
-namespace {
-ResolvedScene resolved(const std::string& file, std::vector<std::string> sets = {}) {
-  return resolve(read_scene_file(std::string(DMHS_SCENES) + "/" + file, sets));
-}
-/// The forward-Euler diffusion bound of a resolved scene: 80 % of 2 / (D lambda_max).
-double euler_bound(const DerivedParameters& d) {
-  return 1.6 / (d.density_diffusion * d.h * d.sound_speed * d.laplacian_eigenvalue);
-}
-}  // namespace
-
-TEST(DiffusionStages, DerivedStagesLiftTheStepAtMostToTheMeasuredAccurateMultiple) {
-  // Womersley from rest (98 across): the other limits (acoustic) sit 6.4 forward-Euler
-  // steps above the diffusion bound; the derived stages lift it to kMaxDiffusionLift
-  // (4.33: the multiple measured as accurate as forward Euler, scene/resolve.cpp) with
-  // 3 stages (stable to 6), not to the acoustic step where s = 3 and 4 lost accuracy.
-  const DerivedParameters w = resolved("womersley.toml").derived;
-  ASSERT_GT(std::min(w.dt_acoustic, w.dt_viscous) / euler_bound(w), kMaxDiffusionLift);
-  EXPECT_EQ(w.diffusion_stages, 3);
-  EXPECT_NEAR(w.dt_diffusion / euler_bound(w), kMaxDiffusionLift, 1e-12);
-  EXPECT_DOUBLE_EQ(w.dt, w.dt_diffusion);
-  EXPECT_EQ(w.dt_limited_by, "density diffusion");
-  // A stage count the scene gives is held to its stability bound, as before.
-  const DerivedParameters two = resolved("womersley.toml", {"numerics.diffusion_stages=2"}).derived;
-  EXPECT_NEAR(two.dt_diffusion / euler_bound(two), 3.0, 1e-12);
-  const DerivedParameters three = resolved("womersley.toml", {"numerics.diffusion_stages=3"}).derived;
-  EXPECT_NEAR(three.dt_diffusion / euler_bound(three), 6.0, 1e-12);
-  // Flexible leaflets keep at most two stages (their cycles were validated there).
-  const DerivedParameters v = resolved("valve_intermediate.toml").derived;
-  EXPECT_EQ(v.diffusion_stages, 2);
-  EXPECT_NEAR(v.dt_diffusion / euler_bound(v), 3.0, 1e-12);
-  // A third stage only where it lifts the step by 10 % over two: a ratio of the other
-  // limits to the bound between 3 and 3.3 keeps two stages at 3 (the acoustic limit set
-  // by the sound speed here, the diffusion bound fixed by the given delta).
-  const ResolvedScene base = resolved("womersley.toml");
-  const double cfl_for = [&](double ratio) {
-    return ratio * euler_bound(base.derived) * (base.derived.sound_speed + base.derived.u_max) / base.derived.h;
-  }(3.2);
-  const DerivedParameters near = resolved("womersley.toml", {"numerics.cfl_acoustic=" + std::to_string(cfl_for)}).derived;
-  EXPECT_EQ(near.diffusion_stages, 2);
-  EXPECT_NEAR(near.dt_diffusion / euler_bound(near), 3.0, 1e-12);
-  const double cfl_far = 3.5 * euler_bound(base.derived) * (base.derived.sound_speed + base.derived.u_max) / base.derived.h;
-  const DerivedParameters far = resolved("womersley.toml", {"numerics.cfl_acoustic=" + std::to_string(cfl_far)}).derived;
-  EXPECT_EQ(far.diffusion_stages, 3);
-  EXPECT_NEAR(far.dt, far.dt_acoustic, 1e-12 * far.dt);
 }

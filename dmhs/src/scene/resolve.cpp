@@ -444,14 +444,10 @@ ResolvedScene resolve(const Scene& scene) {
   // (for delta = 1, Wendland C2 at 2.6 dx: 0.25 h / c0), times (s^2 + s) / 2 for the
   // diffusion advanced in s Runge-Kutta-Legendre stages (sph/rkl_stages.hpp). Where
   // the forward-Euler bound is below the other limits (added mass included), s is the
-  // fewest stages that lift it to them, but at most kMaxDerivedDiffusionStages = 3 and
-  // to at most kMaxDiffusionLift = 4.33 forward-Euler steps: every stage is one more
-  // sweep of the diffusion alone (the whole step costs one sweep each of continuity and
-  // momentum and the rest; the stage sweep is ~5 % of a valve step), and what limits
-  // the lift is accuracy, not cost. A third stage is taken only where it lifts the step
-  // by at least 10 % over two (it costs about 5 %). With flexible leaflets the stages
-  // stay at most 2: their long runs (the full cycles, sessions 28-33) were validated
-  // there, and a third stage has not yet run a cycle.
+  // fewest stages that lift it to them, but at most kMaxDerivedDiffusionStages = 2:
+  // every stage is one more sweep of the diffusion alone (the whole step costs one
+  // sweep each of continuity and momentum and the rest), and what limits s is
+  // accuracy, not cost.
   // The diffusion's job is to damp the lattice-scale density modes; per unit time
   // a mode z = dt D lambda is damped by -ln|P_s(1 - w_1 z)| / dt. Over the upper
   // spectrum (dt_FE D lambda >= 1, dt_FE the forward-Euler limit) the weakest damping
@@ -462,14 +458,6 @@ ResolvedScene resolve(const Scene& scene) {
   // cycles): forward Euler wall-shear amplitude +0.10 %, profiles <= 0.35 %; s = 2
   // +0.34 %, <= 0.36 % (3.0x faster); s = 3 +4.6 %, 1.8 %; s = 4 +5.5 %, 2.0 % -- the
   // weaker damping acts like a smaller delta (delta 0.3 forward Euler: +5.3 %).
-  // Session 34 measured the same case at fixed steps between (2 threads): s = 3 at
-  // 4.33 dt_FE (1.0e-5 s) +0.35 %, profiles <= 0.30 %, phase 0.12 deg (105 s against
-  // s = 2's 136 s: as accurate); s = 3 at 5.2 dt_FE (1.2e-5 s) +0.78 %, 0.51 %, -0.6
-  // deg; and forward-Euler sub-steps (every mode damped as by forward Euler) at the same
-  // steps were no better (+0.45 % at 1.0e-5 s, +1.58 % at 1.2e-5 s, +2.1 % at the
-  // acoustic 1.48e-5 s): past ~4.3 dt_FE the error is the step's, not the damping's.
-  // The fixed valve at 0.9 m/s (50 across, 0.1 s from the developed start) against mesh
-  // level 2: |u| rel L2 2.29 % (s = 2, 1.65e-5 s) and 2.28 % (s = 3, 2.38e-5 s).
   // With flexible leaflets the stages lift the step to the added-mass limit above
   // (the two leaflets' relative mode). History: at 100 across the two-stage step
   // first drove the hard valve's tips (fluid into a tip at t = 0.012 s; session 27:
@@ -487,15 +475,11 @@ ResolvedScene resolve(const Scene& scene) {
   // leaflets' gap, so that one stage count serves both.)
   const double dt_other =
       std::min({d.dt_acoustic, d.dt_viscous, d.dt_force, gap_step ? d.dt_added_mass_apart : d.dt_added_mass});
-  const double lift = std::min(dt_other / dt_diffusion_euler, kMaxDiffusionLift);
-  const int max_stages = flexible_leaflets ? 2 : kMaxDerivedDiffusionStages;
-  int derived_stages = dt_diffusion_euler < dt_other ? std::min(Rkl1::stages_for(lift), max_stages) : 1;
-  if (derived_stages == 3 && lift < 1.1 * Rkl1{2}.gain()) derived_stages = 2;
-  d.diffusion_stages = num.diffusion_stages ? *num.diffusion_stages : derived_stages;
-  // A given stage count is held to its stability bound; derived ones to the lift too.
-  d.diffusion_lift = num.diffusion_stages ? Rkl1{d.diffusion_stages}.gain()
-                                          : std::min(Rkl1{d.diffusion_stages}.gain(), kMaxDiffusionLift);
-  d.dt_diffusion = dt_diffusion_euler * d.diffusion_lift;
+  d.diffusion_stages = num.diffusion_stages ? *num.diffusion_stages
+                       : dt_diffusion_euler < dt_other
+                           ? std::min(Rkl1::stages_for(dt_other / dt_diffusion_euler), kMaxDerivedDiffusionStages)
+                           : 1;
+  d.dt_diffusion = dt_diffusion_euler * Rkl1{d.diffusion_stages}.gain();
 
   d.dt_limit = std::min({d.dt_acoustic, d.dt_viscous, d.dt_force, d.dt_diffusion, d.dt_added_mass});
   d.dt_limited_by = d.dt_limit == d.dt_acoustic    ? "acoustic"

@@ -114,7 +114,6 @@ struct DerivedParameters {
   double dt_acoustic = 0, dt_viscous = 0, dt_force = 0;  // [s]
   int diffusion_stages = 1;      // Runge-Kutta-Legendre stages of the density diffusion (1 = forward Euler)
   double dt_diffusion = 0;       // explicit density-diffusion limit with those stages [s] (inf when delta = 0)
-  double diffusion_lift = 1;     // dt_diffusion over the forward-Euler bound (the stages' gain, or less: kMaxDiffusionLift)
   double dt_added_mass = 0;      // explicit fluid-leaflet coupling limit [s] (inf without flexible leaflets)
   double dt_limit = 0;           // min of the five [s]
   std::string dt_limited_by;     // "acoustic", "viscous", "force", "density diffusion" or "added mass"

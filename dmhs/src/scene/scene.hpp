@@ -86,10 +86,7 @@ enum class PressureGauge { absolute, mean };
 /// step 136 x the forward-Euler one; for stability maps), and the most the scene
 /// resolution derives (3 x: more loses accuracy, scene/resolve.cpp).
 inline constexpr int kMaxDiffusionStages = 16;
-inline constexpr int kMaxDerivedDiffusionStages = 3;
-// The largest step, in forward-Euler diffusion steps, that derived diffusion stages
-// lift the density-diffusion bound to (accuracy, not stability: scene/resolve.cpp).
-inline constexpr double kMaxDiffusionLift = 4.33;
+inline constexpr int kMaxDerivedDiffusionStages = 2;
 
 struct NumericsSpec {
   KernelKind kernel = KernelKind::wendland_c2;

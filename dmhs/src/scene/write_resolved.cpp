@@ -232,12 +232,8 @@ std::string describe(const ResolvedScene& rs) {
   line(fmt::format("                  acoustic {:.4g} s, viscous {:.4g} s, force {} s, density diffusion {} s{}",
                    d.dt_acoustic, d.dt_viscous, finite(d.dt_force), finite(d.dt_diffusion),
                    d.diffusion_stages > 1
-                       ? (d.diffusion_lift < Rkl1{d.diffusion_stages}.gain()
-                              ? fmt::format(" ({} Runge-Kutta-Legendre stages, stable to {:g} x the forward-Euler "
-                                            "bound, held to {:g} x for accuracy)",
-                                            d.diffusion_stages, Rkl1{d.diffusion_stages}.gain(), d.diffusion_lift)
-                              : fmt::format(" ({} Runge-Kutta-Legendre stages: {:g} x the forward-Euler bound)",
-                                            d.diffusion_stages, Rkl1{d.diffusion_stages}.gain()))
+                       ? fmt::format(" ({} Runge-Kutta-Legendre stages: {:g} x the forward-Euler bound)",
+                                     d.diffusion_stages, Rkl1{d.diffusion_stages}.gain())
                        : std::string()));
   if (!std::isinf(d.dt_added_mass))
     line(fmt::format("                  added mass ({} leaflet coupling) {:.4g} s = {:g} sqrt(dx rho_s d / "
