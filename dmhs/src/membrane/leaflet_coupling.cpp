@@ -423,20 +423,17 @@ bool LeafletCoupling::beads_within(double r) const {
 std::vector<double> LeafletCoupling::state() const {
   std::vector<double> s;
   for (std::size_t k = 0; k < chains_.size(); ++k)
-    for (const auto* v : {&chains_[k].x, &chains_[k].y, &chains_[k].vx, &chains_[k].vy, &ffx_[k], &ffy_[k], &seen_vx_[k],
-                          &seen_vy_[k], &owed_x_[k], &owed_y_[k], &react_x_[k], &react_y_[k]})
-      s.insert(s.end(), v->begin(), v->end());
+    for (const auto* v : state_arrays(*this, k)) s.insert(s.end(), v->begin(), v->end());
   return s;
 }
 
 void LeafletCoupling::set_state(const std::vector<double>& s) {
   std::size_t need = 0;
-  for (const auto& c : chains_) need += 12 * c.size();
+  for (std::size_t k = 0; k < chains_.size(); ++k) need += state_arrays(*this, k).size() * chains_[k].size();
   if (s.size() != need) throw std::runtime_error("checkpoint: leaflet state does not match the scene's chains");
   std::size_t o = 0;
   for (std::size_t k = 0; k < chains_.size(); ++k)
-    for (auto* v : {&chains_[k].x, &chains_[k].y, &chains_[k].vx, &chains_[k].vy, &ffx_[k], &ffy_[k], &seen_vx_[k],
-                          &seen_vy_[k], &owed_x_[k], &owed_y_[k], &react_x_[k], &react_y_[k]}) {
+    for (auto* v : state_arrays(*this, k)) {
       std::copy(s.begin() + static_cast<std::ptrdiff_t>(o), s.begin() + static_cast<std::ptrdiff_t>(o + v->size()),
                 v->begin());
       o += v->size();

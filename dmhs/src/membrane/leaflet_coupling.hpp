@@ -147,6 +147,13 @@ class LeafletCoupling {
   void set_state(const std::vector<double>& s);
 
  private:
+  // The arrays of chain k a checkpoint holds, in their order (state / set_state).
+  template <class Self>
+  static auto state_arrays(Self& self, std::size_t k) {
+    auto& c = self.chains_[k];
+    return std::array{&c.x, &c.y, &c.vx, &c.vy, &self.ffx_[k], &self.ffy_[k], &self.seen_vx_[k], &self.seen_vy_[k],
+                      &self.owed_x_[k], &self.owed_y_[k], &self.react_x_[k], &self.react_y_[k]};
+  }
   struct Anchor {
     int leaflet = -1;  // -1: not a copy
     int bead = 0;      // first bead of the bracketing pair
