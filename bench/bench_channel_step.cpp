@@ -21,6 +21,7 @@
 #include <string>
 
 #include "integrator/simulation.hpp"
+#include "neighbors/window_sweep.hpp"
 #include "scene/scene_reader.hpp"
 
 using namespace dmhs;
@@ -55,15 +56,17 @@ void run_steps(benchmark::State& state, const std::string& kernel, bool normaliz
   const auto& nl = sim.neighbors();
   double pairs = 0;
   const double rc2 = rs.derived.support * rs.derived.support, L = rs.derived.length;
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    if (ps.phase[i] == Phase::fluid)
-      for (auto k = nl.begin(i); k < nl.wall_end(i); ++k) {
+  for (std::uint32_t i = 0; i < ps.size(); ++i)
+    if (ps.phase[i] == Phase::fluid) {
+      for_each_handled_fluid(ps, nl, i, rc2, [&](std::uint32_t, double, double, double) { pairs += 2; });
+      for (auto k = nl.ahead_end(i); k < nl.wall_end(i); ++k) {
         const auto j = nl.neighbor(i, k);
         double dx = ps.x[i] - ps.x[j];
         dx -= L * std::round(dx / L);
         const double dy = ps.y[i] - ps.y[j];
-        pairs += dx * dx + dy * dy < rc2 ? (k < nl.ahead_end(i) ? 2 : 1) : 0;
+        pairs += dx * dx + dy * dy < rc2 ? 1 : 0;
       }
+    }
   for (auto _ : state) sim.step(rs.derived.dt);
   const double steps = static_cast<double>(state.iterations());
   state.counters["particles"] = static_cast<double>(rs.n_particles());

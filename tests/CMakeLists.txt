@@ -33,7 +33,8 @@ dmhs_gtest(dmhs_unit_tests
   unit/test_similarity.cpp
   unit/test_similarity_study.cpp
   unit/test_initial_jitter.cpp
-  unit/test_sweep_fit.cpp)
+  unit/test_sweep_fit.cpp
+  unit/test_fluid_windows.cpp)
 target_link_libraries(dmhs_unit_tests PRIVATE dmhs_foam)
 gtest_discover_tests(dmhs_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

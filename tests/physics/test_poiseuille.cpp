@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "run/run_scene.hpp"
+#include "sph/kernels.hpp"
+#include "sph/lattice_moment.hpp"
 #include "scene_paths.hpp"
 
 using namespace dmhs;
@@ -90,6 +92,25 @@ TEST(Poiseuille, LucyKernelMeetsTheSameRequirement) {
   const RunResult r = run(load_scene("poiseuille.toml", {"numerics.kernel=\"lucy\""}));
   ASSERT_TRUE(r.ok);
   EXPECT_LE(r.metrics["reference"]["profiles"].back()["rel_l2"].get<double>(), 0.005);
+}
+
+TEST(Poiseuille, PlainOperatorsCarryTheirLatticeBias) {
+  // The plain physics of issue 8's benchmark (Lucy kernel, no normalisation, no density
+  // diffusion), whose pair terms sweep the fluid windows (neighbors/window_sweep.hpp).
+  // On the lattice the plain Morris Laplacian is C0 times the exact one (C0 = 1.0061
+  // for Lucy at 2.6 dx, sph/lattice_moment.hpp), so the steady profile under the same
+  // body force is the exact one over C0: relative error 1 - 1/C0 = 0.61 % in the
+  // interior. Asserted within a quarter of it (the rows within a support of the walls
+  // see the wall extension instead); a sweep that lost or doubled pairs would be far off.
+  const ResolvedScene rs = load_scene("poiseuille.toml", {"numerics.kernel=\"lucy\"", "numerics.gradient_normalization=false",
+                                                          "numerics.density_diffusion=0.0"});
+  const RunResult r = run(rs);
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(r.metrics["fluid_pairs"], "windows");
+  const double C0 = lattice_moment(LucyKernel(rs.derived.support), rs.derived.dx);
+  const double expected = 1.0 - 1.0 / C0;
+  RecordProperty("plain_steady_rel_l2", std::to_string(r.metrics["reference"]["profiles"].back()["rel_l2"].get<double>()));
+  EXPECT_NEAR(r.metrics["reference"]["profiles"].back()["rel_l2"].get<double>(), expected, 0.25 * expected);
 }
 
 TEST(Poiseuille, ProfileHoldsAtTheValveCellReynoldsNumber) {

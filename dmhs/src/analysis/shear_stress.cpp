@@ -5,6 +5,7 @@
 
 #include "neighbors/pair_visitor.hpp"
 #include "neighbors/strip_sweep.hpp"
+#include "neighbors/window_sweep.hpp"
 #include "sph/with_kernel.hpp"
 
 namespace dmhs {
@@ -47,8 +48,7 @@ std::vector<double> shear_stress(const ResolvedScene& rs, const ParticleSet& ps,
           }
         }
       };
-      for_each_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
-                          [&](std::uint32_t j, double dx, double dy, double r2) { pair(j, dx, dy, r2, true); });
+      for_each_handled_fluid(ps, nl, i, rc2, [&](std::uint32_t j, double dx, double dy, double r2) { pair(j, dx, dy, r2, true); });
       for_each_in_segment(ps, nl, i, nl.ahead_end(i), nl.wall_end(i), rc2,
                           [&](std::uint32_t j, double dx, double dy, double r2) { pair(j, dx, dy, r2, false); });
     });

@@ -92,6 +92,12 @@ void Simulation::start() {
   for (const auto& name : terms_for(rs_)) terms_.push_back(registry.create(name, rs_));
   // Half rows unless a term sums whole neighbourhoods (the outputs use half sweeps).
   nl_.set_full_rows(std::any_of(terms_.begin(), terms_.end(), [](const auto& t) { return t->needs_full_rows(); }));
+  // Fluid windows where a term sweeps through them; the rows without fluid pairs where
+  // no term reads them there (the outputs' sweeps take the windows too).
+  auto reads = [&](FluidPairs how) {
+    return std::any_of(terms_.begin(), terms_.end(), [how](const auto& t) { return t->fluid_pairs() == how; });
+  };
+  nl_.set_fluid_windows(rs_.scene.numerics.fluid_windows && reads(FluidPairs::windows), !reads(FluidPairs::rows));
   choose_regime();
   update_neighbors(true);
   density_stage(rs_.derived.dt, false);

@@ -44,6 +44,34 @@ void NeighborList::cell_order(const ParticleSet& ps, std::uint32_t* order) const
   for (std::size_t i = 0; i < n; ++i) ++count[column_major_cell(ps.x[i], ps.y[i]) + 1];
   std::partial_sum(count.begin(), count.end(), count.begin());
   for (std::size_t i = 0; i < n; ++i) order[count[column_major_cell(ps.x[i], ps.y[i])]++] = static_cast<std::uint32_t>(i);
+  if (!windows_wanted_) return;
+  // Fluid windows: within each column by y, ties in index order. The set comes sorted
+  // this way from the last build, so an insertion sort moves little; a column far from
+  // sorted (the first build) is given to a merge sort instead. Both are stable, so
+  // the order is deterministic.
+  const int ncx = grid_.ncx, ncy = grid_.ncy;
+  const double* y = ps.y.data();
+#pragma omp parallel for schedule(static)
+  for (int cx = 0; cx < ncx; ++cx) {
+    // count[c] is now the end of cell c (the start of c + 1)
+    const std::size_t lo = cx == 0 ? 0 : count[static_cast<std::size_t>(cx * ncy - 1)];
+    const std::size_t hi = count[static_cast<std::size_t>((cx + 1) * ncy - 1)];
+    const std::size_t budget = 8 * (hi - lo);
+    std::size_t moves = 0;
+    for (std::size_t k = lo + 1; k < hi && moves <= budget; ++k) {
+      const std::uint32_t item = order[k];
+      const double yk = y[item];
+      std::size_t m = k;
+      while (m > lo && y[order[m - 1]] > yk) {
+        order[m] = order[m - 1];
+        --m;
+      }
+      order[m] = item;
+      moves += k - m;
+    }
+    if (moves > budget)
+      std::stable_sort(order + lo, order + hi, [y](std::uint32_t a, std::uint32_t b) { return y[a] < y[b]; });
+  }
 }
 
 std::vector<std::uint32_t> NeighborList::cell_order(const ParticleSet& ps) const {
@@ -101,6 +129,11 @@ void NeighborList::build(const ParticleSet& ps) {
       widest = std::max(widest, cols >= 3 ? column(cx - 1) + column(cx) + column(cx + 1) : n);
     compact_ = sorted_ && std::min(widest, n / 2 + 1) <= 32767;
   }
+  windows_ = windows_wanted_ && sorted_ && strips_ > 1 && !cut_through_ && build_windows(ps);
+  if (!windows_) std::vector<std::uint32_t>().swap(windows_of_);
+  // With windows for every consumer of the fluid pairs, the fluid rows keep only their walls.
+  const bool fluid_in_rows = !(windows_ && windows_only_);
+  fluid_in_rows_ = fluid_in_rows;
   const double r2max = search_radius_ * search_radius_;
   const double L = grid_.length, halfL = 0.5 * L;
   const int ncx = grid_.ncx, ncy = grid_.ncy;
@@ -145,6 +178,7 @@ void NeighborList::build(const ParticleSet& ps) {
         const std::uint32_t c = static_cast<std::uint32_t>(cxj * ncy + cyj);
         const int sj = std::min(cxj, S - 1);
         if (half_row && !cell_has_wall_[c]) {
+          if (!fluid_in_rows) continue;
           if (sj == si ? sorted_ && cell_start_[c + 1] <= i + 1 : sj != (si + 1) % S) continue;
         }
         for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
@@ -209,7 +243,7 @@ void NeighborList::build(const ParticleSet& ps) {
         const bool fluid_i = ps.phase[i] == Phase::fluid;
         const int si = strip(i);
         visit(i, [&](std::uint32_t j, int sj) {
-          if (!fluid_i || full_rows_ || ps.phase[j] != Phase::fluid || handles(i, si, j, sj)) ++c;
+          if (!fluid_i || full_rows_ || ps.phase[j] != Phase::fluid || (fluid_in_rows && handles(i, si, j, sj))) ++c;
         });
       }
       block_size_[t] = c;
@@ -263,7 +297,9 @@ void NeighborList::build(const ParticleSet& ps) {
           const int si = strip(i);
           visit(i, [&](std::uint32_t j, int sj) {
             if (ps.phase[j] != Phase::fluid) walls.push_back(j);
-            else if (handles(i, si, j, sj)) put(j);
+            else if (handles(i, si, j, sj)) {
+              if (fluid_in_rows) put(j);
+            }
             else if (full_rows_) behind.push_back(j);
           });
           if (pos - before > kMaxSegment || walls.size() > kMaxSegment) {
@@ -330,6 +366,41 @@ void NeighborList::build(const ParticleSet& ps) {
   ++builds_;
 }
 
+bool NeighborList::build_windows(const ParticleSet& ps) {
+  const int ncx = grid_.ncx, ncy = grid_.ncy;
+  const double* y = ps.y.data();
+  const double rs = search_radius_ * (1.0 + 1e-12);  // (the margin covers y +- r_s's rounding)
+  auto column_begin = [&](int cx) { return cell_start_[static_cast<std::size_t>(cx * ncy)]; };
+  bool by_y = true;
+#pragma omp parallel for schedule(static) reduction(&& : by_y)
+  for (int cx = 0; cx < ncx; ++cx)
+    for (std::uint32_t k = column_begin(cx) + 1; k < column_begin(cx + 1); ++k) by_y = by_y && !(y[k] < y[k - 1]);
+  if (!by_y) return false;
+  windows_of_.resize(3 * ps.size());
+  // Per column, three pointers that only move up as y_i does: the end of i's own
+  // column's window and the two ends of the next column's (bounds inclusive: a particle
+  // exactly r_s away in y is in, which costs nothing and keeps the rounding of r_s out).
+#pragma omp parallel for schedule(static)
+  for (int cx = 0; cx < ncx; ++cx) {
+    const std::uint32_t first = column_begin(cx), last = column_begin(cx + 1);
+    const int nx = (cx + 1) % ncx;
+    const std::uint32_t next_first = column_begin(nx), next_last = column_begin(nx + 1);
+    std::uint32_t a = first, b0 = next_first, b1 = next_first;
+    for (std::uint32_t i = first; i < last; ++i) {
+      const double lo = y[i] - rs, hi = y[i] + rs;
+      a = std::max(a, i + 1);
+      while (a < last && !(y[a] > hi)) ++a;
+      while (b0 < next_last && y[b0] < lo) ++b0;
+      b1 = std::max(b1, b0);
+      while (b1 < next_last && !(y[b1] > hi)) ++b1;
+      windows_of_[3 * std::size_t{i}] = a;
+      windows_of_[3 * std::size_t{i} + 1] = b0;
+      windows_of_[3 * std::size_t{i} + 2] = b1;
+    }
+  }
+  return true;
+}
+
 void NeighborList::add_fluid_drift(double dt, double cx, double cy, double radius) {
   // (A non-finite velocity makes s and R NaN: no rebuild is asked for -- none could be
   // built -- and the stability guard stops the run.)
@@ -339,6 +410,12 @@ void NeighborList::add_fluid_drift(double dt, double cx, double cy, double radiu
   // Each drifted coordinate is rounded once (and once more at the periodic wrap): 2 ulps
   // of the largest position per axis.
   drift_r_ += std::abs(dt) * radius + 2.0 * std::sqrt(2.0) * rounding_;
+}
+
+void fluid_rows_misuse(const char* who) {
+  std::fprintf(stderr, "dmhs: internal error: %s sweeps the fluid pairs of neighbour rows built without them "
+                       "(NeighborList::set_fluid_windows)\n", who);
+  std::abort();
 }
 
 void half_row_misuse(std::size_t i) {

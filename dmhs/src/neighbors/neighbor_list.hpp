@@ -30,6 +30,24 @@
 // The cells are numbered column by column (x-major), and so is cell_order, so that a
 // strip's particles are one contiguous range once the set is sorted.
 //
+// FLUID WINDOWS (set_fluid_windows, for the window sweeps of neighbors/window_sweep.hpp):
+// the set is sorted by cell column and, within a column, by y (which is also an order
+// by cell: the cells of a column are numbered bottom to top), and each fluid particle i
+// of column c gets two index ranges that hold every fluid particle it handles:
+//   [i + 1, same_end)          its own column, y_j <= y_i + r_s (j > i: below i's own
+//                              position in the order are the ones that handle i),
+//   [next_begin, next_end)     column c + 1 (periodic), |y_j - y_i| <= r_s,
+// r_s = r_c + skin, at the build's positions. A pair that comes within r_c before the
+// next build was within r_s at the build (the skin test), so its two particles were in
+// neighbouring columns (the columns are at least r_s wide) and |dy| <= r_s: every
+// handled pair is in a window, and the windows' particles are contiguous, so a pair term
+// loads its operands eight at a time instead of gathering them entry by entry. The
+// windows also hold wall particles and particles outside the support, which the sweeps
+// mask. They match the strips (the handler of a pair is the lower index within a strip,
+// else the left strip's particle) for strips of one column and the last strip of two.
+// Windows are made only for a set sorted this way, with more than one strip and no
+// leaflet cutting fluid pairs (has_windows()); otherwise the terms use the rows.
+//
 // Entries in 2 bytes (COMPACT, the usual case): in a set sorted by cell a neighbour j
 // of i lies in i's cell column or the next one either side, so j - i, reduced modulo
 // the particle count n to (-n/2, n/2], is at most the particles of three columns in
@@ -59,6 +77,25 @@ class NeighborList {
   /// end(i) = wall_end(i) for a fluid particle); used from the next build.
   void set_full_rows(bool full) { full_rows_ = full; }
   bool full_rows() const { return full_rows_; }
+  /// Ask for fluid windows (see above), from the next cell_order and build.
+  /// With only = true every consumer of the fluid pairs uses the windows: when the
+  /// build makes them, the fluid rows hold only their wall neighbours (and the fluid
+  /// that handles them, with full rows).
+  void set_fluid_windows(bool on, bool only = false) {
+    windows_wanted_ = on;
+    windows_only_ = on && only;
+  }
+  bool fluid_windows_wanted() const { return windows_wanted_; }
+  /// The last build made fluid windows (requested, sorted by column and y, more than
+  /// one strip, no cutting leaflet).
+  bool has_windows() const { return windows_; }
+  /// Fluid particle i's windows (has_windows()): [i + 1, same_end) in its own column,
+  /// [next_begin, next_end) in the next.
+  /// The fluid rows hold their fluid pairs (false only with windows for every consumer).
+  bool fluid_pairs_in_rows() const { return fluid_in_rows_; }
+  std::uint32_t window_same_end(std::size_t i) const { return windows_of_[3 * i]; }
+  std::uint32_t window_next_begin(std::size_t i) const { return windows_of_[3 * i + 1]; }
+  std::uint32_t window_next_end(std::size_t i) const { return windows_of_[3 * i + 2]; }
   /// Replace the leaflet frames (flexible leaflets move); used from the next build.
   void set_leaflets(std::vector<LeafletFrame> leaflets);
   const std::vector<LeafletFrame>& leaflets() const { return leaflets_; }
@@ -89,6 +126,7 @@ class NeighborList {
   }
   void end_cell_drifts() { ++cell_drifts_; }
   std::uint32_t cells() const { return grid_.cells(); }
+  const CellGrid& grid() const { return grid_; }
   std::uint32_t cell_begin(std::uint32_t c) const { return cell_start_[c]; }
   std::uint32_t cell_end(std::uint32_t c) const { return cell_start_[c + 1]; }
   /// The set was sorted by cell at the last build of ps.size() particles (the cell
@@ -188,8 +226,18 @@ class NeighborList {
   std::vector<LeafletFrame> leaflets_;
   bool cut_through_ = false;  // some frame cuts fluid-fluid pairs
   bool full_rows_ = true;     // fluid rows keep their third segment (see above)
+  bool windows_wanted_ = false, windows_only_ = false, windows_ = false;
+  bool fluid_in_rows_ = true;  // the last build listed the fluid pairs in the rows  // fluid windows asked for / made at the last build
+  std::vector<std::uint32_t> windows_of_;        // same_end, next_begin, next_end of each particle
+  /// Make the windows for the build's set (sorted by cell); false (none made) if a
+  /// column is not sorted by y.
+  bool build_windows(const ParticleSet& ps);
   long long builds_ = 0;
 };
+
+/// A sweep of the fluid rows' fluid pairs on a list that left them out (every consumer
+/// was to use the windows): a programming error; prints which term and aborts.
+[[noreturn]] void fluid_rows_misuse(const char* who);
 
 /// A whole-neighbourhood visit of fluid particle i on a list built with half rows: a
 /// programming error (the visit would see half the neighbours); prints and aborts.

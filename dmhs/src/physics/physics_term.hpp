@@ -32,6 +32,12 @@ struct StepContext {
   }
 };
 
+/// How a term reads the fluid-fluid pairs of the neighbour list: not at all, through
+/// the fluid rows, or through the fluid windows when the list has them (neighbors/
+/// window_sweep.hpp; else through the rows). The list makes windows when a term asks
+/// for them, and leaves the fluid pairs out of the rows when no term reads the rows.
+enum class FluidPairs { none, rows, windows };
+
 /// When a term runs inside a step: the density stage (continuity or summation)
 /// follows the drift, the force stage follows the density update.
 enum class Stage { density, force };
@@ -44,6 +50,9 @@ class PhysicsTerm {
   /// True if the term visits fluid particles' whole neighbourhoods from their own side
   /// (the neighbour list then keeps full rows; neighbors/neighbor_list.hpp).
   virtual bool needs_full_rows() const { return false; }
+  /// How the term reads the fluid-fluid pairs (the safe answer, the rows, unless a term
+  /// says otherwise).
+  virtual FluidPairs fluid_pairs() const { return FluidPairs::rows; }
   /// Accumulate into ax, ay, drho (zeroed by the integrator before the first term)
   /// or set auxiliary fields (pressure, wall state) that later terms read.
   virtual void apply(ParticleSet& ps, const StepContext& ctx) = 0;

@@ -360,6 +360,8 @@ RunResult run_scene(const ResolvedScene& rs, const RunOptions& opt) {
   // Listed entries per particle (skin included); with half rows each fluid pair once.
   m["mean_neighbors_in_list"] = static_cast<double>(sim.neighbors().pairs()) / static_cast<double>(rs.n_particles());
   m["neighbor_rows"] = sim.neighbors().full_rows() ? "full" : "half";
+  // How the hot terms swept the fluid pairs at the last build (neighbors/window_sweep.hpp).
+  m["fluid_pairs"] = !sim.neighbors().has_windows() ? "rows" : sim.neighbors().fluid_pairs_in_rows() ? "windows and rows" : "windows";
   m["physics_terms"] = sim.term_names();
   m["mass"] = {{"initial_kg_per_m", initial.mass},
                {"final_kg_per_m", final_state.mass},

@@ -124,6 +124,12 @@ struct NumericsSpec {
   // are within the film gap, the one-leaflet limit otherwise. false: the film limit
   // throughout.
   bool leaflet_gap_step = true;
+  // The plain pair terms (no normalisation; continuity also without density diffusion,
+  // momentum without the fused transport velocity) sweep the fluid pairs through the
+  // neighbour list's fluid windows, eight candidates at a time (neighbors/
+  // window_sweep.hpp); false: through the rows, entry by entry (the same pairs and
+  // sums up to their order).
+  bool fluid_windows = true;
   // Flexible leaflets: the impedance step (membrane/leaflet_coupling.hpp): the chain's
   // sub-steps carry the fluid force with the fluid's acoustic response to the bead's
   // velocity change in it (a light leaflet apart from the other runs far past the

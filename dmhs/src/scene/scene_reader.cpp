@@ -218,6 +218,7 @@ void read_numerics(const toml::table& root, Scene& s) {
   n.max_density_deviation = sec.number("max_density_deviation", Range::open_closed(0, 0.5), "", 0.03);
   n.guard_interval = static_cast<int>(sec.integer("guard_interval", 1, 10000, 10));
   n.leaflet_gap_step = sec.boolean("leaflet_gap_step", true);
+  n.fluid_windows = sec.boolean("fluid_windows", true);
   n.leaflet_impedance = sec.boolean("leaflet_impedance", false);
   if (auto r = sec.optional_integer("relaxation_steps", 0, 100000)) n.relaxation_steps = static_cast<int>(*r);
   if (auto r = sec.optional_integer("density_relaxation_steps", 0, 100000))

@@ -72,6 +72,7 @@ std::string resolved_scene_toml(const ResolvedScene& rs) {
                                       {"max_density_deviation", n.max_density_deviation},
                                       {"guard_interval", n.guard_interval},
                                       {"leaflet_gap_step", n.leaflet_gap_step},
+                                      {"fluid_windows", n.fluid_windows},
                                       {"leaflet_impedance", n.leaflet_impedance},
                                       {"beyond_limits", n.beyond_limits}});
   if (valve) {

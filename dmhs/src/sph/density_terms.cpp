@@ -23,6 +23,7 @@
 #include "core/deterministic_reduce.hpp"
 #include "neighbors/pair_visitor.hpp"
 #include "neighbors/strip_sweep.hpp"
+#include "neighbors/window_sweep.hpp"
 #include "sph/moment_tensor.hpp"
 #include "sph/rkl_stages.hpp"
 #include "sph/tait_eos.hpp"
@@ -68,6 +69,9 @@ class Continuity final : public PhysicsTerm {
   Continuity(Kernel k, double diffusivity, int stages) : k_(k), diffusivity_(diffusivity), stages_(stages) {}
   std::string name() const override { return "continuity"; }
   Stage stage() const override { return Stage::density; }
+  // The diffusion in Runge-Kutta-Legendre stages keeps the pair weight of every row
+  // entry for its stages' sweeps: that sweep stays on the rows.
+  FluidPairs fluid_pairs() const override { return Diffuse && stages_ > 1 ? FluidPairs::rows : FluidPairs::windows; }
   void apply(ParticleSet& ps, const StepContext& ctx) override {
     const double rc2 = k_.rc * k_.rc;
     const std::size_t n = ps.size();
@@ -90,9 +94,6 @@ class Continuity final : public PhysicsTerm {
       if constexpr (Drift) return vy[j] + half * by[j];
       return vy[j];
     };
-    const std::int32_t* slot = ps.wall_slot.data();
-    const double* wall_wx = ps.wall.wx.data();
-    const double* wall_wy = ps.wall.wy.data();
     double* drho = ps.drho.data();
     // V_j = m_j / rho_j, once per particle; only the moments and the diffusion use it.
     // Where it lives: four arrays of the set are dead during the density stage (or,
@@ -138,56 +139,51 @@ class Continuity final : public PhysicsTerm {
     }
     const Phase* phase = ps.phase.data();
     const double two_D = 2.0 * diffusivity_;
-    sweep_strips(nl, [&](std::uint32_t i) {
-      if (phase[i] != Phase::fluid) return;
-      double drho_i = 0, Lrho_i = 0;
-      FourthMoment T_i;
-      const double wxi = wx(i), wyi = wy(i), rhoi = rho[i], Axxi = Axx[i], Ayyi = Ayy[i], mi = m[i];
-      const double Vi = (Normalize || Diffuse) ? V[i] : 0.0;
-      auto pair_F = [&](std::uint32_t j, double r2, double& F0) {
-        F0 = k_.F(std::sqrt(r2));
-        if constexpr (Normalize) return F0 * pair_scalar_normalisation(Axxi + Axx[j], Ayyi + Ayy[j]);
-        return F0;
-      };
-      for_each_entry_in_segment(
-          ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
-          [&](std::uint32_t k, std::uint32_t j, double dx, double dy, double r2) {
-            double F0;
-            const double F = pair_F(j, r2, F0);
-            if (split) pair_F_of_entry[k] = F;
-            const double wr = F * ((wxi - wx(j)) * dx + (wyi - wy(j)) * dy);
-            drho_i += m[j] * wr;
-            drho[j] += mi * wr;
-            if constexpr (Diffuse) {  // density diffusion, D = delta h c0
-              const double dr = two_D * (rhoi - rho[j]) * F;
-              if (split) {
-                Lrho_i += V[j] * dr;
-                Lrho[j] -= Vi * dr;
-              } else {
-                drho_i += V[j] * dr;
-                drho[j] -= Vi * dr;
+    if (nl.has_windows() && !split) {
+      window_sweep(ps, nl, ctx.dt, V, T);
+    } else {
+      if (!nl.fluid_pairs_in_rows()) fluid_rows_misuse("continuity");
+      sweep_strips(nl, [&](std::uint32_t i) {
+        if (phase[i] != Phase::fluid) return;
+        double drho_i = 0, Lrho_i = 0;
+        FourthMoment T_i;
+        const double wxi = wx(i), wyi = wy(i), rhoi = rho[i], Axxi = Axx[i], Ayyi = Ayy[i], mi = m[i];
+        const double Vi = (Normalize || Diffuse) ? V[i] : 0.0;
+        for_each_entry_in_segment(
+            ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
+            [&](std::uint32_t k, std::uint32_t j, double dx, double dy, double r2) {
+              const double F0 = k_.F(std::sqrt(r2));
+              double F = F0;
+              if constexpr (Normalize) F = F0 * pair_scalar_normalisation(Axxi + Axx[j], Ayyi + Ayy[j]);
+              if (split) pair_F_of_entry[k] = F;
+              const double wr = F * ((wxi - wx(j)) * dx + (wyi - wy(j)) * dy);
+              drho_i += m[j] * wr;
+              drho[j] += mi * wr;
+              if constexpr (Diffuse) {  // density diffusion, D = delta h c0
+                const double dr = two_D * (rhoi - rho[j]) * F;
+                if (split) {
+                  Lrho_i += V[j] * dr;
+                  Lrho[j] -= Vi * dr;
+                } else {
+                  drho_i += V[j] * dr;
+                  drho[j] -= Vi * dr;
+                }
               }
-            }
-            if constexpr (Normalize) {
-              const double F_r2 = -F0 / r2;
-              T_i.add_scaled(V[j] * F_r2, dx, dy);
-              T.add_scaled(j, Vi * F_r2, dx, dy);
-            }
-          },
-          [&](std::uint32_t k) {
-            if (split) pair_F_of_entry[k] = 0.0;
-          });
-      for_each_in_segment(ps, nl, i, nl.ahead_end(i), nl.wall_end(i), rc2,
-                          [&](std::uint32_t j, double dx, double dy, double r2) {
-                            double F0;
-                            const double F = pair_F(j, r2, F0);
-                            drho_i += m[j] * F * ((wxi - wall_wx[slot[j]]) * dx + (wyi - wall_wy[slot[j]]) * dy);
-                            if constexpr (Normalize) T_i.add(V[j] * F0, dx, dy, r2);
-                          });
-      drho[i] += drho_i;
-      if (split) Lrho[i] += Lrho_i;
-      if constexpr (Normalize) T.add(i, T_i);
-    });
+              if constexpr (Normalize) {
+                const double F_r2 = -F0 / r2;
+                T_i.add_scaled(V[j] * F_r2, dx, dy);
+                T.add_scaled(j, Vi * F_r2, dx, dy);
+              }
+            },
+            [&](std::uint32_t k) {
+              if (split) pair_F_of_entry[k] = 0.0;
+            });
+        add_wall_pairs(ps, nl, i, ctx.dt, V, drho_i, T_i);
+        drho[i] += drho_i;
+        if (split) Lrho[i] += Lrho_i;
+        if constexpr (Normalize) T.add(i, T_i);
+      });
+    }
     if constexpr (Diffuse)
       if (split) diffusion_stages(ps, nl, ctx.dt, V, pair_F_of_entry, Lrho, Lrho + n, Lrho + 2 * n);
     if constexpr (Normalize) {
@@ -203,6 +199,100 @@ class Continuity final : public PhysicsTerm {
   }
 
  private:
+  // The w of fluid particle j (see above): the same expression as the integrator's drift.
+  template <class T>
+  static T drift_velocity(T v, T b, double half) {
+    if constexpr (Drift) return v + T(half) * b;
+    return v;
+  }
+
+  // The fluid pairs through the fluid windows (neighbors/window_sweep.hpp), eight
+  // candidates at a time: the same pair terms as the rows' sweep (continuity, the
+  // density diffusion in the sweep, the fourth moment), the lanes' sums for particle i,
+  // the j sides written back lane by lane; walls from the rows' wall segment, as there.
+  void window_sweep(ParticleSet& ps, const NeighborList& nl, double dt, const double* V,
+                    const FourthMomentColumns& T) const {
+    using simd::D8;
+    using simd::Mask8;
+    const double rc2 = k_.rc * k_.rc, half = 0.5 * dt;
+    const double* Axx = ps.norm_xx.data();
+    const double* Ayy = ps.norm_yy.data();
+    const double* m = ps.m.data();
+    const double* rho = ps.rho.data();
+    const double* vx = ps.vx.data();
+    const double* vy = ps.vy.data();
+    const double* bx = ps.bx.data();
+    const double* by = ps.by.data();
+    double* drho = ps.drho.data();
+    const D8 two_D(2.0 * diffusivity_);
+    sweep_strips(nl, [&](std::uint32_t i) {
+      if (ps.phase[i] != Phase::fluid) return;
+      const D8 wx_i(drift_velocity(vx[i], bx[i], half)), wy_i(drift_velocity(vy[i], by[i], half));
+      const D8 m_i(m[i]), rho_i(rho[i]), Axx_i(Axx[i]), Ayy_i(Ayy[i]);
+      const D8 V_i((Normalize || Diffuse) ? V[i] : 0.0);
+      D8 drho8;
+      FourthMomentOf<D8> T8;
+      for_each_window_octet(ps, nl, i, rc2, [&](std::uint32_t j, Mask8 in, D8 dx, D8 dy, D8 r2) {
+        const D8 F0 = simd::keep(in, k_.F_of(simd::sqrt(r2)));
+        D8 F = F0;
+        if constexpr (Normalize) F = F0 * pair_scalar_normalisation(Axx_i + simd::load(in, Axx + j), Ayy_i + simd::load(in, Ayy + j));
+        const D8 wx_j = drift_velocity(simd::load(in, vx + j), simd::load(in, bx + j), half);
+        const D8 wy_j = drift_velocity(simd::load(in, vy + j), simd::load(in, by + j), half);
+        const D8 wr = F * ((wx_i - wx_j) * dx + (wy_i - wy_j) * dy);
+        drho8 = drho8 + simd::load(in, m + j) * wr;
+        simd::add_to(in, drho + j, m_i * wr);
+        if constexpr (Normalize || Diffuse) {
+          const D8 V_j = simd::load(in, V + j);
+          if constexpr (Diffuse) {  // density diffusion, D = delta h c0
+            const D8 dr = two_D * (rho_i - simd::load(in, rho + j)) * F;
+            drho8 = drho8 + V_j * dr;
+            simd::add_to(in, drho + j, -(V_i * dr));
+          }
+          if constexpr (Normalize) {
+            // (r2 of the lanes outside the pairs can be anything, zero included)
+            const D8 F_r2 = -F0 / simd::select(in, r2, D8(1.0));
+            T8.add_scaled(V_j * F_r2, dx, dy);
+            const D8 q = V_i * F_r2, x2 = dx * dx, y2 = dy * dy, xy = dx * dy;  // FourthMomentColumns::add_scaled
+            simd::add_to(in, T.xxxx + j, q * x2 * x2);
+            simd::add_to(in, T.xxxy + j, q * x2 * xy);
+            simd::add_to(in, T.xxyy + j, q * x2 * y2);
+            simd::add_to(in, T.xyyy + j, q * xy * y2);
+            simd::add_to(in, T.yyyy + j, q * y2 * y2);
+          }
+        }
+      });
+      double drho_i = simd::sum(drho8);
+      FourthMoment T_i;
+      if constexpr (Normalize)
+        T_i = {simd::sum(T8.xxxx), simd::sum(T8.xxxy), simd::sum(T8.xxyy), simd::sum(T8.xyyy), simd::sum(T8.yyyy)};
+      add_wall_pairs(ps, nl, i, dt, V, drho_i, T_i);
+      drho[i] += drho_i;
+      if constexpr (Normalize) T.add(i, T_i);
+    });
+  }
+
+  // The wall neighbours of fluid particle i (its row's wall segment), from the fluid
+  // side only: the continuity term with the wall's w (the wall table) into drho_i and
+  // the pair's fourth moment into T_i.
+  void add_wall_pairs(const ParticleSet& ps, const NeighborList& nl, std::uint32_t i, double dt, const double* V,
+                      double& drho_i, FourthMoment& T_i) const {
+    const double rc2 = k_.rc * k_.rc, half = 0.5 * dt;
+    const double* Axx = ps.norm_xx.data();
+    const double* Ayy = ps.norm_yy.data();
+    const double* m = ps.m.data();
+    const std::int32_t* slot = ps.wall_slot.data();
+    const double* wall_wx = ps.wall.wx.data();
+    const double* wall_wy = ps.wall.wy.data();
+    const double wxi = drift_velocity(ps.vx[i], ps.bx[i], half), wyi = drift_velocity(ps.vy[i], ps.by[i], half);
+    for_each_in_segment(ps, nl, i, nl.ahead_end(i), nl.wall_end(i), rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
+      const double F0 = k_.F(std::sqrt(r2));
+      double F = F0;
+      if constexpr (Normalize) F = F0 * pair_scalar_normalisation(Axx[i] + Axx[j], Ayy[i] + Ayy[j]);
+      drho_i += m[j] * F * ((wxi - wall_wx[slot[j]]) * dx + (wyi - wall_wy[slot[j]]) * dy);
+      if constexpr (Normalize) T_i.add(V[j] * F0, dx, dy, r2);
+    });
+  }
+
   // The density diffusion over the step tau in s = stages_ Runge-Kutta-Legendre stages
   // (sph/rkl_stages.hpp), L the same operator as in the sweep (positions, volumes V and
   // normalisation of this step's sweep: its pair weights F, per list entry), from
@@ -306,6 +396,7 @@ class TaitEosTerm final : public PhysicsTerm {
  public:
   TaitEosTerm(TaitEos eos, bool mean_gauge) : eos_(eos), mean_gauge_(mean_gauge) {}
   std::string name() const override { return "tait_eos"; }
+  FluidPairs fluid_pairs() const override { return FluidPairs::none; }
   void apply(ParticleSet& ps, const StepContext&) override {
     const std::size_t n = ps.size();
 #pragma omp parallel for schedule(static)
@@ -330,6 +421,7 @@ class TaitEosTerm final : public PhysicsTerm {
 class BodyForce final : public PhysicsTerm {
  public:
   std::string name() const override { return "body_force"; }
+  FluidPairs fluid_pairs() const override { return FluidPairs::none; }
   void apply(ParticleSet& ps, const StepContext& ctx) override {
     const std::size_t n = ps.size();
 #pragma omp parallel for schedule(static)

@@ -42,6 +42,7 @@ class GeneralizedWall final : public PhysicsTerm {
   GeneralizedWall(Kernel k, TaitEos eos, bool quadratic, double nu, double dx)
       : k_(k), eos_(eos), quadratic_(quadratic), nu_(nu), n_min2_(0.01 * dx * dx) {}
   std::string name() const override { return "generalized_wall"; }
+  FluidPairs fluid_pairs() const override { return FluidPairs::none; }  // the walls' rows only
 
   void apply(ParticleSet& ps, const StepContext& ctx) override {
     const double rc2 = k_.rc * k_.rc;

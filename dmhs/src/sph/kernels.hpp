@@ -17,9 +17,13 @@ struct WendlandC2 {
     const double q = r * inv_h, t = 1.0 - 0.5 * q;
     return alpha * t * t * t * t * (2.0 * q + 1.0);
   }
-  double F(double r) const {
-    const double t = 1.0 - 0.5 * r * inv_h;
-    return -5.0 * alpha * t * t * t * inv_h * inv_h;
+  double F(double r) const { return F_of(r); }
+  /// F for a double or for eight at once (core/simd_d8.hpp), the same operations in
+  /// the same order either way.
+  template <class T>
+  T F_of(T r) const {
+    const T t = T(1.0) - T(0.5) * r * T(inv_h);
+    return T(-5.0 * alpha) * t * t * t * T(inv_h) * T(inv_h);
   }
 };
 
@@ -33,9 +37,11 @@ struct LucyKernel {
     const double s = r * inv_rc, t = 1.0 - s;
     return beta * (1.0 + 3.0 * s) * t * t * t;
   }
-  double F(double r) const {
-    const double t = 1.0 - r * inv_rc;
-    return -12.0 * beta * t * t * inv_rc * inv_rc;
+  double F(double r) const { return F_of(r); }
+  template <class T>
+  T F_of(T r) const {
+    const T t = T(1.0) - r * T(inv_rc);
+    return T(-12.0 * beta) * t * t * T(inv_rc) * T(inv_rc);
   }
 };
 

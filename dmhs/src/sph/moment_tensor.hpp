@@ -36,22 +36,25 @@
 
 namespace dmhs {
 
-/// Fourth moment of the kernel gradient over one particle's support (see above).
-struct FourthMoment {
-  double xxxx = 0, xxxy = 0, xxyy = 0, xyyy = 0, yyyy = 0;
+/// Fourth moment of the kernel gradient over one particle's support (see above); T is
+/// double, or eight doubles (core/simd_d8.hpp) in the window sweeps: the same
+/// operations in the same order either way.
+template <class T>
+struct FourthMomentOf {
+  T xxxx = T(0.0), xxxy = T(0.0), xxyy = T(0.0), xyyy = T(0.0), yyyy = T(0.0);
   /// Adds the pair at offset (dx, dy), r2 = dx^2 + dy^2 > 0, with weight VF = V_j F_ij.
-  void add(double VF, double dx, double dy, double r2) { add_scaled(-VF / r2, dx, dy); }
+  void add(T VF, T dx, T dy, T r2) { add_scaled(-VF / r2, dx, dy); }
   /// The same with the pair's weight q = -V_j F_ij / r^2 given (one division per pair
   /// for the two particles of a half sweep).
-  void add_scaled(double q, double dx, double dy) {
-    const double x2 = dx * dx, y2 = dy * dy, xy = dx * dy;
+  void add_scaled(T q, T dx, T dy) {
+    const T x2 = dx * dx, y2 = dy * dy, xy = dx * dy;
     xxxx += q * x2 * x2;
     xxxy += q * x2 * xy;
     xxyy += q * x2 * y2;
     xyyy += q * xy * y2;
     yyyy += q * y2 * y2;
   }
-  FourthMoment& operator+=(const FourthMoment& o) {
+  FourthMomentOf& operator+=(const FourthMomentOf& o) {
     xxxx += o.xxxx;
     xxxy += o.xxxy;
     xxyy += o.xxyy;
@@ -60,8 +63,9 @@ struct FourthMoment {
     return *this;
   }
   /// Isotropic second moment C = tr(M) / 2 = (T_xxxx + 2 T_xxyy + T_yyyy) / 2.
-  double isotropic() const { return 0.5 * (xxxx + 2.0 * xxyy + yyyy); }
+  T isotropic() const { return T(0.5) * (xxxx + T(2.0) * xxyy + yyyy); }
 };
+using FourthMoment = FourthMomentOf<double>;
 
 /// The fourth moments of many particles, one array per component, so that a term can
 /// place each column wherever memory is free (continuity: in arrays of the particle set
@@ -116,12 +120,16 @@ inline NormTensor normalisation_tensor(const FourthMoment& t) {
 
 /// The scalar normalisation (s_i + s_j) / 2 of the conjugate pair continuity /
 /// pressure gradient, s = tr(A) / 2, given the sums S = A_i + A_j (1 / C0 on the lattice).
-inline double pair_scalar_normalisation(double sxx, double syy) { return 0.25 * (sxx + syy); }
+template <class T>
+inline T pair_scalar_normalisation(T sxx, T syy) {
+  return T(0.25) * (sxx + syy);
+}
 
 /// phi_ij = e . (A_i + A_j)/2 . e for the pair offset (dx, dy), r2 = dx^2 + dy^2, given the
 /// sums S = A_i + A_j of the two tensors' components.
-inline double pair_normalisation(double sxx, double sxy, double syy, double dx, double dy, double r2) {
-  return 0.5 * (sxx * dx * dx + 2.0 * sxy * dx * dy + syy * dy * dy) / r2;
+template <class T>
+inline T pair_normalisation(T sxx, T sxy, T syy, T dx, T dy, T r2) {
+  return T(0.5) * (sxx * dx * dx + T(2.0) * sxy * dx * dy + syy * dy * dy) / r2;
 }
 
 /// F_ij = W'(r)/r of pair (i, j) as normalised for the pressure gradient / continuity

@@ -11,16 +11,21 @@ namespace dmhs {
 /// (2 sum_j V_j (u_i - u_j) F approximates the Laplacian of u; F < 0 makes it dissipative).
 /// The per-particle factors p/rho^2, 2 mu / rho_i and V_j are computed once per particle
 /// and step by the callers, so that a pair costs no division.
-struct PairMomentum {
-  double ax, ay;
+template <class T>
+struct PairMomentumOf {
+  T ax, ay;
 };
+using PairMomentum = PairMomentumOf<double>;
 
 /// Fp and Fv are F as normalised for the pressure gradient and for the Laplacian
-/// (sph/moment_tensor.hpp; both F without normalisation).
-inline PairMomentum pair_momentum(double Fp, double Fv, double dx, double dy, double p_rho2_i, double p_rho2_j,
-                                  double mj, double two_mu_over_rho_i, double Vj, double dux, double duy) {
-  const double fp = -mj * (p_rho2_i + p_rho2_j) * Fp;
-  const double fv = two_mu_over_rho_i * Vj * Fv;
+/// (sph/moment_tensor.hpp; both F without normalisation). T is double, or eight
+/// doubles (core/simd_d8.hpp) in the window sweeps: the same operations in the same
+/// order either way.
+template <class T>
+inline PairMomentumOf<T> pair_momentum(T Fp, T Fv, T dx, T dy, T p_rho2_i, T p_rho2_j, T mj, T two_mu_over_rho_i, T Vj,
+                                       T dux, T duy) {
+  const T fp = -mj * (p_rho2_i + p_rho2_j) * Fp;
+  const T fv = two_mu_over_rho_i * Vj * Fv;
   return {fp * dx + fv * dux, fp * dy + fv * duy};
 }
 

@@ -16,6 +16,7 @@
 // in the copy's ax, ay (membrane/leaflet_coupling.hpp sums m_w a_w onto the beads).
 #include "neighbors/pair_visitor.hpp"
 #include "neighbors/strip_sweep.hpp"
+#include "neighbors/window_sweep.hpp"
 #include "sph/moment_tensor.hpp"
 #include "sph/pair_momentum.hpp"
 #include "sph/terms.hpp"
@@ -41,16 +42,10 @@ class SphFluid final : public PhysicsTerm {
   std::string name() const override { return Transport ? "sph_fluid_transport" : "sph_fluid"; }
 
   void apply(ParticleSet& ps, const StepContext& ctx) override {
-    const double rc2 = k_.rc * k_.rc;
     const std::size_t n = ps.size();
-    const double* ux = ps.ux.data();
-    const double* uy = ps.uy.data();
     const double* rho = ps.rho.data();
     const double* p = ps.p.data();
     const double* m = ps.m.data();
-    const double* Axx = ps.norm_xx.data();
-    const double* Axy = ps.norm_xy.data();
-    const double* Ayy = ps.norm_yy.data();
     // p / rho^2, V = m / rho and 2 mu / rho of every particle, once per step instead of
     // once per pair.
     // P lives in drho, dead during the force stage (the density stage sets it again
@@ -65,8 +60,6 @@ class SphFluid final : public PhysicsTerm {
       V[i] = m[i] / rho[i];
       visc[i] = 2.0 * mu_ / rho[i];
     }
-    double* ax = ps.ax.data();
-    double* ay = ps.ay.data();
     double* bx = ps.bx.data();
     double* by = ps.by.data();
     if constexpr (Transport) {
@@ -74,33 +67,54 @@ class SphFluid final : public PhysicsTerm {
       for (std::size_t i = 0; i < n; ++i) bx[i] = by[i] = 0.0;
     }
     const NeighborList& nl = ctx.neighbors;
-    // One half sweep (neighbors/strip_sweep.hpp): each fluid-fluid pair once, its
-    // pair term from both sides, pair_momentum(i <- j) onto i and pair_momentum(j <- i)
-    // (the same operator with r_ji = -r_ij, u_ji = -u_ij and the other particle's
-    // factors) onto j; the transport sum's pair term is antisymmetric. Walls from the
-    // fluid side only.
+    if (nl.has_windows()) window_sweep(ps, nl, P, V, visc);
+    else rows_sweep(ps, nl, P, V, visc);
+    if constexpr (Transport) {
+      // b_i = -(p_b / m_i) sum_j (V_i^2 + V_j^2) F_ij r_ij, the sum complete now.
+      const double pb = pb_ * ctx.transport_scale;
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i)
+        if (ps.phase[i] == Phase::fluid) {
+          bx[i] = pb / m[i] * bx[i];
+          by[i] = pb / m[i] * by[i];
+        }
+    }
+    if (moving_leaflets_) leaflet_copy_forces(ps, nl, P, V, visc);
+  }
+
+  FluidPairs fluid_pairs() const override { return FluidPairs::windows; }
+
+ private:
+  // One half sweep of the rows (neighbors/strip_sweep.hpp): each fluid-fluid pair
+  // once, its pair term from both sides, pair_momentum(i <- j) onto i and
+  // pair_momentum(j <- i) (the same operator with r_ji = -r_ij, u_ji = -u_ij and the
+  // other particle's factors) onto j; the transport sum's pair term is antisymmetric.
+  // Walls from the fluid side only.
+  void rows_sweep(ParticleSet& ps, const NeighborList& nl, const double* P, const double* V, const double* visc) const {
+    if (!nl.fluid_pairs_in_rows()) fluid_rows_misuse("sph_fluid");
+    const double rc2 = k_.rc * k_.rc;
+    const double* ux = ps.ux.data();
+    const double* uy = ps.uy.data();
+    const double* m = ps.m.data();
+    const double* Axx = ps.norm_xx.data();
+    const double* Axy = ps.norm_xy.data();
+    const double* Ayy = ps.norm_yy.data();
+    double* ax = ps.ax.data();
+    double* ay = ps.ay.data();
+    double* bx = ps.bx.data();
+    double* by = ps.by.data();
     sweep_strips(nl, [&](std::uint32_t i) {
       if (ps.phase[i] != Phase::fluid) return;
       const double uxi = ux[i], uyi = uy[i], mi = m[i], Vi = V[i];
       const double p_rho2_i = P[i], visc_i = visc[i], Vi2 = Vi * Vi;
       double axi = 0, ayi = 0, bxi = 0, byi = 0;
-      // F0 = F(r_ij) of the pair; with Transport it also adds the pair's transport term
-      // to b_i and returns its weight wF (j gets +wF r_ij), else 0.
-      auto kernel_and_transport = [&](std::uint32_t j, double dx, double dy, double r2, double& F0) {
-        F0 = k_.F(std::sqrt(r2));
-        if constexpr (Transport) {
-          const double wF = (Vi2 + V[j] * V[j]) * F0;  // (V_i^2 + V_j^2) grad_i W_ij = wF r_ij
-          bxi -= wF * dx;
-          byi -= wF * dy;
-          return wF;
-        }
-        return 0.0;
-      };
       for_each_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
                           [&](std::uint32_t j, double dx, double dy, double r2) {
-                            double F0;
-                            const double wF = kernel_and_transport(j, dx, dy, r2, F0);
+                            const double F0 = k_.F(std::sqrt(r2));
                             if constexpr (Transport) {
+                              const double wF = (Vi2 + V[j] * V[j]) * F0;  // (V_i^2 + V_j^2) grad_i W_ij = wF r_ij
+                              bxi -= wF * dx;
+                              byi -= wF * dy;
                               bx[j] += wF * dx;
                               by[j] += wF * dy;
                             }
@@ -114,17 +128,7 @@ class SphFluid final : public PhysicsTerm {
                             ax[j] += b.ax;
                             ay[j] += b.ay;
                           });
-      for_each_in_segment(ps, nl, i, nl.ahead_end(i), nl.wall_end(i), rc2,
-                          [&](std::uint32_t j, double dx, double dy, double r2) {
-                            double F0;
-                            kernel_and_transport(j, dx, dy, r2, F0);
-                            NormalisedPair F{F0, F0};
-                            if constexpr (Normalize) F = normalised_pair(F0, Axx, Axy, Ayy, i, j, dx, dy, r2);
-                            const auto a = pair_momentum(F.Fp, F.Fv, dx, dy, p_rho2_i, P[j], m[j], visc_i, V[j], uxi - ux[j],
-                                                         uyi - uy[j]);
-                            axi += a.ax;
-                            ayi += a.ay;
-                          });
+      add_wall_pairs(ps, nl, i, P, V, visc, axi, ayi, bxi, byi);
       ax[i] += axi;
       ay[i] += ayi;
       if constexpr (Transport) {
@@ -132,23 +136,108 @@ class SphFluid final : public PhysicsTerm {
         by[i] += byi;
       }
     });
-    if constexpr (Transport) {
-      // b_i = -(p_b / m_i) sum_j (V_i^2 + V_j^2) F_ij r_ij, the sum complete now.
-      const double pb = pb_ * ctx.transport_scale;
-#pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i)
-        if (ps.phase[i] == Phase::fluid) {
-          bx[i] = pb / m[i] * bx[i];
-          by[i] = pb / m[i] * by[i];
+  }
+
+  // The same pair terms through the fluid windows (neighbors/window_sweep.hpp), eight
+  // candidates at a time: the lanes' sums for particle i, the j sides written back
+  // lane by lane; walls from the rows' wall segment, as there.
+  void window_sweep(ParticleSet& ps, const NeighborList& nl, const double* P, const double* V,
+                    const double* visc) const {
+    using simd::D8;
+    using simd::Mask8;
+    const double rc2 = k_.rc * k_.rc;
+    const double* ux = ps.ux.data();
+    const double* uy = ps.uy.data();
+    const double* m = ps.m.data();
+    const double* Axx = ps.norm_xx.data();
+    const double* Axy = ps.norm_xy.data();
+    const double* Ayy = ps.norm_yy.data();
+    double* ax = ps.ax.data();
+    double* ay = ps.ay.data();
+    double* bx = ps.bx.data();
+    double* by = ps.by.data();
+    sweep_strips(nl, [&](std::uint32_t i) {
+      if (ps.phase[i] != Phase::fluid) return;
+      const D8 ux_i(ux[i]), uy_i(uy[i]), m_i(m[i]), V_i(V[i]), P_i(P[i]), visc_i(visc[i]), V2_i(V[i] * V[i]);
+      const D8 Axx_i(Axx[i]), Axy_i(Axy[i]), Ayy_i(Ayy[i]);
+      D8 axi, ayi, bxi, byi;
+      for_each_window_octet(ps, nl, i, rc2, [&](std::uint32_t j, Mask8 in, D8 dx, D8 dy, D8 r2) {
+        const D8 F0 = simd::keep(in, k_.F_of(simd::sqrt(r2)));
+        const D8 V_j = simd::load(in, V + j);
+        if constexpr (Transport) {
+          const D8 wF = (V2_i + V_j * V_j) * F0;
+          bxi = bxi - wF * dx;
+          byi = byi - wF * dy;
+          simd::add_to(in, bx + j, wF * dx);
+          simd::add_to(in, by + j, wF * dy);
         }
-    }
-    if (!moving_leaflets_) return;
+        D8 Fp = F0, Fv = F0;
+        if constexpr (Normalize) {
+          const D8 sxx = Axx_i + simd::load(in, Axx + j), syy = Ayy_i + simd::load(in, Ayy + j);
+          Fp = F0 * pair_scalar_normalisation(sxx, syy);
+          // (r2 of the lanes outside the pairs can be anything, zero included)
+          Fv = F0 * pair_normalisation(sxx, Axy_i + simd::load(in, Axy + j), syy, dx, dy, simd::select(in, r2, D8(1.0)));
+        }
+        const D8 dux = ux_i - simd::load(in, ux + j), duy = uy_i - simd::load(in, uy + j);
+        const D8 P_j = simd::load(in, P + j), m_j = simd::load(in, m + j), visc_j = simd::load(in, visc + j);
+        const auto a = pair_momentum(Fp, Fv, dx, dy, P_i, P_j, m_j, visc_i, V_j, dux, duy);
+        const auto b = pair_momentum(Fp, Fv, -dx, -dy, P_j, P_i, m_i, visc_j, V_i, -dux, -duy);
+        axi = axi + a.ax;
+        ayi = ayi + a.ay;
+        simd::add_to(in, ax + j, b.ax);
+        simd::add_to(in, ay + j, b.ay);
+      });
+      double ax_i = simd::sum(axi), ay_i = simd::sum(ayi), bx_i = simd::sum(bxi), by_i = simd::sum(byi);
+      add_wall_pairs(ps, nl, i, P, V, visc, ax_i, ay_i, bx_i, by_i);
+      ax[i] += ax_i;
+      ay[i] += ay_i;
+      if constexpr (Transport) {
+        bx[i] += bx_i;
+        by[i] += by_i;
+      }
+    });
+  }
+
+  // The wall neighbours of fluid particle i (its row's wall segment), summed into its
+  // a_i (and b_i) from the fluid side only.
+  void add_wall_pairs(const ParticleSet& ps, const NeighborList& nl, std::uint32_t i, const double* P, const double* V,
+                      const double* visc, double& axi, double& ayi, double& bxi, double& byi) const {
+    const double rc2 = k_.rc * k_.rc;
+    const double* ux = ps.ux.data();
+    const double* uy = ps.uy.data();
+    const double* m = ps.m.data();
+    const double Vi2 = V[i] * V[i];
+    for_each_in_segment(ps, nl, i, nl.ahead_end(i), nl.wall_end(i), rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
+      const double F0 = k_.F(std::sqrt(r2));
+      if constexpr (Transport) {
+        const double wF = (Vi2 + V[j] * V[j]) * F0;
+        bxi -= wF * dx;
+        byi -= wF * dy;
+      }
+      NormalisedPair F{F0, F0};
+      if constexpr (Normalize) F = normalised_pair(F0, ps.norm_xx.data(), ps.norm_xy.data(), ps.norm_yy.data(), i, j, dx, dy, r2);
+      const auto a = pair_momentum(F.Fp, F.Fv, dx, dy, P[i], P[j], m[j], visc[i], V[j], ux[i] - ux[j], uy[i] - uy[j]);
+      axi += a.ax;
+      ayi += a.ay;
+    });
+  }
+  // The fluid's force on every leaflet copy (see the header).
+  void leaflet_copy_forces(ParticleSet& ps, const NeighborList& nl, const double* P, const double* V,
+                           const double* visc) const {
+    const double rc2 = k_.rc * k_.rc;
+    const std::size_t n = ps.size();
+    const double* ux = ps.ux.data();
+    const double* uy = ps.uy.data();
+    const double* m = ps.m.data();
+    const double* Axx = ps.norm_xx.data();
+    const double* Axy = ps.norm_xy.data();
+    const double* Ayy = ps.norm_yy.data();
 #pragma omp parallel for schedule(static)
     for (std::size_t w = 0; w < n; ++w) {
       if (ps.phase[w] != Phase::wall || ps.face(w) == 0.0) continue;
       const double p_rho2_w = P[w];
       double fx = 0, fy = 0;
-      for_each_in_support(ps, ctx.neighbors, w, rc2, [&](std::uint32_t f, double dx, double dy, double r2) {
+      for_each_in_support(ps, nl, w, rc2, [&](std::uint32_t f, double dx, double dy, double r2) {
         // The fluid particle's pair term with the copy, as the fluid loop computes it
         // (r_f - r_w = -(dx, dy)).
         const double F0 = k_.F(std::sqrt(r2));
@@ -164,7 +253,6 @@ class SphFluid final : public PhysicsTerm {
     }
   }
 
- private:
   Kernel k_;
   double mu_;
   bool moving_leaflets_;

@@ -65,6 +65,7 @@ class TransportVelocity final : public PhysicsTerm {
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) bx[i] = by[i] = 0.0;
     const NeighborList& nl = ctx.neighbors;
+    if (!nl.fluid_pairs_in_rows()) fluid_rows_misuse("transport_velocity");
     sweep_strips(nl, [&](std::uint32_t i) {
       if (ps.phase[i] != Phase::fluid) return;
       const double Vi2 = V2[i];

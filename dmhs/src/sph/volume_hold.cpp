@@ -22,6 +22,7 @@ class VolumeHold final : public PhysicsTerm {
  public:
   explicit VolumeHold(double rho0) : rho0_(rho0) {}
   std::string name() const override { return "volume_hold"; }
+  FluidPairs fluid_pairs() const override { return FluidPairs::none; }
   void apply(ParticleSet& ps, const StepContext&) override {
     const std::size_t n = ps.size();
     const Phase* phase = ps.phase.data();

@@ -1,0 +1,256 @@
+// The fluid windows of the neighbour list (neighbors/neighbor_list.hpp, FLUID WINDOWS)
+// and the window sweeps of the plain pair terms (neighbors/window_sweep.hpp): on an
+// irregular channel set the windows must hold exactly the pairs the rows list, and the
+// continuity and momentum sums through them must equal the rows' sums up to the
+// order of the additions (a few units of round-off relative to the largest sum).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+#include <utility>
+
+#include "integrator/simulation.hpp"
+#include "neighbors/window_sweep.hpp"
+#include "physics/physics_term.hpp"
+#include "scene/scene_reader.hpp"
+
+using namespace dmhs;
+
+namespace {
+
+// The plain physics of issue 8's benchmark (Lucy kernel, no normalisation, no density
+// diffusion), with or without the transport velocity (continuity then sees the drift
+// velocity v + dt/2 b).
+ResolvedScene plain_scene(double length, bool transport) {
+  return resolve(read_scene_file(std::string(DMHS_SCENES) + "/poiseuille.toml",
+                                 {"numerics.kernel=\"lucy\"", "numerics.gradient_normalization=false",
+                                  "numerics.density_diffusion=0.0",
+                                  std::string("numerics.transport_velocity=") + (transport ? "1.0" : "0.0"),
+                                  "geometry.length=" + std::to_string(length)}));
+}
+
+// The numerics dmhs derives (Wendland C2, tensor-normalised operators, density
+// diffusion in the sweep), with the transport velocity on as at cell Reynolds numbers
+// above 1.
+ResolvedScene derived_scene(double length) {
+  return resolve(read_scene_file(std::string(DMHS_SCENES) + "/poiseuille.toml",
+                                 {"numerics.transport_velocity=1.0", "geometry.length=" + std::to_string(length)}));
+}
+
+NeighborList list_for(const ResolvedScene& rs, const ParticleSet& ps) {
+  double ymax = 0;
+  for (double y : ps.y) ymax = std::max(ymax, std::abs(y));
+  ymax += rs.derived.dx + rs.derived.support;
+  return NeighborList(rs.derived.length, -ymax, ymax, rs.derived.support, rs.derived.skin);
+}
+
+// The channel's particles moved off their lattice by up to 0.3 dx, with random
+// velocities, drifts, densities and pressures (seeded).
+ParticleSet disordered(const ResolvedScene& rs) {
+  const Simulation sim(rs, [](double) { return 0.0; });
+  ParticleSet ps = sim.particles();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double dx = rs.derived.dx, L = rs.derived.length, Z = rs.scene.channel.half_width;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.phase[i] != Phase::fluid) continue;
+    ps.x[i] = std::fmod(ps.x[i] + 0.3 * dx * u(rng) + L, L);
+    ps.y[i] = std::clamp(ps.y[i] + 0.3 * dx * u(rng), -Z + 0.2 * dx, Z - 0.2 * dx);
+    ps.vx[i] = 1e-5 * u(rng);
+    ps.vy[i] = 1e-5 * u(rng);
+    ps.ux[i] = 1e-5 * u(rng);
+    ps.uy[i] = 1e-5 * u(rng);
+    ps.bx[i] = 1e-3 * u(rng);
+    ps.by[i] = 1e-3 * u(rng);
+    ps.rho[i] = rs.scene.fluid.density * (1.0 + 0.01 * u(rng));
+    ps.p[i] = 10.0 * u(rng);
+  }
+  return ps;
+}
+
+double largest(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m = std::max(m, std::abs(x));
+  return m;
+}
+
+// The term's sums on the same set through each list.
+void expect_same_sums(const ResolvedScene& rs, const std::string& term, const ParticleSet& ps, const NeighborList& a,
+                      const NeighborList& b) {
+  ParticleSet pa = ps, pb = ps;
+  for (ParticleSet* q : {&pa, &pb})
+    for (std::size_t i = 0; i < q->size(); ++i) q->drho[i] = q->ax[i] = q->ay[i] = 0.0;
+  builtin_terms().create(term, rs)->apply(pa, StepContext{0, rs.derived.dt, 0, 0, a});
+  builtin_terms().create(term, rs)->apply(pb, StepContext{0, rs.derived.dt, 0, 0, b});
+  using Field = std::vector<double> ParticleSet::*;
+  const std::pair<const char*, Field> fields[] = {{"drho", &ParticleSet::drho},       {"ax", &ParticleSet::ax},
+                                                  {"ay", &ParticleSet::ay},           {"bx", &ParticleSet::bx},
+                                                  {"by", &ParticleSet::by},           {"norm_xx", &ParticleSet::norm_xx},
+                                                  {"norm_xy", &ParticleSet::norm_xy}, {"norm_yy", &ParticleSet::norm_yy}};
+  for (const auto& [name, field] : fields) {
+    const std::vector<double>& fa = pa.*field;
+    const std::vector<double>& fb = pb.*field;
+    const double scale = largest(fb);
+    double worst = 0;
+    for (std::size_t i = 0; i < fa.size(); ++i)
+      if (ps.phase[i] == Phase::fluid) worst = std::max(worst, std::abs(fa[i] - fb[i]));
+    // Sums of ~20 terms in another order: a few ulps of the largest sum (the tensor A
+    // is solved from such sums).
+    EXPECT_LE(worst, 1e-13 * scale) << term << ": " << name;
+  }
+}
+
+}  // namespace
+
+TEST(FluidWindows, HoldTheRowsPairsAndGiveTheirSums) {
+  int parities = 0;  // odd and even numbers of cell columns (the last strip is two columns wide when odd)
+  for (double length : {5.0e-4, 5.5e-4}) {
+    const ResolvedScene rs = plain_scene(length, false), derived = derived_scene(length);
+    ASSERT_EQ(derived.derived.diffusion_stages, 1);
+    ASSERT_GT(derived.derived.density_diffusion, 0.0);
+    ParticleSet ps = disordered(rs);
+    NeighborList windows = list_for(rs, ps), rows = list_for(rs, ps);
+    windows.set_fluid_windows(true, true);
+    ps.permute(windows.cell_order(ps));  // by column, and by y within each
+    windows.build(ps);
+    rows.build(ps);
+    ASSERT_TRUE(windows.has_windows());
+    ASSERT_FALSE(windows.fluid_pairs_in_rows());
+    ASSERT_FALSE(rows.has_windows());
+    ASSERT_GE(rows.strips(), 4);
+    parities |= 1 << (windows.grid().ncx % 2);
+    // The same pairs: (i, j) with i the handler, inside the support.
+    const double rc2 = rs.derived.support * rs.derived.support;
+    std::set<std::pair<std::uint32_t, std::uint32_t>> in_windows, in_rows;
+    std::size_t wall_entries = 0;
+    for (std::uint32_t i = 0; i < ps.size(); ++i) {
+      if (ps.phase[i] != Phase::fluid) continue;
+      for_each_handled_fluid(ps, windows, i, rc2, [&](std::uint32_t j, double, double, double) { in_windows.insert({i, j}); });
+      for_each_handled_fluid(ps, rows, i, rc2, [&](std::uint32_t j, double, double, double) { in_rows.insert({i, j}); });
+      // The windows-only rows keep the walls, entry for entry.
+      EXPECT_EQ(windows.ahead_end(i), windows.begin(i));
+      ASSERT_EQ(windows.wall_end(i) - windows.ahead_end(i), rows.wall_end(i) - rows.ahead_end(i));
+      for (std::uint32_t k = 0; k < windows.wall_end(i) - windows.ahead_end(i); ++k)
+        EXPECT_EQ(windows.neighbor(i, windows.ahead_end(i) + k), rows.neighbor(i, rows.ahead_end(i) + k));
+      wall_entries += windows.wall_end(i) - windows.ahead_end(i);
+    }
+    EXPECT_GT(in_rows.size(), 9 * ps.count(Phase::fluid));  // ~10 handled pairs per particle at 2.6 dx
+    EXPECT_EQ(in_windows, in_rows);
+    EXPECT_GT(wall_entries, 0u);
+    expect_same_sums(rs, "continuity", ps, windows, rows);
+    expect_same_sums(rs, "sph_fluid", ps, windows, rows);
+    // The derived numerics' terms on the same set and lists (normalisation tensors
+    // from a first continuity sweep, so that the momentum pairs are weighted by them).
+    ParticleSet normalised = ps;
+    builtin_terms().create("continuity", derived)->apply(normalised, StepContext{0, derived.derived.dt, 0, 0, rows});
+    for (std::size_t i = 0; i < ps.size(); ++i) ps.norm_xx[i] = normalised.norm_xx[i], ps.norm_xy[i] = normalised.norm_xy[i],
+                                                ps.norm_yy[i] = normalised.norm_yy[i];
+    expect_same_sums(derived, "continuity", ps, windows, rows);
+    expect_same_sums(derived, "sph_fluid_transport", ps, windows, rows);
+  }
+  EXPECT_EQ(parities, 3) << "both parities of the column count";
+}
+
+TEST(FluidWindows, WindowsBesideRows) {
+  // A list with both (a term that reads the rows beside those that sweep the windows):
+  // the plain terms with the transport velocity (continuity's w = v + dt/2 b, the fused
+  // momentum term) give the same sums through the windows.
+  const ResolvedScene rs = plain_scene(5.0e-4, true);
+  ParticleSet ps = disordered(rs);
+  NeighborList both = list_for(rs, ps), rows = list_for(rs, ps);
+  both.set_fluid_windows(true, false);
+  ps.permute(both.cell_order(ps));
+  both.build(ps);
+  rows.build(ps);
+  ASSERT_TRUE(both.has_windows());
+  ASSERT_TRUE(both.fluid_pairs_in_rows());
+  expect_same_sums(rs, "continuity", ps, both, rows);
+  expect_same_sums(rs, "sph_fluid_transport", ps, both, rows);
+}
+
+TEST(FluidWindows, TheSimulationMakesThemForTheTermsThatSweepThem) {
+  auto lists = [](const ResolvedScene& rs) {
+    const Simulation sim(rs, [](double) { return 0.0; });
+    return std::pair(sim.neighbors().has_windows(), sim.neighbors().fluid_pairs_in_rows());
+  };
+  auto load = [](const std::string& file, const std::vector<std::string>& sets = {}) {
+    return resolve(read_scene_file(std::string(DMHS_SCENES) + "/" + file, sets));
+  };
+  // Continuity and momentum through the windows, the rows without fluid pairs: the
+  // plain physics, with the transport velocity too, and the derived numerics.
+  EXPECT_EQ(lists(plain_scene(5.0e-4, false)), std::pair(true, false));
+  EXPECT_EQ(lists(plain_scene(5.0e-4, true)), std::pair(true, false));
+  EXPECT_EQ(lists(derived_scene(5.0e-4)), std::pair(true, false));
+  // The diffusion in Runge-Kutta-Legendre stages (Womersley flow) keeps continuity on
+  // the rows: both.
+  const ResolvedScene womersley = load("womersley.toml");
+  ASSERT_GT(womersley.derived.diffusion_stages, 1);
+  EXPECT_EQ(lists(womersley), std::pair(true, true));
+  // Summation density reads whole rows: both.
+  EXPECT_EQ(lists(load("poiseuille.toml", {"numerics.density=\"summation\""})), std::pair(true, true));
+  // Switched off: rows only.
+  EXPECT_EQ(lists(load("poiseuille.toml", {"numerics.fluid_windows=false"})), std::pair(false, true));
+  // Flexible leaflets cut fluid pairs across their centre lines: rows only.
+  const ResolvedScene valve = resolve(read_scene_file(std::string(DMHS_TEST_SCENES) + "/valve_mass_spring.toml"));
+  EXPECT_EQ(lists(valve), std::pair(false, true));
+}
+
+class WholeRun : public ::testing::TestWithParam<bool> {};
+
+TEST_P(WholeRun, ThroughTheWindowsFollowsTheRowsRun) {
+  // Issue 8's benchmark channel, 4 Z long, from the developed profile, with its plain
+  // physics or the derived numerics (normalised operators, density diffusion, transport
+  // velocity at its cell Reynolds number 1.5): 300 steps of shear flow, the rows 36
+  // spacings past each other, so that the list and its windows are rebuilt and reused
+  // many times. Through the windows and through the rows the run must stay the same up
+  // to round-off: the velocities within 1e-9 of u_max (the order of the sums differs;
+  // nothing else).
+  const bool plain = GetParam();
+  auto toml = [plain](bool windows) {
+    return std::string("[fluid]\ndensity = 1056.0\nviscosity = 0.0035\n"
+                       "[geometry]\nhalf_width = 0.0125\nlength = 0.05\n"
+                       "[forcing]\ntype = \"constant\"\nacceleration = 4.24e-4\n"
+                       "[resolution]\nparticles_across = 50\n[numerics]\nsound_speed = 0.1\n") +
+           (plain ? "kernel = \"lucy\"\ngradient_normalization = false\ndensity_diffusion = 0.0\ntransport_velocity = 0.0\n"
+                  : "") +
+           "fluid_windows = " + (windows ? "true" : "false") +
+           "\n[initial]\nvelocity = \"developed\"\n[run]\nend_time = 2.0\n";
+  };
+  const ResolvedScene with = resolve(read_scene_string(toml(true))), without = resolve(read_scene_string(toml(false)));
+  ASSERT_EQ(with.derived.transport_factor > 0, !plain);
+  auto u = [](double y) { return 0.01 * (1 - y * y / (0.0125 * 0.0125)); };
+  Simulation a(with, u), b(without, u);
+  ASSERT_TRUE(a.neighbors().has_windows());
+  ASSERT_FALSE(b.neighbors().has_windows());
+  for (int s = 0; s < 300; ++s) {
+    a.step(with.derived.dt);
+    b.step(without.derived.dt);
+  }
+  EXPECT_GT(a.neighbors().builds(), 10);
+  EXPECT_EQ(a.neighbors().builds(), b.neighbors().builds());
+  // The two sets are sorted differently (the windows' also by y within a column):
+  // particles are matched by their identity.
+  const ParticleSet &pa = a.particles(), &pb = b.particles();
+  ASSERT_EQ(pa.size(), pb.size());
+  std::vector<std::uint32_t> ia(pa.size()), ib(pb.size());
+  for (std::uint32_t i = 0; i < pa.size(); ++i) {
+    ia[static_cast<std::size_t>(pa.id[i])] = i;
+    ib[static_cast<std::size_t>(pb.id[i])] = i;
+  }
+  double worst_u = 0, worst_x = 0, worst_rho = 0;
+  for (std::size_t k = 0; k < ia.size(); ++k) {
+    const std::uint32_t i = ia[k], j = ib[k];
+    worst_x = std::max({worst_x, std::abs(pa.x[i] - pb.x[j]), std::abs(pa.y[i] - pb.y[j])});
+    worst_u = std::max({worst_u, std::abs(pa.vx[i] - pb.vx[j]), std::abs(pa.vy[i] - pb.vy[j])});
+    worst_rho = std::max(worst_rho, std::abs(pa.rho[i] - pb.rho[j]));
+  }
+  // (Measured: at most 1.2e-16 m, 6.8e-16 m/s and 9.5e-12 kg/m^3 after 31-34 builds.)
+  EXPECT_LE(worst_x, 1e-9 * with.derived.dx);
+  EXPECT_LE(worst_u, 1e-9 * 0.01);
+  EXPECT_LE(worst_rho, 1e-12 * 1056.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(FluidWindows, WholeRun, ::testing::Values(true, false),
+                         [](const ::testing::TestParamInfo<bool>& p) { return p.param ? "PlainPhysics" : "DerivedNumerics"; });
