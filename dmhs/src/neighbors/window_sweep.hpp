@@ -17,33 +17,53 @@
 
 namespace dmhs {
 
-/// body(j, in, dx, dy, r2) for each octet [j, j + 8) of fluid particle i's windows
-/// that holds a pair (in: its lanes; lanes past a window's end are never in).
-template <class Body>
-inline void for_each_window_octet(const ParticleSet& ps, const NeighborList& nl, std::uint32_t i, double rc2,
-                                  Body&& body) {
-  using namespace simd;
-  const double* x = ps.x.data();
-  const double* y = ps.y.data();
-  const auto* phase = reinterpret_cast<const std::uint8_t*>(ps.phase.data());
-  constexpr auto fluid = static_cast<std::uint8_t>(Phase::fluid);
-  const double length = nl.length();
-  const D8 xi(x[i]), yi(y[i]), L(length), half_L(0.5 * length), minus_half_L(-0.5 * length), support2(rc2);
-  auto run = [&](std::uint32_t j0, std::uint32_t j1) {
-    for (std::uint32_t j = j0; j < j1; j += 8) {
-      const Mask8 lanes = first_lanes(j1 - j);
-      D8 dx = xi - load(lanes, x + j);
-      dx = sub_where(greater(dx, half_L), dx, L);
-      dx = add_where(less(dx, minus_half_L), dx, L);
-      const D8 dy = yi - load(lanes, y + j);
-      const D8 r2 = dx * dx + dy * dy;
-      const Mask8 in = static_cast<Mask8>(bytes_equal(lanes, phase + j, fluid) & less(r2, support2));
-      if (in) body(j, in, dx, dy, r2);
-    }
-  };
-  run(i + 1, nl.window_same_end(i));
-  run(nl.window_next_begin(i), nl.window_next_end(i));
-}
+/// The two windows of fluid particle i and the geometry of their octets, for a pair
+/// term's own loop (written out in the term, so that its sums stay in registers):
+///   const WindowOctets win(ps, nl, i, rc2);
+///   for (int w = 0; w < 2; ++w)
+///     for (std::uint32_t j = win.first(w); j < win.last(w); j += 8) {
+///       simd::Mask8 in; simd::D8 dx, dy, r2;
+///       if (!win.octet(j, win.last(w), in, dx, dy, r2)) continue;  // no pair here
+///       ...
+///     }
+class WindowOctets {
+ public:
+  WindowOctets(const ParticleSet& ps, const NeighborList& nl, std::uint32_t i, double rc2)
+      : x_(ps.x.data()),
+        y_(ps.y.data()),
+        phase_(reinterpret_cast<const std::uint8_t*>(ps.phase.data())),
+        xi_(ps.x[i]),
+        yi_(ps.y[i]),
+        L_(nl.length()),
+        half_L_(0.5 * nl.length()),
+        minus_half_L_(-0.5 * nl.length()),
+        support2_(rc2),
+        first_{i + 1, nl.window_next_begin(i)},
+        last_{nl.window_same_end(i), nl.window_next_end(i)} {}
+  std::uint32_t first(int w) const { return first_[w]; }
+  std::uint32_t last(int w) const { return last_[w]; }
+  /// The octet [j, j + 8) of a window that ends at `last`: (dx, dy) = r_i - r_j
+  /// (periodic minimum image along x), r2 = dx^2 + dy^2, and in = the lanes that are
+  /// fluid particles inside the support (lanes past `last` never are); false if none.
+  bool octet(std::uint32_t j, std::uint32_t last, simd::Mask8& in, simd::D8& dx, simd::D8& dy, simd::D8& r2) const {
+    using namespace simd;
+    const Mask8 lanes = first_lanes(last - j);
+    dx = xi_ - load(lanes, x_ + j);
+    dx = sub_where(greater(dx, half_L_), dx, L_);
+    dx = add_where(less(dx, minus_half_L_), dx, L_);
+    dy = yi_ - load(lanes, y_ + j);
+    r2 = dx * dx + dy * dy;
+    in = static_cast<Mask8>(bytes_equal(lanes, phase_ + j, static_cast<std::uint8_t>(Phase::fluid)) & less(r2, support2_));
+    return in != 0;
+  }
+
+ private:
+  const double* x_;
+  const double* y_;
+  const std::uint8_t* phase_;
+  simd::D8 xi_, yi_, L_, half_L_, minus_half_L_, support2_;
+  std::uint32_t first_[2], last_[2];
+};
 
 /// f(j, dx, dy, r2) for every fluid particle j inside the support that fluid particle i
 /// handles: through its windows when the list has them (the rows may then hold no fluid

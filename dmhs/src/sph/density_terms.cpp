@@ -227,40 +227,63 @@ class Continuity final : public PhysicsTerm {
     const D8 two_D(2.0 * diffusivity_);
     sweep_strips(nl, [&](std::uint32_t i) {
       if (ps.phase[i] != Phase::fluid) return;
+      // Local copies of everything the octet loop reads (see sph_fluid.cpp).
+      const Kernel k = k_;
+      const double* const mp = m;
+      const double* const vxp = vx;
+      const double* const vyp = vy;
+      const double* const bxp = bx;
+      const double* const byp = by;
+      const double* const rhop = rho;
+      const double* const Vp = V;
+      const double* const Axxp = Axx;
+      const double* const Ayyp = Ayy;
+      double* const drhop = drho;
+      const FourthMomentColumns Tc = T;
+      const D8 two_Dc = two_D;
       const D8 wx_i(drift_velocity(vx[i], bx[i], half)), wy_i(drift_velocity(vy[i], by[i], half));
       const D8 m_i(m[i]), rho_i(rho[i]), Axx_i(Axx[i]), Ayy_i(Ayy[i]);
       const D8 V_i((Normalize || Diffuse) ? V[i] : 0.0);
       D8 drho8;
       FourthMomentOf<D8> T8;
-      for_each_window_octet(ps, nl, i, rc2, [&](std::uint32_t j, Mask8 in, D8 dx, D8 dy, D8 r2) {
-        const D8 F0 = simd::keep(in, k_.F_of(simd::sqrt(r2)));
-        D8 F = F0;
-        if constexpr (Normalize) F = F0 * pair_scalar_normalisation(Axx_i + simd::load(in, Axx + j), Ayy_i + simd::load(in, Ayy + j));
-        const D8 wx_j = drift_velocity(simd::load(in, vx + j), simd::load(in, bx + j), half);
-        const D8 wy_j = drift_velocity(simd::load(in, vy + j), simd::load(in, by + j), half);
-        const D8 wr = F * ((wx_i - wx_j) * dx + (wy_i - wy_j) * dy);
-        drho8 = drho8 + simd::load(in, m + j) * wr;
-        simd::add_to(in, drho + j, m_i * wr);
-        if constexpr (Normalize || Diffuse) {
-          const D8 V_j = simd::load(in, V + j);
-          if constexpr (Diffuse) {  // density diffusion, D = delta h c0
-            const D8 dr = two_D * (rho_i - simd::load(in, rho + j)) * F;
-            drho8 = drho8 + V_j * dr;
-            simd::add_to(in, drho + j, -(V_i * dr));
+      const WindowOctets win(ps, nl, i, rc2);
+      for (int w = 0; w < 2; ++w)
+        for (std::uint32_t j = win.first(w); j < win.last(w); j += 8) {
+          Mask8 in;
+          D8 dx, dy, r2;
+          if (!win.octet(j, win.last(w), in, dx, dy, r2)) continue;
+          const D8 F0 = simd::keep(in, k.F_of(simd::sqrt(r2)));
+          D8 F = F0;
+          if constexpr (Normalize)
+            F = F0 * pair_scalar_normalisation(Axx_i + simd::load(in, Axxp + j), Ayy_i + simd::load(in, Ayyp + j));
+          D8 wx_j = simd::load(in, vxp + j), wy_j = simd::load(in, vyp + j);
+          if constexpr (Drift) {
+            wx_j = drift_velocity(wx_j, simd::load(in, bxp + j), half);
+            wy_j = drift_velocity(wy_j, simd::load(in, byp + j), half);
           }
-          if constexpr (Normalize) {
-            // (r2 of the lanes outside the pairs can be anything, zero included)
-            const D8 F_r2 = -F0 / simd::select(in, r2, D8(1.0));
-            T8.add_scaled(V_j * F_r2, dx, dy);
-            const D8 q = V_i * F_r2, x2 = dx * dx, y2 = dy * dy, xy = dx * dy;  // FourthMomentColumns::add_scaled
-            simd::add_to(in, T.xxxx + j, q * x2 * x2);
-            simd::add_to(in, T.xxxy + j, q * x2 * xy);
-            simd::add_to(in, T.xxyy + j, q * x2 * y2);
-            simd::add_to(in, T.xyyy + j, q * xy * y2);
-            simd::add_to(in, T.yyyy + j, q * y2 * y2);
+          const D8 wr = F * ((wx_i - wx_j) * dx + (wy_i - wy_j) * dy);
+          drho8 = drho8 + simd::load(in, mp + j) * wr;
+          simd::add_to(in, drhop + j, m_i * wr);
+          if constexpr (Normalize || Diffuse) {
+            const D8 V_j = simd::load(in, Vp + j);
+            if constexpr (Diffuse) {  // density diffusion, D = delta h c0
+              const D8 dr = two_Dc * (rho_i - simd::load(in, rhop + j)) * F;
+              drho8 = drho8 + V_j * dr;
+              simd::add_to(in, drhop + j, -(V_i * dr));
+            }
+            if constexpr (Normalize) {
+              // (r2 of the lanes outside the pairs can be anything, zero included)
+              const D8 F_r2 = -F0 / simd::select(in, r2, D8(1.0));
+              T8.add_scaled(V_j * F_r2, dx, dy);
+              const D8 q = V_i * F_r2, x2 = dx * dx, y2 = dy * dy, xy = dx * dy;  // FourthMomentColumns::add_scaled
+              simd::add_to(in, Tc.xxxx + j, q * x2 * x2);
+              simd::add_to(in, Tc.xxxy + j, q * x2 * xy);
+              simd::add_to(in, Tc.xxyy + j, q * x2 * y2);
+              simd::add_to(in, Tc.xyyy + j, q * xy * y2);
+              simd::add_to(in, Tc.yyyy + j, q * y2 * y2);
+            }
           }
         }
-      });
       double drho_i = simd::sum(drho8);
       FourthMoment T_i;
       if constexpr (Normalize)

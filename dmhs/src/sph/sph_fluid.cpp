@@ -158,35 +158,57 @@ class SphFluid final : public PhysicsTerm {
     double* by = ps.by.data();
     sweep_strips(nl, [&](std::uint32_t i) {
       if (ps.phase[i] != Phase::fluid) return;
+      // Local copies of everything the octet loop reads (the kernel, the arrays): the
+      // j-side stores could otherwise alias what the closure holds, and every octet
+      // would load them again.
+      const Kernel k = k_;
+      const double* const uxp = ux;
+      const double* const uyp = uy;
+      const double* const mp = m;
+      const double* const Pp = P;
+      const double* const Vp = V;
+      const double* const viscp = visc;
+      const double* const Axxp = Axx;
+      const double* const Axyp = Axy;
+      const double* const Ayyp = Ayy;
+      double* const axp = ax;
+      double* const ayp = ay;
+      double* const bxp = bx;
+      double* const byp = by;
       const D8 ux_i(ux[i]), uy_i(uy[i]), m_i(m[i]), V_i(V[i]), P_i(P[i]), visc_i(visc[i]), V2_i(V[i] * V[i]);
       const D8 Axx_i(Axx[i]), Axy_i(Axy[i]), Ayy_i(Ayy[i]);
       D8 axi, ayi, bxi, byi;
-      for_each_window_octet(ps, nl, i, rc2, [&](std::uint32_t j, Mask8 in, D8 dx, D8 dy, D8 r2) {
-        const D8 F0 = simd::keep(in, k_.F_of(simd::sqrt(r2)));
-        const D8 V_j = simd::load(in, V + j);
-        if constexpr (Transport) {
-          const D8 wF = (V2_i + V_j * V_j) * F0;
-          bxi = bxi - wF * dx;
-          byi = byi - wF * dy;
-          simd::add_to(in, bx + j, wF * dx);
-          simd::add_to(in, by + j, wF * dy);
+      const WindowOctets win(ps, nl, i, rc2);
+      for (int w = 0; w < 2; ++w)
+        for (std::uint32_t j = win.first(w); j < win.last(w); j += 8) {
+          Mask8 in;
+          D8 dx, dy, r2;
+          if (!win.octet(j, win.last(w), in, dx, dy, r2)) continue;
+          const D8 F0 = simd::keep(in, k.F_of(simd::sqrt(r2)));
+          const D8 V_j = simd::load(in, Vp + j);
+          if constexpr (Transport) {
+            const D8 wF = (V2_i + V_j * V_j) * F0;
+            bxi = bxi - wF * dx;
+            byi = byi - wF * dy;
+            simd::add_to(in, bxp + j, wF * dx);
+            simd::add_to(in, byp + j, wF * dy);
+          }
+          D8 Fp = F0, Fv = F0;
+          if constexpr (Normalize) {
+            const D8 sxx = Axx_i + simd::load(in, Axxp + j), syy = Ayy_i + simd::load(in, Ayyp + j);
+            Fp = F0 * pair_scalar_normalisation(sxx, syy);
+            // (r2 of the lanes outside the pairs can be anything, zero included)
+            Fv = F0 * pair_normalisation(sxx, Axy_i + simd::load(in, Axyp + j), syy, dx, dy, simd::select(in, r2, D8(1.0)));
+          }
+          const D8 dux = ux_i - simd::load(in, uxp + j), duy = uy_i - simd::load(in, uyp + j);
+          const D8 P_j = simd::load(in, Pp + j), m_j = simd::load(in, mp + j), visc_j = simd::load(in, viscp + j);
+          const auto a = pair_momentum(Fp, Fv, dx, dy, P_i, P_j, m_j, visc_i, V_j, dux, duy);
+          const auto b = pair_momentum(Fp, Fv, -dx, -dy, P_j, P_i, m_i, visc_j, V_i, -dux, -duy);
+          axi = axi + a.ax;
+          ayi = ayi + a.ay;
+          simd::add_to(in, axp + j, b.ax);
+          simd::add_to(in, ayp + j, b.ay);
         }
-        D8 Fp = F0, Fv = F0;
-        if constexpr (Normalize) {
-          const D8 sxx = Axx_i + simd::load(in, Axx + j), syy = Ayy_i + simd::load(in, Ayy + j);
-          Fp = F0 * pair_scalar_normalisation(sxx, syy);
-          // (r2 of the lanes outside the pairs can be anything, zero included)
-          Fv = F0 * pair_normalisation(sxx, Axy_i + simd::load(in, Axy + j), syy, dx, dy, simd::select(in, r2, D8(1.0)));
-        }
-        const D8 dux = ux_i - simd::load(in, ux + j), duy = uy_i - simd::load(in, uy + j);
-        const D8 P_j = simd::load(in, P + j), m_j = simd::load(in, m + j), visc_j = simd::load(in, visc + j);
-        const auto a = pair_momentum(Fp, Fv, dx, dy, P_i, P_j, m_j, visc_i, V_j, dux, duy);
-        const auto b = pair_momentum(Fp, Fv, -dx, -dy, P_j, P_i, m_i, visc_j, V_i, -dux, -duy);
-        axi = axi + a.ax;
-        ayi = ayi + a.ay;
-        simd::add_to(in, ax + j, b.ax);
-        simd::add_to(in, ay + j, b.ay);
-      });
       double ax_i = simd::sum(axi), ay_i = simd::sum(ayi), bx_i = simd::sum(bxi), by_i = simd::sum(byi);
       add_wall_pairs(ps, nl, i, P, V, visc, ax_i, ay_i, bx_i, by_i);
       ax[i] += ax_i;
