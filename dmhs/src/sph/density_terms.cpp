@@ -215,34 +215,24 @@ class Continuity final : public PhysicsTerm {
     using simd::D8;
     using simd::Mask8;
     const double rc2 = k_.rc * k_.rc, half = 0.5 * dt;
-    const double* Axx = ps.norm_xx.data();
-    const double* Ayy = ps.norm_yy.data();
-    const double* m = ps.m.data();
-    const double* rho = ps.rho.data();
-    const double* vx = ps.vx.data();
-    const double* vy = ps.vy.data();
-    const double* bx = ps.bx.data();
-    const double* by = ps.by.data();
-    double* drho = ps.drho.data();
-    const D8 two_D(2.0 * diffusivity_);
     sweep_strips(nl, [&](std::uint32_t i) {
       if (ps.phase[i] != Phase::fluid) return;
       // Local copies of everything the octet loop reads (see sph_fluid.cpp).
       const Kernel k = k_;
-      const double* const mp = m;
-      const double* const vxp = vx;
-      const double* const vyp = vy;
-      const double* const bxp = bx;
-      const double* const byp = by;
-      const double* const rhop = rho;
+      const double* const mp = ps.m.data();
+      const double* const vxp = ps.vx.data();
+      const double* const vyp = ps.vy.data();
+      const double* const bxp = ps.bx.data();
+      const double* const byp = ps.by.data();
+      const double* const rhop = ps.rho.data();
       const double* const Vp = V;
-      const double* const Axxp = Axx;
-      const double* const Ayyp = Ayy;
-      double* const drhop = drho;
+      const double* const Axxp = ps.norm_xx.data();
+      const double* const Ayyp = ps.norm_yy.data();
+      double* const drhop = ps.drho.data();
       const FourthMomentColumns Tc = T;
-      const D8 two_Dc = two_D;
-      const D8 wx_i(drift_velocity(vx[i], bx[i], half)), wy_i(drift_velocity(vy[i], by[i], half));
-      const D8 m_i(m[i]), rho_i(rho[i]), Axx_i(Axx[i]), Ayy_i(Ayy[i]);
+      const D8 two_Dc(2.0 * diffusivity_);
+      const D8 wx_i(drift_velocity(vxp[i], bxp[i], half)), wy_i(drift_velocity(vyp[i], byp[i], half));
+      const D8 m_i(mp[i]), rho_i(rhop[i]), Axx_i(Axxp[i]), Ayy_i(Ayyp[i]);
       const D8 V_i((Normalize || Diffuse) ? V[i] : 0.0);
       D8 drho8;
       FourthMomentOf<D8> T8;
@@ -289,7 +279,7 @@ class Continuity final : public PhysicsTerm {
       if constexpr (Normalize)
         T_i = {simd::sum(T8.xxxx), simd::sum(T8.xxxy), simd::sum(T8.xxyy), simd::sum(T8.xyyy), simd::sum(T8.yyyy)};
       add_wall_pairs(ps, nl, i, dt, V, drho_i, T_i);
-      drho[i] += drho_i;
+      drhop[i] += drho_i;
       if constexpr (Normalize) T.add(i, T_i);
     });
   }

@@ -146,37 +146,27 @@ class SphFluid final : public PhysicsTerm {
     using simd::D8;
     using simd::Mask8;
     const double rc2 = k_.rc * k_.rc;
-    const double* ux = ps.ux.data();
-    const double* uy = ps.uy.data();
-    const double* m = ps.m.data();
-    const double* Axx = ps.norm_xx.data();
-    const double* Axy = ps.norm_xy.data();
-    const double* Ayy = ps.norm_yy.data();
-    double* ax = ps.ax.data();
-    double* ay = ps.ay.data();
-    double* bx = ps.bx.data();
-    double* by = ps.by.data();
     sweep_strips(nl, [&](std::uint32_t i) {
       if (ps.phase[i] != Phase::fluid) return;
       // Local copies of everything the octet loop reads (the kernel, the arrays): the
       // j-side stores could otherwise alias what the closure holds, and every octet
       // would load them again.
       const Kernel k = k_;
-      const double* const uxp = ux;
-      const double* const uyp = uy;
-      const double* const mp = m;
+      const double* const uxp = ps.ux.data();
+      const double* const uyp = ps.uy.data();
+      const double* const mp = ps.m.data();
       const double* const Pp = P;
       const double* const Vp = V;
       const double* const viscp = visc;
-      const double* const Axxp = Axx;
-      const double* const Axyp = Axy;
-      const double* const Ayyp = Ayy;
-      double* const axp = ax;
-      double* const ayp = ay;
-      double* const bxp = bx;
-      double* const byp = by;
-      const D8 ux_i(ux[i]), uy_i(uy[i]), m_i(m[i]), V_i(V[i]), P_i(P[i]), visc_i(visc[i]), V2_i(V[i] * V[i]);
-      const D8 Axx_i(Axx[i]), Axy_i(Axy[i]), Ayy_i(Ayy[i]);
+      const double* const Axxp = ps.norm_xx.data();
+      const double* const Axyp = ps.norm_xy.data();
+      const double* const Ayyp = ps.norm_yy.data();
+      double* const axp = ps.ax.data();
+      double* const ayp = ps.ay.data();
+      double* const bxp = ps.bx.data();
+      double* const byp = ps.by.data();
+      const D8 ux_i(uxp[i]), uy_i(uyp[i]), m_i(mp[i]), V_i(V[i]), P_i(P[i]), visc_i(visc[i]), V2_i(V[i] * V[i]);
+      const D8 Axx_i(Axxp[i]), Axy_i(Axyp[i]), Ayy_i(Ayyp[i]);
       D8 axi, ayi, bxi, byi;
       const WindowOctets win(ps, nl, i, rc2);
       for (int w = 0; w < 2; ++w)
@@ -211,11 +201,11 @@ class SphFluid final : public PhysicsTerm {
         }
       double ax_i = simd::sum(axi), ay_i = simd::sum(ayi), bx_i = simd::sum(bxi), by_i = simd::sum(byi);
       add_wall_pairs(ps, nl, i, P, V, visc, ax_i, ay_i, bx_i, by_i);
-      ax[i] += ax_i;
-      ay[i] += ay_i;
+      axp[i] += ax_i;
+      ayp[i] += ay_i;
       if constexpr (Transport) {
-        bx[i] += bx_i;
-        by[i] += by_i;
+        bxp[i] += bx_i;
+        byp[i] += by_i;
       }
     });
   }
