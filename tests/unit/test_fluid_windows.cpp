@@ -121,14 +121,16 @@ TEST(FluidWindows, HoldTheRowsPairsAndGiveTheirSums) {
     ASSERT_FALSE(rows.has_windows());
     ASSERT_GE(rows.strips(), 4);
     parities |= 1 << (windows.grid().ncx % 2);
-    // The same pairs: (i, j) with i the handler, inside the support.
-    const double rc2 = rs.derived.support * rs.derived.support;
+    // The same pairs: (i, j) with i the handler, inside the search radius r_s = r_c +
+    // skin (what the rows list and the windows must hold for the list to stay valid
+    // until the skin runs out), and so inside the support too.
+    const double rs2 = std::pow(rs.derived.support + rs.derived.skin, 2);
     std::set<std::pair<std::uint32_t, std::uint32_t>> in_windows, in_rows;
     std::size_t wall_entries = 0;
     for (std::uint32_t i = 0; i < ps.size(); ++i) {
       if (ps.phase[i] != Phase::fluid) continue;
-      for_each_handled_fluid(ps, windows, i, rc2, [&](std::uint32_t j, double, double, double) { in_windows.insert({i, j}); });
-      for_each_handled_fluid(ps, rows, i, rc2, [&](std::uint32_t j, double, double, double) { in_rows.insert({i, j}); });
+      for_each_handled_fluid(ps, windows, i, rs2, [&](std::uint32_t j, double, double, double) { in_windows.insert({i, j}); });
+      for_each_handled_fluid(ps, rows, i, rs2, [&](std::uint32_t j, double, double, double) { in_rows.insert({i, j}); });
       // The windows-only rows keep the walls, entry for entry.
       EXPECT_EQ(windows.ahead_end(i), windows.begin(i));
       ASSERT_EQ(windows.wall_end(i) - windows.ahead_end(i), rows.wall_end(i) - rows.ahead_end(i));
@@ -136,7 +138,7 @@ TEST(FluidWindows, HoldTheRowsPairsAndGiveTheirSums) {
         EXPECT_EQ(windows.neighbor(i, windows.ahead_end(i) + k), rows.neighbor(i, rows.ahead_end(i) + k));
       wall_entries += windows.wall_end(i) - windows.ahead_end(i);
     }
-    EXPECT_GT(in_rows.size(), 9 * ps.count(Phase::fluid));  // ~10 handled pairs per particle at 2.6 dx
+    EXPECT_GT(in_rows.size(), 12 * ps.count(Phase::fluid));  // ~14 handled pairs per particle within r_s
     EXPECT_EQ(in_windows, in_rows);
     EXPECT_GT(wall_entries, 0u);
     expect_same_sums(rs, "continuity", ps, windows, rows);
