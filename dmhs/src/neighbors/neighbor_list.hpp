@@ -85,7 +85,6 @@ class NeighborList {
     windows_wanted_ = on;
     windows_only_ = on && only;
   }
-  bool fluid_windows_wanted() const { return windows_wanted_; }
   /// The last build made fluid windows (requested, sorted by column and y, more than
   /// one strip, no cutting leaflet).
   bool has_windows() const { return windows_; }

@@ -85,15 +85,9 @@ class Continuity final : public PhysicsTerm {
     const double* bx = ps.bx.data();
     const double* by = ps.by.data();
     const double half = 0.5 * ctx.dt;
-    // Fluid w = v + dt/2 b (see above): the same expression as the integrator's drift.
-    auto wx = [&](std::uint32_t j) {
-      if constexpr (Drift) return vx[j] + half * bx[j];
-      return vx[j];
-    };
-    auto wy = [&](std::uint32_t j) {
-      if constexpr (Drift) return vy[j] + half * by[j];
-      return vy[j];
-    };
+    // Fluid w = v + dt/2 b (see above).
+    auto wx = [&](std::uint32_t j) { return drift_velocity(vx[j], bx[j], half); };
+    auto wy = [&](std::uint32_t j) { return drift_velocity(vy[j], by[j], half); };
     double* drho = ps.drho.data();
     // V_j = m_j / rho_j, once per particle; only the moments and the diffusion use it.
     // Where it lives: four arrays of the set are dead during the density stage (or,

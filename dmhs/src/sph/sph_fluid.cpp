@@ -69,16 +69,7 @@ class SphFluid final : public PhysicsTerm {
     const NeighborList& nl = ctx.neighbors;
     if (nl.has_windows()) window_sweep(ps, nl, P, V, visc);
     else rows_sweep(ps, nl, P, V, visc);
-    if constexpr (Transport) {
-      // b_i = -(p_b / m_i) sum_j (V_i^2 + V_j^2) F_ij r_ij, the sum complete now.
-      const double pb = pb_ * ctx.transport_scale;
-#pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i)
-        if (ps.phase[i] == Phase::fluid) {
-          bx[i] = pb / m[i] * bx[i];
-          by[i] = pb / m[i] * by[i];
-        }
-    }
+    if constexpr (Transport) scale_transport_sums(ps, pb_ * ctx.transport_scale);
     if (moving_leaflets_) leaflet_copy_forces(ps, nl, P, V, visc);
   }
 

@@ -7,6 +7,10 @@
 
 namespace dmhs {
 
+/// The transport-velocity shift from its pair sums: b_i = -(p_b / m_i) sum_j (V_i^2 +
+/// V_j^2) F_ij r_ij, the sums (held in b) complete; p_b [Pa] for this step.
+void scale_transport_sums(ParticleSet& ps, double p_background);
+
 /// The scene's equation of state (rho0, B = rho0 c0^2/gamma, gamma, background pressure).
 TaitEos eos_of(const ResolvedScene& rs);
 

@@ -86,13 +86,7 @@ class TransportVelocity final : public PhysicsTerm {
       bx[i] += bxi;
       by[i] += byi;
     });
-    const double pb = pb_ * ctx.transport_scale;
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-      if (ps.phase[i] == Phase::fluid) {
-        bx[i] = pb / m[i] * bx[i];
-        by[i] = pb / m[i] * by[i];
-      }
+    scale_transport_sums(ps, pb_ * ctx.transport_scale);
   }
 
  private:
@@ -102,6 +96,16 @@ class TransportVelocity final : public PhysicsTerm {
 };
 
 }  // namespace
+
+void scale_transport_sums(ParticleSet& ps, double p_background) {
+  const std::size_t n = ps.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    if (ps.phase[i] == Phase::fluid) {
+      ps.bx[i] = p_background / ps.m[i] * ps.bx[i];
+      ps.by[i] = p_background / ps.m[i] * ps.by[i];
+    }
+}
 
 std::unique_ptr<PhysicsTerm> make_transport_velocity(const ResolvedScene& rs) {
   const double pb = rs.derived.transport_pressure;
