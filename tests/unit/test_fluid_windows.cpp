@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <random>
 #include <set>
 #include <utility>
@@ -76,9 +78,10 @@ double largest(const std::vector<double>& v) {
   return m;
 }
 
-// The term's sums on the same set through each list.
+// The term's sums on the same set through each list. drho_floor: an absolute
+// tolerance of drho beside the relative one (the split diffusion, below).
 void expect_same_sums(const ResolvedScene& rs, const std::string& term, const ParticleSet& ps, const NeighborList& a,
-                      const NeighborList& b) {
+                      const NeighborList& b, double drho_floor = 0.0) {
   ParticleSet pa = ps, pb = ps;
   for (ParticleSet* q : {&pa, &pb})
     for (std::size_t i = 0; i < q->size(); ++i) q->drho[i] = q->ax[i] = q->ay[i] = 0.0;
@@ -98,7 +101,7 @@ void expect_same_sums(const ResolvedScene& rs, const std::string& term, const Pa
       if (ps.phase[i] == Phase::fluid) worst = std::max(worst, std::abs(fa[i] - fb[i]));
     // Sums of ~20 terms in another order: a few ulps of the largest sum (the tensor A
     // is solved from such sums).
-    EXPECT_LE(worst, 1e-13 * scale) << term << ": " << name;
+    EXPECT_LE(worst, 1e-13 * scale + (field == &ParticleSet::drho ? drho_floor : 0.0)) << term << ": " << name;
   }
 }
 
@@ -155,6 +158,100 @@ TEST(FluidWindows, HoldTheRowsPairsAndGiveTheirSums) {
   EXPECT_EQ(parities, 3) << "both parities of the column count";
 }
 
+TEST(FluidWindows, CarryTheDiffusionStages) {
+  // The density diffusion in Runge-Kutta-Legendre stages (the Womersley scene's numerics,
+  // 2 stages): the sweep's pair weights computed again in the stages' sweeps through the
+  // windows instead of kept per row entry. The stages return drho = (Y_s - rho) / tau,
+  // Y_s rounded to the ulps of rho in each stage: beside the sums' relative round-off,
+  // an absolute floor of 4 stages' worth of rho's half-ulp over the step.
+  const ResolvedScene rs = resolve(read_scene_file(std::string(DMHS_SCENES) + "/womersley.toml"));
+  ASSERT_GT(rs.derived.diffusion_stages, 1);
+  ASSERT_GT(rs.derived.density_diffusion, 0.0);
+  ParticleSet ps = disordered(rs);
+  NeighborList windows = list_for(rs, ps), rows = list_for(rs, ps);
+  windows.set_fluid_windows(true, true);
+  ps.permute(windows.cell_order(ps));
+  windows.build(ps);
+  rows.build(ps);
+  ASSERT_TRUE(windows.has_windows());
+  ASSERT_FALSE(rows.has_windows());
+  double rho_max = 0;
+  for (double r : ps.rho) rho_max = std::max(rho_max, r);
+  const double floor = 4.0 * rs.derived.diffusion_stages * 0.5 * std::numeric_limits<double>::epsilon() * rho_max / rs.derived.dt;
+  expect_same_sums(rs, "continuity", ps, windows, rows, floor);
+  // The same with the normalisation tensors of a first sweep (the stages' weights carry them).
+  ParticleSet normalised = ps;
+  builtin_terms().create("continuity", rs)->apply(normalised, StepContext{0, rs.derived.dt, 0, 0, rows});
+  ps.norm_xx = normalised.norm_xx;
+  ps.norm_xy = normalised.norm_xy;
+  ps.norm_yy = normalised.norm_yy;
+  expect_same_sums(rs, "continuity", ps, windows, rows, floor);
+}
+
+namespace {
+// The coarse flexible valve of the ctests (25 across): its leaflets cut fluid pairs.
+ResolvedScene coarse_valve(bool windows) {
+  return resolve(read_scene_file(std::string(DMHS_TEST_SCENES) + "/valve_mass_spring.toml",
+                                 {"resolution.particles_across=25", "valve.leaflet_thickness=0.002", std::string("numerics.fluid_windows=") + (windows ? "true" : "false")}));
+}
+// Unordered fluid pairs {id, id} within r2 through a list's handled pairs.
+std::set<std::pair<long long, long long>> pairs_by_id(const ParticleSet& ps, const NeighborList& nl, double r2) {
+  std::set<std::pair<long long, long long>> out;
+  for (std::uint32_t i = 0; i < ps.size(); ++i) {
+    if (ps.phase[i] != Phase::fluid) continue;
+    for_each_handled_fluid(ps, nl, i, r2, [&](std::uint32_t j, double, double, double) {
+      const long long a = ps.id[i], b = ps.id[j];
+      EXPECT_TRUE(out.insert({std::min(a, b), std::max(a, b)}).second) << "a pair twice";
+    });
+  }
+  return out;
+}
+}  // namespace
+
+TEST(FluidWindows, NextToACuttingLeafletTheRowsHoldThePairs) {
+  // The flexible valve: the particles with a pair across a leaflet's centre line keep
+  // their pairs in the rows (NeighborList CUT PAIRS), the others sweep their windows.
+  // Together they must hold exactly the pairs of a list without windows, cut pairs left
+  // out, and give its sums.
+  const ResolvedScene rs = coarse_valve(true);
+  const Simulation sim(rs, [](double) { return 0.0; });
+  const NeighborList& windows = sim.neighbors();
+  ASSERT_TRUE(windows.has_windows());
+  ASSERT_FALSE(windows.fluid_pairs_in_rows());
+  const ParticleSet& ps = sim.particles();
+  double ymax = rs.scene.channel.half_width;
+  for (double y : ps.y) ymax = std::max(ymax, std::abs(y));
+  ymax += rs.derived.dx + rs.derived.support;
+  NeighborList rows(rs.derived.length, -ymax, ymax, rs.derived.support, rs.derived.skin, windows.leaflets());
+  std::vector<LeafletFrame> not_cutting = windows.leaflets();
+  for (LeafletFrame& f : not_cutting) f.cut_through = false;
+  NeighborList uncut(rs.derived.length, -ymax, ymax, rs.derived.support, rs.derived.skin, not_cutting);
+  rows.build(ps);
+  uncut.build(ps);
+  ASSERT_FALSE(rows.has_windows());
+  const double rs2 = std::pow(rs.derived.support + rs.derived.skin, 2);
+  const auto in_windows = pairs_by_id(ps, windows, rs2), in_rows = pairs_by_id(ps, rows, rs2), all = pairs_by_id(ps, uncut, rs2);
+  EXPECT_LT(in_rows.size(), all.size()) << "the leaflets cut pairs";
+  EXPECT_EQ(in_windows, in_rows);
+  // Only a thin band next to the leaflets is in the rows, with empty windows.
+  std::size_t in_band = 0;
+  for (std::uint32_t i = 0; i < ps.size(); ++i) {
+    if (ps.phase[i] != Phase::fluid || windows.window_row_end(i) == windows.begin(i)) continue;
+    ++in_band;
+    EXPECT_EQ(windows.window_same_end(i), i + 1);
+    EXPECT_EQ(windows.window_next_begin(i), windows.window_next_end(i));
+  }
+  EXPECT_GT(in_band, 0u);
+  EXPECT_LT(in_band, ps.count(Phase::fluid) / 5);
+  // The sums (the split diffusion's floor as above).
+  ASSERT_GT(rs.derived.diffusion_stages, 1);
+  double rho_max = 0;
+  for (double r : ps.rho) rho_max = std::max(rho_max, r);
+  const double floor = 4.0 * rs.derived.diffusion_stages * 0.5 * std::numeric_limits<double>::epsilon() * rho_max / rs.derived.dt;
+  expect_same_sums(rs, "continuity", ps, windows, rows, floor);
+  expect_same_sums(rs, "sph_fluid", ps, windows, rows);
+}
+
 TEST(FluidWindows, WindowsBesideRows) {
   // A list with both (a term that reads the rows beside those that sweep the windows):
   // the plain terms with the transport velocity (continuity's w = v + dt/2 b, the fused
@@ -185,18 +282,22 @@ TEST(FluidWindows, TheSimulationMakesThemForTheTermsThatSweepThem) {
   EXPECT_EQ(lists(plain_scene(5.0e-4, false)), std::pair(true, false));
   EXPECT_EQ(lists(plain_scene(5.0e-4, true)), std::pair(true, false));
   EXPECT_EQ(lists(derived_scene(5.0e-4)), std::pair(true, false));
-  // The diffusion in Runge-Kutta-Legendre stages (Womersley flow) keeps continuity on
-  // the rows: both.
+  // The diffusion in Runge-Kutta-Legendre stages (Womersley flow) too.
   const ResolvedScene womersley = load("womersley.toml");
   ASSERT_GT(womersley.derived.diffusion_stages, 1);
-  EXPECT_EQ(lists(womersley), std::pair(true, true));
+  EXPECT_EQ(lists(womersley), std::pair(true, false));
   // Summation density reads whole rows: both.
   EXPECT_EQ(lists(load("poiseuille.toml", {"numerics.density=\"summation\""})), std::pair(true, true));
   // Switched off: rows only.
   EXPECT_EQ(lists(load("poiseuille.toml", {"numerics.fluid_windows=false"})), std::pair(false, true));
-  // Flexible leaflets cut fluid pairs across their centre lines: rows only.
-  const ResolvedScene valve = resolve(read_scene_file(std::string(DMHS_TEST_SCENES) + "/valve_mass_spring.toml"));
-  EXPECT_EQ(lists(valve), std::pair(false, true));
+  // Leaflets cut fluid pairs across their centre lines, flexible and rigid ones: the
+  // windows, the cut particles' pairs in the rows (fluid_pairs_in_rows() is false: no
+  // consumer may read the rows alone).
+  EXPECT_EQ(lists(coarse_valve(true)), std::pair(true, false));
+  EXPECT_EQ(lists(load("valve_fixed_0.2.toml", {"resolution.particles_across=25", "valve.leaflet_thickness=0.002"})), std::pair(true, false));
+  // ... unless a term reads the rows: rows only.
+  EXPECT_EQ(lists(load("valve_fixed_0.2.toml", {"resolution.particles_across=25", "valve.leaflet_thickness=0.002", "numerics.density=\"summation\""})),
+            std::pair(false, true));
 }
 
 class WholeRun : public ::testing::TestWithParam<bool> {};
@@ -256,3 +357,42 @@ TEST_P(WholeRun, ThroughTheWindowsFollowsTheRowsRun) {
 
 INSTANTIATE_TEST_SUITE_P(FluidWindows, WholeRun, ::testing::Values(true, false),
                          [](const ::testing::TestParamInfo<bool>& p) { return p.param ? "PlainPhysics" : "DerivedNumerics"; });
+
+TEST(FluidWindows, ValveRunThroughTheWindowsFollowsTheRowsRun) {
+  // The coarse flexible valve from rest, 300 steps (the flux-controlled inflow starting,
+  // the leaflets moving, their frames and the cut particles changing at every build):
+  // through the windows (the cut particles' pairs in the rows) and through the rows
+  // alone the run must stay the same up to round-off, as the channel's above.
+  const ResolvedScene with = coarse_valve(true), without = coarse_valve(false);
+  auto rest = [](double) { return 0.0; };
+  Simulation a(with, rest), b(without, rest);
+  ASSERT_TRUE(a.neighbors().has_windows());
+  ASSERT_FALSE(b.neighbors().has_windows());
+  for (int s = 0; s < 300; ++s) {
+    a.step(with.derived.dt);
+    b.step(without.derived.dt);
+  }
+  EXPECT_GT(a.neighbors().builds(), 3);
+  EXPECT_EQ(a.neighbors().builds(), b.neighbors().builds());
+  const ParticleSet &pa = a.particles(), &pb = b.particles();
+  ASSERT_EQ(pa.size(), pb.size());
+  std::vector<std::uint32_t> ia(pa.size()), ib(pb.size());
+  for (std::uint32_t i = 0; i < pa.size(); ++i) {
+    ia[static_cast<std::size_t>(pa.id[i])] = i;
+    ib[static_cast<std::size_t>(pb.id[i])] = i;
+  }
+  double worst_u = 0, worst_x = 0, worst_rho = 0, u_max = 0;
+  for (std::size_t k = 0; k < ia.size(); ++k) {
+    const std::uint32_t i = ia[k], j = ib[k];
+    worst_x = std::max({worst_x, std::abs(pa.x[i] - pb.x[j]), std::abs(pa.y[i] - pb.y[j])});
+    worst_u = std::max({worst_u, std::abs(pa.vx[i] - pb.vx[j]), std::abs(pa.vy[i] - pb.vy[j])});
+    if (pa.phase[i] == Phase::fluid) worst_rho = std::max(worst_rho, std::abs(pa.rho[i] - pb.rho[j]));
+    u_max = std::max(u_max, std::hypot(pb.vx[j], pb.vy[j]));
+  }
+  std::printf("valve through windows vs rows after %lld builds: positions %.2e m, velocities %.2e m/s (of %.3g), "
+              "densities %.2e kg/m^3\n", a.neighbors().builds(), worst_x, worst_u, u_max, worst_rho);
+  EXPECT_GT(u_max, 1e-3);  // the flow has started
+  EXPECT_LE(worst_x, 1e-9 * with.derived.dx);
+  EXPECT_LE(worst_u, 1e-9 * u_max);
+  EXPECT_LE(worst_rho, 1e-12 * 1056.0);
+}

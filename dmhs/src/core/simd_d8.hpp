@@ -81,7 +81,9 @@ inline Mask8 bytes_equal(Mask8 m, const std::uint8_t* p, std::uint8_t b) {
 }
 /// ((l0 + l4) + (l2 + l6)) + ((l1 + l5) + (l3 + l7))
 inline double sum(D8 a) {
-  const __m256d h = _mm256_add_pd(_mm512_castpd512_pd256(a.v), _mm512_extractf64x4_pd(a.v, 1));  // l + l+4
+  // (The zero-masked extracts: GCC 12 warns of the plain ones' undefined pass-through
+  // operand where the sum is inlined into some loops.)
+  const __m256d h = _mm256_add_pd(_mm512_maskz_extractf64x4_pd(0xF, a.v, 0), _mm512_maskz_extractf64x4_pd(0xF, a.v, 1));  // l + l+4
   const __m128d q = _mm_add_pd(_mm256_castpd256_pd128(h), _mm256_extractf128_pd(h, 1));           // (0+4)+(2+6), (1+5)+(3+7)
   return _mm_cvtsd_f64(_mm_add_sd(q, _mm_unpackhi_pd(q, q)));
 }

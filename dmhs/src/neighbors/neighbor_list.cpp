@@ -129,11 +129,16 @@ void NeighborList::build(const ParticleSet& ps) {
       widest = std::max(widest, cols >= 3 ? column(cx - 1) + column(cx) + column(cx + 1) : n);
     compact_ = sorted_ && std::min(widest, n / 2 + 1) <= 32767;
   }
-  windows_ = windows_wanted_ && sorted_ && strips_ > 1 && !cut_through_ && build_windows(ps);
+  // With a leaflet cutting fluid pairs the windows are made only for consumers that all
+  // sweep them: the particles with a cut pair then keep their handled pairs in the rows
+  // (CUT PAIRS in the header), which no rows-only consumer could tell apart.
+  windows_ = windows_wanted_ && sorted_ && strips_ > 1 && (!cut_through_ || windows_only_) && build_windows(ps);
   if (!windows_) std::vector<std::uint32_t>().swap(windows_of_);
   // With windows for every consumer of the fluid pairs, the fluid rows keep only their walls.
   const bool fluid_in_rows = !(windows_ && windows_only_);
   fluid_in_rows_ = fluid_in_rows;
+  // ... and the handled fluid pairs of the particles with a cut pair.
+  const bool cut_rows = windows_ && cut_through_;
   const double r2max = search_radius_ * search_radius_;
   const double L = grid_.length, halfL = 0.5 * L;
   const int ncx = grid_.ncx, ncy = grid_.ncy;
@@ -162,7 +167,8 @@ void NeighborList::build(const ParticleSet& ps) {
   // index range in i's strip (the set sorted by cell), or one in a strip other than
   // i's and the next (about half of the 3x3 block; the rows come out the same, entry
   // for entry).
-  auto visit = [&](std::size_t i, auto&& f) {
+  // cut is set when a fluid pair of i's was cut (fluid i only).
+  auto visit = [&](std::size_t i, auto&& f, bool& cut) {
     const int cxi = grid_.cx(ps.x[i]), cyi = grid_.cy(ps.y[i]);
     const bool wall_i = ps.phase[i] == Phase::wall;
     const bool half_row = !wall_i && !full_rows_;
@@ -178,7 +184,7 @@ void NeighborList::build(const ParticleSet& ps) {
         const std::uint32_t c = static_cast<std::uint32_t>(cxj * ncy + cyj);
         const int sj = std::min(cxj, S - 1);
         if (half_row && !cell_has_wall_[c]) {
-          if (!fluid_in_rows) continue;
+          if (!fluid_in_rows && !cut_rows) continue;
           if (sj == si ? sorted_ && cell_start_[c + 1] <= i + 1 : sj != (si + 1) % S) continue;
         }
         for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
@@ -197,7 +203,10 @@ void NeighborList::build(const ParticleSet& ps) {
             if (face_j != 0.0 && !sees_leaflet_copy(leaflets_, face_j, ps.x[i], ps.y[i], L)) continue;
           }
           // Fluid on the two sides of a thin flexible leaflet do not see each other.
-          if (cut_through_ && !wall_i && ps.phase[j] == Phase::fluid && cut_by_leaflet(ps.x[i], ps.y[i], dx, dy)) continue;
+          if (cut_through_ && !wall_i && ps.phase[j] == Phase::fluid && cut_by_leaflet(ps.x[i], ps.y[i], dx, dy)) {
+            cut = true;
+            continue;
+          }
           f(j, sj);
         }
       }
@@ -242,13 +251,20 @@ void NeighborList::build(const ParticleSet& ps) {
       for (std::size_t i = a; i < b; ++i) {
         const bool fluid_i = ps.phase[i] == Phase::fluid;
         const int si = strip(i);
-        visit(i, [&](std::uint32_t j, int sj) {
-          if (!fluid_i || full_rows_ || ps.phase[j] != Phase::fluid || (fluid_in_rows && handles(i, si, j, sj))) ++c;
-        });
+        bool cut = false;
+        std::size_t handled = 0;
+        visit(
+            i,
+            [&](std::uint32_t j, int sj) {
+              if (!fluid_i || full_rows_ || ps.phase[j] != Phase::fluid) ++c;
+              else if (handles(i, si, j, sj)) ++handled;
+            },
+            cut);
+        if (fluid_in_rows || (cut_rows && cut)) c += handled;
       }
       block_size_[t] = c;
     }
-    std::vector<std::uint32_t> walls, behind;
+    std::vector<std::uint32_t> walls, behind, ahead;
     for (;;) {
 #pragma omp barrier
 #pragma omp single
@@ -294,14 +310,25 @@ void NeighborList::build(const ParticleSet& ps) {
         if (ps.phase[i] == Phase::fluid) {
           walls.clear();
           behind.clear();
+          ahead.clear();
           const int si = strip(i);
-          visit(i, [&](std::uint32_t j, int sj) {
-            if (ps.phase[j] != Phase::fluid) walls.push_back(j);
-            else if (handles(i, si, j, sj)) {
-              if (fluid_in_rows) put(j);
-            }
-            else if (full_rows_) behind.push_back(j);
-          });
+          bool cut = false;
+          visit(
+              i,
+              [&](std::uint32_t j, int sj) {
+                if (ps.phase[j] != Phase::fluid) walls.push_back(j);
+                else if (handles(i, si, j, sj)) {
+                  if (fluid_in_rows) put(j);
+                  else if (cut_rows) ahead.push_back(j);
+                } else if (full_rows_) behind.push_back(j);
+              },
+              cut);
+          if (cut_rows && cut) {
+            // i had a cut pair: its handled pairs in the row, its windows empty.
+            for (const std::uint32_t j : ahead) put(j);
+            windows_of_[3 * i] = static_cast<std::uint32_t>(i + 1);
+            windows_of_[3 * i + 1] = windows_of_[3 * i + 2] = 0;
+          }
           if (pos - before > kMaxSegment || walls.size() > kMaxSegment) {
 #pragma omp atomic write
             row_too_long = true;
@@ -311,7 +338,8 @@ void NeighborList::build(const ParticleSet& ps) {
           for (const std::uint32_t j : walls) put(j);
           for (const std::uint32_t j : behind) put(j);
         } else {
-          visit(i, [&](std::uint32_t j, int) { put(j); });
+          bool cut = false;
+          visit(i, [&](std::uint32_t j, int) { put(j); }, cut);
           ahead_len_[i] = wall_len_[i] = 0;
         }
         offsets_[i + 1] = static_cast<std::uint32_t>(pos - before);

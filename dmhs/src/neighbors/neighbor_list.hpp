@@ -45,8 +45,19 @@
 // windows also hold wall particles and particles outside the support, which the sweeps
 // mask. They match the strips (the handler of a pair is the lower index within a strip,
 // else the left strip's particle) for strips of one column and the last strip of two.
-// Windows are made only for a set sorted this way, with more than one strip and no
-// leaflet cutting fluid pairs (has_windows()); otherwise the terms use the rows.
+// Windows are made only for a set sorted this way, with more than one strip
+// (has_windows()); otherwise the terms use the rows.
+// CUT PAIRS: a leaflet frame with cut_through removes the fluid pairs across its
+// centre line, which the windows, being index ranges, cannot leave out. A list whose
+// frames cut makes windows only when every consumer of the fluid pairs sweeps them
+// (set_fluid_windows(true, true)); then a fluid particle with a cut pair among its
+// candidates (within r_s, at the build) gets empty windows and keeps the pairs it
+// handles, cut ones left out, in its row's first segment [begin, ahead_end) as without
+// windows -- only the particles within r_s of a centre line, a thin band. A window
+// sweep therefore always adds the first row segment too (empty for every other
+// particle, whose rows hold no fluid pairs). A pair that was not within r_s at the build
+// is not within r_c before the next one, so the windows of the other particles hold no
+// cut pair that a sweep would take.
 //
 // Entries in 2 bytes (COMPACT, the usual case): in a set sorted by cell a neighbour j
 // of i lies in i's cell column or the next one either side, so j - i, reduced modulo
@@ -86,12 +97,17 @@ class NeighborList {
     windows_only_ = on && only;
   }
   /// The last build made fluid windows (requested, sorted by column and y, more than
-  /// one strip, no cutting leaflet).
+  /// one strip; with a cutting leaflet, for every consumer only: CUT PAIRS above).
   bool has_windows() const { return windows_; }
   /// Fluid particle i's windows (has_windows()): [i + 1, same_end) in its own column,
   /// [next_begin, next_end) in the next.
   /// The fluid rows hold their fluid pairs (false only with windows for every consumer).
   bool fluid_pairs_in_rows() const { return fluid_in_rows_; }
+  /// With windows: the end of the fluid pairs a window sweep adds from i's row,
+  /// [begin(i), window_row_end(i)) -- the pairs of a particle next to a cutting leaflet
+  /// (CUT PAIRS above) on rows without other fluid pairs, none on rows that hold every
+  /// pair beside the windows.
+  std::uint32_t window_row_end(std::size_t i) const { return fluid_in_rows_ ? begin(i) : ahead_end(i); }
   std::uint32_t window_same_end(std::size_t i) const { return windows_of_[3 * i]; }
   std::uint32_t window_next_begin(std::size_t i) const { return windows_of_[3 * i + 1]; }
   std::uint32_t window_next_end(std::size_t i) const { return windows_of_[3 * i + 2]; }

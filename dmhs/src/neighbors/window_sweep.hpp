@@ -18,7 +18,8 @@
 namespace dmhs {
 
 /// The two windows of fluid particle i and the geometry of their octets, for a pair
-/// term's own loop (written out in the term, so that its sums stay in registers):
+/// term's own loop (written out in the term, so that its sums stay in registers; the
+/// term adds the pairs of i's first row segment too, NeighborList CUT PAIRS):
 ///   const WindowOctets win(ps, nl, i, rc2);
 ///   for (int w = 0; w < 2; ++w)
 ///     for (std::uint32_t j = win.first(w); j < win.last(w); j += 8) {
@@ -26,9 +27,11 @@ namespace dmhs {
 ///       if (!win.octet(j, win.last(w), in, dx, dy, r2)) continue;  // no pair here
 ///       ...
 ///     }
+// (Both members always inlined: out of line, in a loop whose body is short -- the
+// diffusion stages' -- the call costs as much as the octet's arithmetic.)
 class WindowOctets {
  public:
-  WindowOctets(const ParticleSet& ps, const NeighborList& nl, std::uint32_t i, double rc2)
+  [[gnu::always_inline]] WindowOctets(const ParticleSet& ps, const NeighborList& nl, std::uint32_t i, double rc2)
       : x_(ps.x.data()),
         y_(ps.y.data()),
         phase_(reinterpret_cast<const std::uint8_t*>(ps.phase.data())),
@@ -45,7 +48,7 @@ class WindowOctets {
   /// The octet [j, j + 8) of a window that ends at `last`: (dx, dy) = r_i - r_j
   /// (periodic minimum image along x), r2 = dx^2 + dy^2, and in = the lanes that are
   /// fluid particles inside the support (lanes past `last` never are); false if none.
-  bool octet(std::uint32_t j, std::uint32_t last, simd::Mask8& in, simd::D8& dx, simd::D8& dy, simd::D8& r2) const {
+  [[gnu::always_inline]] bool octet(std::uint32_t j, std::uint32_t last, simd::Mask8& in, simd::D8& dx, simd::D8& dy, simd::D8& r2) const {
     using namespace simd;
     const Mask8 lanes = first_lanes(last - j);
     dx = xi_ - load(lanes, x_ + j);
@@ -66,15 +69,17 @@ class WindowOctets {
 };
 
 /// f(j, dx, dy, r2) for every fluid particle j inside the support that fluid particle i
-/// handles: through its windows when the list has them (the rows may then hold no fluid
-/// pairs), else through the first segment of its row. One scalar loop, for the
-/// consumers outside the hot terms (outputs, counts).
+/// handles: through its windows when the list has them, and through the first segment of
+/// its row (all of them without windows; with windows, the pairs of a particle next to a
+/// cutting leaflet, NeighborList CUT PAIRS). One scalar loop, for the consumers outside
+/// the hot terms (outputs, counts).
 template <class F>
 inline void for_each_handled_fluid(const ParticleSet& ps, const NeighborList& nl, std::uint32_t i, double rc2, F&& f) {
   if (!nl.has_windows()) {
     for_each_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2, f);
     return;
   }
+  for_each_in_segment(ps, nl, i, nl.begin(i), nl.window_row_end(i), rc2, f);
   const double L = nl.length(), half_L = 0.5 * L;
   auto run = [&](std::uint32_t j0, std::uint32_t j1) {
     for (std::uint32_t j = j0; j < j1; ++j) {

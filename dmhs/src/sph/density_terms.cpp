@@ -69,26 +69,12 @@ class Continuity final : public PhysicsTerm {
   Continuity(Kernel k, double diffusivity, int stages) : k_(k), diffusivity_(diffusivity), stages_(stages) {}
   std::string name() const override { return "continuity"; }
   Stage stage() const override { return Stage::density; }
-  // The diffusion in Runge-Kutta-Legendre stages keeps the pair weight of every row
-  // entry for its stages' sweeps: that sweep stays on the rows.
-  FluidPairs fluid_pairs() const override { return Diffuse && stages_ > 1 ? FluidPairs::rows : FluidPairs::windows; }
+  FluidPairs fluid_pairs() const override { return FluidPairs::windows; }
   void apply(ParticleSet& ps, const StepContext& ctx) override {
-    const double rc2 = k_.rc * k_.rc;
     const std::size_t n = ps.size();
     const NeighborList& nl = ctx.neighbors;
-    const double* Axx = ps.norm_xx.data();
-    const double* Ayy = ps.norm_yy.data();
     const double* m = ps.m.data();
     const double* rho = ps.rho.data();
-    const double* vx = ps.vx.data();
-    const double* vy = ps.vy.data();
-    const double* bx = ps.bx.data();
-    const double* by = ps.by.data();
-    const double half = 0.5 * ctx.dt;
-    // Fluid w = v + dt/2 b (see above).
-    auto wx = [&](std::uint32_t j) { return drift_velocity(vx[j], bx[j], half); };
-    auto wy = [&](std::uint32_t j) { return drift_velocity(vy[j], by[j], half); };
-    double* drho = ps.drho.data();
     // V_j = m_j / rho_j, once per particle; only the moments and the diffusion use it.
     // Where it lives: four arrays of the set are dead during the density stage (or,
     // norm_xy, not read by it) and hold this term's per-particle sums, so that the stage
@@ -107,13 +93,14 @@ class Continuity final : public PhysicsTerm {
     // instead of recomputing distance, kernel and normalisation (a 1/16 margin over the
     // entries, so that the buffer seldom grows as the list does).
     const bool split = Diffuse && stages_ > 1;
+    const bool windows = nl.has_windows();
     const std::size_t columns = Normalize ? 2 : 0;
     const std::size_t per_particle = columns + (split ? 3 : 0);
-    const std::size_t entries = split ? nl.pairs() : 0;
+    const std::size_t entries = split && !windows ? nl.pairs() : 0;
     double* scratch = nullptr;
     if (per_particle > 0) scratch = ctx.scratch_doubles(own_scratch_, per_particle * n + entries + entries / 16);
     double* Lrho = split ? scratch + columns * n : nullptr;
-    double* pair_F_of_entry = split ? scratch + per_particle * n : nullptr;
+    double* pair_F_of_entry = split && !windows ? scratch + per_particle * n : nullptr;
     if (split) {
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) Lrho[i] = 0.0;
@@ -132,48 +119,18 @@ class Continuity final : public PhysicsTerm {
         if (ps.phase[i] == Phase::fluid) T.zero(i);  // walls keep their A (norm_xy included)
     }
     const Phase* phase = ps.phase.data();
-    const double two_D = 2.0 * diffusivity_;
-    if (nl.has_windows() && !split) {
-      window_sweep(ps, nl, ctx.dt, V, T);
+    if (windows) {
+      if (split) window_sweep<true>(ps, nl, ctx.dt, V, T, Lrho);
+      else window_sweep<false>(ps, nl, ctx.dt, V, T, nullptr);
     } else {
       if (!nl.fluid_pairs_in_rows()) fluid_rows_misuse("continuity");
       sweep_strips(nl, [&](std::uint32_t i) {
         if (phase[i] != Phase::fluid) return;
         double drho_i = 0, Lrho_i = 0;
         FourthMoment T_i;
-        const double wxi = wx(i), wyi = wy(i), rhoi = rho[i], Axxi = Axx[i], Ayyi = Ayy[i], mi = m[i];
-        const double Vi = (Normalize || Diffuse) ? V[i] : 0.0;
-        for_each_entry_in_segment(
-            ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
-            [&](std::uint32_t k, std::uint32_t j, double dx, double dy, double r2) {
-              const double F0 = k_.F(std::sqrt(r2));
-              double F = F0;
-              if constexpr (Normalize) F = F0 * pair_scalar_normalisation(Axxi + Axx[j], Ayyi + Ayy[j]);
-              if (split) pair_F_of_entry[k] = F;
-              const double wr = F * ((wxi - wx(j)) * dx + (wyi - wy(j)) * dy);
-              drho_i += m[j] * wr;
-              drho[j] += mi * wr;
-              if constexpr (Diffuse) {  // density diffusion, D = delta h c0
-                const double dr = two_D * (rhoi - rho[j]) * F;
-                if (split) {
-                  Lrho_i += V[j] * dr;
-                  Lrho[j] -= Vi * dr;
-                } else {
-                  drho_i += V[j] * dr;
-                  drho[j] -= Vi * dr;
-                }
-              }
-              if constexpr (Normalize) {
-                const double F_r2 = -F0 / r2;
-                T_i.add_scaled(V[j] * F_r2, dx, dy);
-                T.add_scaled(j, Vi * F_r2, dx, dy);
-              }
-            },
-            [&](std::uint32_t k) {
-              if (split) pair_F_of_entry[k] = 0.0;
-            });
+        add_row_pairs(ps, nl, i, nl.ahead_end(i), ctx.dt, V, T, Lrho, pair_F_of_entry, drho_i, Lrho_i, T_i);
         add_wall_pairs(ps, nl, i, ctx.dt, V, drho_i, T_i);
-        drho[i] += drho_i;
+        ps.drho[i] += drho_i;
         if (split) Lrho[i] += Lrho_i;
         if constexpr (Normalize) T.add(i, T_i);
       });
@@ -200,12 +157,70 @@ class Continuity final : public PhysicsTerm {
     return v;
   }
 
+  // The fluid pairs of i's row [begin(i), last), each from both sides (the half sweep
+  // above): i's sums into drho_i, Lrho_i (the diffusion, when split) and T_i, j's straight
+  // into its arrays. pair_F_of_entry (the rows' split diffusion) receives every entry's
+  // pair weight F, 0 for an entry in the skin; null: not kept.
+  void add_row_pairs(ParticleSet& ps, const NeighborList& nl, std::uint32_t i, std::uint32_t last, double dt,
+                     const double* V, const FourthMomentColumns& T, double* Lrho, double* pair_F_of_entry,
+                     double& drho_i, double& Lrho_i, FourthMoment& T_i) const {
+    const double rc2 = k_.rc * k_.rc, half = 0.5 * dt;
+    const double* Axx = ps.norm_xx.data();
+    const double* Ayy = ps.norm_yy.data();
+    const double* m = ps.m.data();
+    const double* rho = ps.rho.data();
+    const double* vx = ps.vx.data();
+    const double* vy = ps.vy.data();
+    const double* bx = ps.bx.data();
+    const double* by = ps.by.data();
+    double* drho = ps.drho.data();
+    // Fluid w = v + dt/2 b (see above).
+    auto wx = [&](std::uint32_t j) { return drift_velocity(vx[j], bx[j], half); };
+    auto wy = [&](std::uint32_t j) { return drift_velocity(vy[j], by[j], half); };
+    const bool split = Lrho != nullptr;
+    const double two_D = 2.0 * diffusivity_;
+    const double wxi = wx(i), wyi = wy(i), rhoi = rho[i], Axxi = Axx[i], Ayyi = Ayy[i], mi = m[i];
+    const double Vi = (Normalize || Diffuse) ? V[i] : 0.0;
+    for_each_entry_in_segment(
+        ps, nl, i, nl.begin(i), last, rc2,
+        [&](std::uint32_t k, std::uint32_t j, double dx, double dy, double r2) {
+          const double F0 = k_.F(std::sqrt(r2));
+          double F = F0;
+          if constexpr (Normalize) F = F0 * pair_scalar_normalisation(Axxi + Axx[j], Ayyi + Ayy[j]);
+          if (pair_F_of_entry) pair_F_of_entry[k] = F;
+          const double wr = F * ((wxi - wx(j)) * dx + (wyi - wy(j)) * dy);
+          drho_i += m[j] * wr;
+          drho[j] += mi * wr;
+          if constexpr (Diffuse) {  // density diffusion, D = delta h c0
+            const double dr = two_D * (rhoi - rho[j]) * F;
+            if (split) {
+              Lrho_i += V[j] * dr;
+              Lrho[j] -= Vi * dr;
+            } else {
+              drho_i += V[j] * dr;
+              drho[j] -= Vi * dr;
+            }
+          }
+          if constexpr (Normalize) {
+            const double F_r2 = -F0 / r2;
+            T_i.add_scaled(V[j] * F_r2, dx, dy);
+            T.add_scaled(j, Vi * F_r2, dx, dy);
+          }
+        },
+        [&](std::uint32_t k) {
+          if (pair_F_of_entry) pair_F_of_entry[k] = 0.0;
+        });
+  }
+
   // The fluid pairs through the fluid windows (neighbors/window_sweep.hpp), eight
   // candidates at a time: the same pair terms as the rows' sweep (continuity, the
-  // density diffusion in the sweep, the fourth moment), the lanes' sums for particle i,
-  // the j sides written back lane by lane; walls from the rows' wall segment, as there.
+  // density diffusion, the fourth moment), the lanes' sums for particle i, the j sides
+  // written back lane by lane; the pairs a particle next to a cutting leaflet keeps in
+  // its row and the walls from the rows, as there.
+  // With Split the diffusion goes into Lrho (its Runge-Kutta-Legendre stages follow).
+  template <bool Split>
   void window_sweep(ParticleSet& ps, const NeighborList& nl, double dt, const double* V,
-                    const FourthMomentColumns& T) const {
+                    const FourthMomentColumns& T, double* Lrho) const {
     using simd::D8;
     using simd::Mask8;
     const double rc2 = k_.rc * k_.rc, half = 0.5 * dt;
@@ -223,12 +238,13 @@ class Continuity final : public PhysicsTerm {
       const double* const Axxp = ps.norm_xx.data();
       const double* const Ayyp = ps.norm_yy.data();
       double* const drhop = ps.drho.data();
+      double* const Lrhop = Lrho;
       const FourthMomentColumns Tc = T;
       const D8 two_Dc(2.0 * diffusivity_);
       const D8 wx_i(drift_velocity(vxp[i], bxp[i], half)), wy_i(drift_velocity(vyp[i], byp[i], half));
       const D8 m_i(mp[i]), rho_i(rhop[i]), Axx_i(Axxp[i]), Ayy_i(Ayyp[i]);
       const D8 V_i((Normalize || Diffuse) ? V[i] : 0.0);
-      D8 drho8;
+      D8 drho8, Lrho8;
       FourthMomentOf<D8> T8;
       const WindowOctets win(ps, nl, i, rc2);
       for (int w = 0; w < 2; ++w)
@@ -252,8 +268,13 @@ class Continuity final : public PhysicsTerm {
             const D8 V_j = simd::load(in, Vp + j);
             if constexpr (Diffuse) {  // density diffusion, D = delta h c0
               const D8 dr = two_Dc * (rho_i - simd::load(in, rhop + j)) * F;
-              drho8 = drho8 + V_j * dr;
-              simd::add_to(in, drhop + j, -(V_i * dr));
+              if constexpr (Split) {
+                Lrho8 = Lrho8 + V_j * dr;
+                simd::add_to(in, Lrhop + j, -(V_i * dr));
+              } else {
+                drho8 = drho8 + V_j * dr;
+                simd::add_to(in, drhop + j, -(V_i * dr));
+              }
             }
             if constexpr (Normalize) {
               // (r2 of the lanes outside the pairs can be anything, zero included)
@@ -268,12 +289,15 @@ class Continuity final : public PhysicsTerm {
             }
           }
         }
-      double drho_i = simd::sum(drho8);
+      double drho_i = simd::sum(drho8), Lrho_i = Split ? simd::sum(Lrho8) : 0.0;
       FourthMoment T_i;
       if constexpr (Normalize)
         T_i = {simd::sum(T8.xxxx), simd::sum(T8.xxxy), simd::sum(T8.xxyy), simd::sum(T8.xyyy), simd::sum(T8.yyyy)};
+      // (a leaflet cuts i's pairs: they are in its row)
+      add_row_pairs(ps, nl, i, nl.window_row_end(i), dt, V, T, Lrho, nullptr, drho_i, Lrho_i, T_i);
       add_wall_pairs(ps, nl, i, dt, V, drho_i, T_i);
       drhop[i] += drho_i;
+      if constexpr (Split) Lrhop[i] += Lrho_i;
       if constexpr (Normalize) T.add(i, T_i);
     });
   }
@@ -300,9 +324,54 @@ class Continuity final : public PhysicsTerm {
     });
   }
 
+  // The pairs of (L Y)_i = 2 D sum_j V_j (Y_i - Y_j) F_ij that fluid particle i handles,
+  // through its windows (and its row, next to a cutting leaflet), eight candidates at a
+  // time; the j sides written back into L. The pair weight F_ij is computed again
+  // exactly as the sweep computed it (same positions, volumes and normalisation: the
+  // same value, bit for bit); storing it per window lane would cost more memory than
+  // the whole rest of the list. Returns i's sum.
+  double window_stage_pairs(const ParticleSet& ps, const NeighborList& nl, std::uint32_t i, const double* Y,
+                            const double* V, double* L) const {
+    using simd::D8;
+    using simd::Mask8;
+    const double rc2 = k_.rc * k_.rc;
+    const Kernel k = k_;
+    const double* const Axxp = ps.norm_xx.data();
+    const double* const Ayyp = ps.norm_yy.data();
+    const double* const Vp = V;
+    const double* const Yp = Y;
+    double* const Lp = L;
+    const D8 two_Dc(2.0 * diffusivity_), Y_i(Y[i]), V_i(V[i]), Axx_i(Axxp[i]), Ayy_i(Ayyp[i]);
+    D8 L8;
+    const WindowOctets win(ps, nl, i, rc2);
+    for (int w = 0; w < 2; ++w)
+      for (std::uint32_t j = win.first(w); j < win.last(w); j += 8) {
+        Mask8 in;
+        D8 dx, dy, r2;
+        if (!win.octet(j, win.last(w), in, dx, dy, r2)) continue;
+        D8 F = simd::keep(in, k.F_of(simd::sqrt(r2)));
+        if constexpr (Normalize)
+          F = F * pair_scalar_normalisation(Axx_i + simd::load(in, Axxp + j), Ayy_i + simd::load(in, Ayyp + j));
+        const D8 dr = two_Dc * (Y_i - simd::load(in, Yp + j)) * F;
+        L8 = L8 + simd::load(in, Vp + j) * dr;
+        simd::add_to(in, Lp + j, -(V_i * dr));
+      }
+    double L_i = simd::sum(L8);
+    const double two_D = 2.0 * diffusivity_;
+    for_each_in_segment(ps, nl, i, nl.begin(i), nl.window_row_end(i), rc2, [&](std::uint32_t j, double, double, double r2) {
+      double F = k_.F(std::sqrt(r2));
+      if constexpr (Normalize) F = F * pair_scalar_normalisation(Axxp[i] + Axxp[j], Ayyp[i] + Ayyp[j]);
+      const double dr = two_D * (Y[i] - Y[j]) * F;
+      L_i += V[j] * dr;
+      L[j] -= V[i] * dr;
+    });
+    return L_i;
+  }
+
   // The density diffusion over the step tau in s = stages_ Runge-Kutta-Legendre stages
   // (sph/rkl_stages.hpp), L the same operator as in the sweep (positions, volumes V and
-  // normalisation of this step's sweep: its pair weights F, per list entry), from
+  // normalisation of this step's sweep: its pair weights F, per list entry on the rows
+  // (pair_F_of_entry), computed again on the windows (pair_F_of_entry null)), from
   // Y_0 = rho and L Y_0 = Lrho (the sweep's); adds (Y_s - rho) / tau to drho, so that
   // the integrator's rho + tau drho carries the continuity term and the diffused
   // density. A, B: stage values.
@@ -321,6 +390,10 @@ class Continuity final : public PhysicsTerm {
       for (std::size_t i = 0; i < n; ++i) L[i] = 0.0;
       sweep_strips(nl, [&](std::uint32_t i) {
         if (phase[i] != Phase::fluid) return;
+        if (!pair_F_of_entry) {  // the windows
+          L[i] += window_stage_pairs(ps, nl, i, Y, V, L);
+          return;
+        }
         const double Yi = Y[i], Vi = V[i];
         double L_i = 0;
         nl.for_each_entry(i, nl.begin(i), nl.ahead_end(i), [&](std::uint32_t k, std::uint32_t j) {

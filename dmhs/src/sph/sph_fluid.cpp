@@ -83,6 +83,24 @@ class SphFluid final : public PhysicsTerm {
   // Walls from the fluid side only.
   void rows_sweep(ParticleSet& ps, const NeighborList& nl, const double* P, const double* V, const double* visc) const {
     if (!nl.fluid_pairs_in_rows()) fluid_rows_misuse("sph_fluid");
+    sweep_strips(nl, [&](std::uint32_t i) {
+      if (ps.phase[i] != Phase::fluid) return;
+      double axi = 0, ayi = 0, bxi = 0, byi = 0;
+      add_row_pairs(ps, nl, i, nl.ahead_end(i), P, V, visc, axi, ayi, bxi, byi);
+      add_wall_pairs(ps, nl, i, P, V, visc, axi, ayi, bxi, byi);
+      ps.ax[i] += axi;
+      ps.ay[i] += ayi;
+      if constexpr (Transport) {
+        ps.bx[i] += bxi;
+        ps.by[i] += byi;
+      }
+    });
+  }
+
+  // The fluid pairs of i's row [begin(i), last), from both sides (rows_sweep above): i's
+  // sums into axi ... byi, j's straight into its arrays.
+  void add_row_pairs(ParticleSet& ps, const NeighborList& nl, std::uint32_t i, std::uint32_t last, const double* P,
+                     const double* V, const double* visc, double& axi, double& ayi, double& bxi, double& byi) const {
     const double rc2 = k_.rc * k_.rc;
     const double* ux = ps.ux.data();
     const double* uy = ps.uy.data();
@@ -94,44 +112,33 @@ class SphFluid final : public PhysicsTerm {
     double* ay = ps.ay.data();
     double* bx = ps.bx.data();
     double* by = ps.by.data();
-    sweep_strips(nl, [&](std::uint32_t i) {
-      if (ps.phase[i] != Phase::fluid) return;
-      const double uxi = ux[i], uyi = uy[i], mi = m[i], Vi = V[i];
-      const double p_rho2_i = P[i], visc_i = visc[i], Vi2 = Vi * Vi;
-      double axi = 0, ayi = 0, bxi = 0, byi = 0;
-      for_each_in_segment(ps, nl, i, nl.begin(i), nl.ahead_end(i), rc2,
-                          [&](std::uint32_t j, double dx, double dy, double r2) {
-                            const double F0 = k_.F(std::sqrt(r2));
-                            if constexpr (Transport) {
-                              const double wF = (Vi2 + V[j] * V[j]) * F0;  // (V_i^2 + V_j^2) grad_i W_ij = wF r_ij
-                              bxi -= wF * dx;
-                              byi -= wF * dy;
-                              bx[j] += wF * dx;
-                              by[j] += wF * dy;
-                            }
-                            NormalisedPair F{F0, F0};
-                            if constexpr (Normalize) F = normalised_pair(F0, Axx, Axy, Ayy, i, j, dx, dy, r2);
-                            const double dux = uxi - ux[j], duy = uyi - uy[j];
-                            const auto a = pair_momentum(F.Fp, F.Fv, dx, dy, p_rho2_i, P[j], m[j], visc_i, V[j], dux, duy);
-                            const auto b = pair_momentum(F.Fp, F.Fv, -dx, -dy, P[j], p_rho2_i, mi, visc[j], Vi, -dux, -duy);
-                            axi += a.ax;
-                            ayi += a.ay;
-                            ax[j] += b.ax;
-                            ay[j] += b.ay;
-                          });
-      add_wall_pairs(ps, nl, i, P, V, visc, axi, ayi, bxi, byi);
-      ax[i] += axi;
-      ay[i] += ayi;
+    const double uxi = ux[i], uyi = uy[i], mi = m[i], Vi = V[i];
+    const double p_rho2_i = P[i], visc_i = visc[i], Vi2 = Vi * Vi;
+    for_each_in_segment(ps, nl, i, nl.begin(i), last, rc2, [&](std::uint32_t j, double dx, double dy, double r2) {
+      const double F0 = k_.F(std::sqrt(r2));
       if constexpr (Transport) {
-        bx[i] += bxi;
-        by[i] += byi;
+        const double wF = (Vi2 + V[j] * V[j]) * F0;  // (V_i^2 + V_j^2) grad_i W_ij = wF r_ij
+        bxi -= wF * dx;
+        byi -= wF * dy;
+        bx[j] += wF * dx;
+        by[j] += wF * dy;
       }
+      NormalisedPair F{F0, F0};
+      if constexpr (Normalize) F = normalised_pair(F0, Axx, Axy, Ayy, i, j, dx, dy, r2);
+      const double dux = uxi - ux[j], duy = uyi - uy[j];
+      const auto a = pair_momentum(F.Fp, F.Fv, dx, dy, p_rho2_i, P[j], m[j], visc_i, V[j], dux, duy);
+      const auto b = pair_momentum(F.Fp, F.Fv, -dx, -dy, P[j], p_rho2_i, mi, visc[j], Vi, -dux, -duy);
+      axi += a.ax;
+      ayi += a.ay;
+      ax[j] += b.ax;
+      ay[j] += b.ay;
     });
   }
 
   // The same pair terms through the fluid windows (neighbors/window_sweep.hpp), eight
   // candidates at a time: the lanes' sums for particle i, the j sides written back
-  // lane by lane; walls from the rows' wall segment, as there.
+  // lane by lane; the pairs a particle next to a cutting leaflet keeps in its row and
+  // the walls from the rows, as there.
   void window_sweep(ParticleSet& ps, const NeighborList& nl, const double* P, const double* V,
                     const double* visc) const {
     using simd::D8;
@@ -191,6 +198,7 @@ class SphFluid final : public PhysicsTerm {
           simd::add_to(in, ayp + j, b.ay);
         }
       double ax_i = simd::sum(axi), ay_i = simd::sum(ayi), bx_i = simd::sum(bxi), by_i = simd::sum(byi);
+      add_row_pairs(ps, nl, i, nl.window_row_end(i), P, V, visc, ax_i, ay_i, bx_i, by_i);  // (a leaflet cuts i's pairs)
       add_wall_pairs(ps, nl, i, P, V, visc, ax_i, ay_i, bx_i, by_i);
       axp[i] += ax_i;
       ayp[i] += ay_i;
