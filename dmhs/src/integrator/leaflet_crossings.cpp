@@ -74,7 +74,7 @@ long long LeafletCrossings::update(const ParticleSet& ps, const std::vector<Leaf
       const LeafletPlace place = place_of(f, ps.x[i], ps.y[i], period_, reach);
       const double d2 = place.distance2;
       if (d2 > reach2_) {
-        s = -1;
+        if (s != -1) s = -1;  // (stored only on a change: the table is shared by the threads)
         continue;
       }
       const auto face = static_cast<std::int8_t>(place.face);

@@ -110,33 +110,47 @@ StabilityGuard::Cause StabilityGuard::likely_cause(const ParticleSet& ps, const 
 std::optional<Diagnosis> StabilityGuard::check(const ParticleSet& ps, double t, long long step) const {
   const std::string when = fmt::format("step {}, t = {:.6g} s", step, t);
   if (auto d = check_leaflets(ps, when)) return d;
-  std::size_t worst = ps.size();
-  double worst_dev = 0;
-  for (std::size_t i = 0; i < ps.size(); ++i) {
-    if (ps.phase[i] != Phase::fluid) continue;
-    const bool finite = std::isfinite(ps.x[i]) && std::isfinite(ps.y[i]) && std::isfinite(ps.vx[i]) &&
-                        std::isfinite(ps.vy[i]) && std::isfinite(ps.rho[i]) && std::isfinite(ps.p[i]);
-    if (!finite) {
+  // Three parallel scans with the serial loop's outcome: the first fluid particle (in
+  // index order) that is non-finite or behind a wall, else the first of the densest.
+  // (Chunks dealt round the threads: the particles next to the curved walls, whose
+  // distance costs most, are not all one thread's.)
+  const std::size_t n = ps.size();
+  auto finite = [&](std::size_t i) {
+    return std::isfinite(ps.x[i]) && std::isfinite(ps.y[i]) && std::isfinite(ps.vx[i]) && std::isfinite(ps.vy[i]) &&
+           std::isfinite(ps.rho[i]) && std::isfinite(ps.p[i]);
+  };
+  // The SPH wall surface lies half a spacing in front of the first wall layer; a
+  // fluid particle may graze it at a sharp corner. It has gone through once it is
+  // more than a quarter spacing behind the surface (halfway to the first layer).
+  auto behind_wall = [&](std::size_t i) { return geom_.signed_distance(ps.x[i], ps.y[i]) < -penetration_tolerance_; };
+  std::size_t first_bad = n;
+#pragma omp parallel for schedule(static, 512) reduction(min : first_bad)
+  for (std::size_t i = 0; i < n; ++i)
+    if (ps.phase[i] == Phase::fluid && (!finite(i) || behind_wall(i))) first_bad = std::min(first_bad, i);
+  if (first_bad < n) {
+    const std::size_t i = first_bad;
+    if (!finite(i)) {
       const Cause c = likely_cause(ps, "nan");
       return Diagnosis{"non-finite value (NaN or inf) in position, velocity, density or pressure",
                        fmt::format("fluid particle id {}", ps.id[i]), when, c.text, "NaN", c.tag};
     }
-    // The SPH wall surface lies half a spacing in front of the first wall layer; a
-    // fluid particle may graze it at a sharp corner. It has gone through once it is
-    // more than a quarter spacing behind the surface (halfway to the first layer).
-    if (geom_.signed_distance(ps.x[i], ps.y[i]) < -penetration_tolerance_) {
-      const Cause c = likely_cause(ps, "wall");
-      return Diagnosis{geom_.valve() ? "fluid particle left the fluid domain through a wall or a leaflet"
-                                     : "fluid particle left the fluid domain through a wall",
-                       fmt::format("fluid particle id {} at (x, y) = ({:.6g}, {:.6g}) m, {:.3g} m inside the solid",
-                                   ps.id[i], ps.x[i], ps.y[i], -geom_.signed_distance(ps.x[i], ps.y[i])),
-                       when, c.text, "wall penetration", c.tag};
-    }
-    const double dev = std::abs(ps.rho[i] / rho0_ - 1.0);
-    if (dev > worst_dev) {
-      worst_dev = dev;
-      worst = i;
-    }
+    const Cause c = likely_cause(ps, "wall");
+    return Diagnosis{geom_.valve() ? "fluid particle left the fluid domain through a wall or a leaflet"
+                                   : "fluid particle left the fluid domain through a wall",
+                     fmt::format("fluid particle id {} at (x, y) = ({:.6g}, {:.6g}) m, {:.3g} m inside the solid",
+                                 ps.id[i], ps.x[i], ps.y[i], -geom_.signed_distance(ps.x[i], ps.y[i])),
+                     when, c.text, "wall penetration", c.tag};
+  }
+  auto deviation = [&](std::size_t i) { return std::abs(ps.rho[i] / rho0_ - 1.0); };
+  double worst_dev = 0;
+#pragma omp parallel for schedule(static) reduction(max : worst_dev)
+  for (std::size_t i = 0; i < n; ++i)
+    if (ps.phase[i] == Phase::fluid) worst_dev = std::max(worst_dev, deviation(i));
+  std::size_t worst = n;
+  if (worst_dev > limit_) {
+#pragma omp parallel for schedule(static) reduction(min : worst)
+    for (std::size_t i = 0; i < n; ++i)
+      if (ps.phase[i] == Phase::fluid && deviation(i) == worst_dev) worst = std::min(worst, i);
   }
   if (worst_dev > limit_) {
     const Cause c = likely_cause(ps, "density");

@@ -235,7 +235,7 @@ void LeafletCoupling::place_copies(ParticleSet& ps) const {
   for (const auto& c : chains_) normals.push_back(bead_normals(c));
   const std::size_t n = ps.size();
   const double L = p_.period;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, 256)
   for (std::size_t q = 0; q < n; ++q) {
     if (ps.phase[q] != Phase::wall || ps.face(q) == 0.0) continue;
     const Anchor& an = anchor_[static_cast<std::size_t>(ps.id[q])];

@@ -243,7 +243,7 @@ class SphFluid final : public PhysicsTerm {
     const double* Axx = ps.norm_xx.data();
     const double* Axy = ps.norm_xy.data();
     const double* Ayy = ps.norm_yy.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, 256)
     for (std::size_t w = 0; w < n; ++w) {
       if (ps.phase[w] != Phase::wall || ps.face(w) == 0.0) continue;
       const double p_rho2_w = P[w];
