@@ -168,7 +168,7 @@ void NeighborList::build(const ParticleSet& ps) {
   // i's and the next (about half of the 3x3 block; the rows come out the same, entry
   // for entry).
   // cut is set when a fluid pair of i's was cut (fluid i only).
-  auto visit = [&](std::size_t i, auto&& f, bool& cut) {
+  auto visit = [&](std::size_t i, auto&& f, bool& cut) __attribute__((always_inline)) {
     const int cxi = grid_.cx(ps.x[i]), cyi = grid_.cy(ps.y[i]);
     const bool wall_i = ps.phase[i] == Phase::wall;
     const bool half_row = !wall_i && !full_rows_;

@@ -157,6 +157,15 @@ class Continuity final : public PhysicsTerm {
     return v;
   }
 
+  // The same out of line, for the window sweeps: their particles next to a cutting
+  // leaflet (a thin band) would otherwise pay for it in the octet loop's code (15 % of
+  // the benchmark channel's step, whose rows hold no such pairs).
+  [[gnu::noinline]] void add_row_pairs_apart(ParticleSet& ps, const NeighborList& nl, std::uint32_t i,
+                                             std::uint32_t last, double dt, const double* V, const FourthMomentColumns& T,
+                                             double* Lrho, double* pair_F_of_entry, double& drho_i, double& Lrho_i,
+                                             FourthMoment& T_i) const {
+    add_row_pairs(ps, nl, i, last, dt, V, T, Lrho, pair_F_of_entry, drho_i, Lrho_i, T_i);
+  }
   // The fluid pairs of i's row [begin(i), last), each from both sides (the half sweep
   // above): i's sums into drho_i, Lrho_i (the diffusion, when split) and T_i, j's straight
   // into its arrays. pair_F_of_entry (the rows' split diffusion) receives every entry's
@@ -293,8 +302,8 @@ class Continuity final : public PhysicsTerm {
       FourthMoment T_i;
       if constexpr (Normalize)
         T_i = {simd::sum(T8.xxxx), simd::sum(T8.xxxy), simd::sum(T8.xxyy), simd::sum(T8.xyyy), simd::sum(T8.yyyy)};
-      // (a leaflet cuts i's pairs: they are in its row)
-      add_row_pairs(ps, nl, i, nl.window_row_end(i), dt, V, T, Lrho, nullptr, drho_i, Lrho_i, T_i);
+      if (nl.window_row_end(i) != nl.begin(i))  // (a leaflet cuts i's pairs: they are in its row)
+        add_row_pairs_apart(ps, nl, i, nl.window_row_end(i), dt, V, T, Lrho, nullptr, drho_i, Lrho_i, T_i);
       add_wall_pairs(ps, nl, i, dt, V, drho_i, T_i);
       drhop[i] += drho_i;
       if constexpr (Split) Lrhop[i] += Lrho_i;

@@ -47,7 +47,7 @@ class GeneralizedWall final : public PhysicsTerm {
   void apply(ParticleSet& ps, const StepContext& ctx) override {
     const double rc2 = k_.rc * k_.rc;
     const std::size_t n = ps.size();
-#pragma omp parallel for schedule(static, 256)
+#pragma omp parallel for schedule(static)
     for (std::size_t w = 0; w < n; ++w) {
       if (ps.phase[w] != Phase::wall) continue;
       double sw = 0, sp = 0, svx = 0, svy = 0, srx = 0, sry = 0;

@@ -100,7 +100,7 @@ struct NormTensor {
 inline NormTensor isotropic_norm(double C) { return {1.0 / C, 0.0, 1.0 / C}; }
 
 /// Solves the three equations above by Cramer's rule; falls back to I / C.
-inline NormTensor normalisation_tensor(const FourthMoment& t) {
+[[gnu::always_inline]] inline NormTensor normalisation_tensor(const FourthMoment& t) {
   const double C = t.isotropic();
   if (!(C > 0)) return {1.0, 0.0, 1.0};
   const double a11 = t.xxxx, a12 = 2.0 * t.xxxy, a13 = t.xxyy;

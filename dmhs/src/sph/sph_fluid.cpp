@@ -97,6 +97,14 @@ class SphFluid final : public PhysicsTerm {
     });
   }
 
+  // The same out of line, for the window sweeps: their particles next to a cutting
+  // leaflet (a thin band) would otherwise pay for it in the octet loop's code (15 % of
+  // the benchmark channel's step, whose rows hold no such pairs).
+  [[gnu::noinline]] void add_row_pairs_apart(ParticleSet& ps, const NeighborList& nl, std::uint32_t i, std::uint32_t last,
+                                             const double* P, const double* V, const double* visc, double& axi,
+                                             double& ayi, double& bxi, double& byi) const {
+    add_row_pairs(ps, nl, i, last, P, V, visc, axi, ayi, bxi, byi);
+  }
   // The fluid pairs of i's row [begin(i), last), from both sides (rows_sweep above): i's
   // sums into axi ... byi, j's straight into its arrays.
   void add_row_pairs(ParticleSet& ps, const NeighborList& nl, std::uint32_t i, std::uint32_t last, const double* P,
@@ -198,7 +206,8 @@ class SphFluid final : public PhysicsTerm {
           simd::add_to(in, ayp + j, b.ay);
         }
       double ax_i = simd::sum(axi), ay_i = simd::sum(ayi), bx_i = simd::sum(bxi), by_i = simd::sum(byi);
-      add_row_pairs(ps, nl, i, nl.window_row_end(i), P, V, visc, ax_i, ay_i, bx_i, by_i);  // (a leaflet cuts i's pairs)
+      if (nl.window_row_end(i) != nl.begin(i))  // (a leaflet cuts i's pairs: they are in its row)
+        add_row_pairs_apart(ps, nl, i, nl.window_row_end(i), P, V, visc, ax_i, ay_i, bx_i, by_i);
       add_wall_pairs(ps, nl, i, P, V, visc, ax_i, ay_i, bx_i, by_i);
       axp[i] += ax_i;
       ayp[i] += ay_i;
