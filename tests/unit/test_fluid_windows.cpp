@@ -206,6 +206,30 @@ std::set<std::pair<long long, long long>> pairs_by_id(const ParticleSet& ps, con
   }
   return out;
 }
+// The largest differences between two runs' particles, matched by identity (the two
+// sets are sorted differently: the windows' also by y within a column): positions,
+// velocities, fluid densities; and the largest speed of the second run.
+struct RunDifference {
+  double x = 0, u = 0, rho = 0, u_max = 0;
+};
+RunDifference run_difference(const ParticleSet& pa, const ParticleSet& pb) {
+  RunDifference d;
+  EXPECT_EQ(pa.size(), pb.size());
+  if (pa.size() != pb.size()) return {1e300, 1e300, 1e300, 0};
+  std::vector<std::uint32_t> ia(pa.size()), ib(pb.size());
+  for (std::uint32_t i = 0; i < pa.size(); ++i) {
+    ia[static_cast<std::size_t>(pa.id[i])] = i;
+    ib[static_cast<std::size_t>(pb.id[i])] = i;
+  }
+  for (std::size_t k = 0; k < ia.size(); ++k) {
+    const std::uint32_t i = ia[k], j = ib[k];
+    d.x = std::max({d.x, std::abs(pa.x[i] - pb.x[j]), std::abs(pa.y[i] - pb.y[j])});
+    d.u = std::max({d.u, std::abs(pa.vx[i] - pb.vx[j]), std::abs(pa.vy[i] - pb.vy[j])});
+    if (pa.phase[i] == Phase::fluid) d.rho = std::max(d.rho, std::abs(pa.rho[i] - pb.rho[j]));
+    d.u_max = std::max(d.u_max, std::hypot(pb.vx[j], pb.vy[j]));
+  }
+  return d;
+}
 }  // namespace
 
 TEST(FluidWindows, NextToACuttingLeafletTheRowsHoldThePairs) {
@@ -333,26 +357,11 @@ TEST_P(WholeRun, ThroughTheWindowsFollowsTheRowsRun) {
   }
   EXPECT_GT(a.neighbors().builds(), 10);
   EXPECT_EQ(a.neighbors().builds(), b.neighbors().builds());
-  // The two sets are sorted differently (the windows' also by y within a column):
-  // particles are matched by their identity.
-  const ParticleSet &pa = a.particles(), &pb = b.particles();
-  ASSERT_EQ(pa.size(), pb.size());
-  std::vector<std::uint32_t> ia(pa.size()), ib(pb.size());
-  for (std::uint32_t i = 0; i < pa.size(); ++i) {
-    ia[static_cast<std::size_t>(pa.id[i])] = i;
-    ib[static_cast<std::size_t>(pb.id[i])] = i;
-  }
-  double worst_u = 0, worst_x = 0, worst_rho = 0;
-  for (std::size_t k = 0; k < ia.size(); ++k) {
-    const std::uint32_t i = ia[k], j = ib[k];
-    worst_x = std::max({worst_x, std::abs(pa.x[i] - pb.x[j]), std::abs(pa.y[i] - pb.y[j])});
-    worst_u = std::max({worst_u, std::abs(pa.vx[i] - pb.vx[j]), std::abs(pa.vy[i] - pb.vy[j])});
-    worst_rho = std::max(worst_rho, std::abs(pa.rho[i] - pb.rho[j]));
-  }
+  const RunDifference d = run_difference(a.particles(), b.particles());
   // (Measured: at most 1.2e-16 m, 6.8e-16 m/s and 9.5e-12 kg/m^3 after 31-34 builds.)
-  EXPECT_LE(worst_x, 1e-9 * with.derived.dx);
-  EXPECT_LE(worst_u, 1e-9 * 0.01);
-  EXPECT_LE(worst_rho, 1e-12 * 1056.0);
+  EXPECT_LE(d.x, 1e-9 * with.derived.dx);
+  EXPECT_LE(d.u, 1e-9 * 0.01);
+  EXPECT_LE(d.rho, 1e-12 * 1056.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(FluidWindows, WholeRun, ::testing::Values(true, false),
@@ -374,25 +383,11 @@ TEST(FluidWindows, ValveRunThroughTheWindowsFollowsTheRowsRun) {
   }
   EXPECT_GT(a.neighbors().builds(), 3);
   EXPECT_EQ(a.neighbors().builds(), b.neighbors().builds());
-  const ParticleSet &pa = a.particles(), &pb = b.particles();
-  ASSERT_EQ(pa.size(), pb.size());
-  std::vector<std::uint32_t> ia(pa.size()), ib(pb.size());
-  for (std::uint32_t i = 0; i < pa.size(); ++i) {
-    ia[static_cast<std::size_t>(pa.id[i])] = i;
-    ib[static_cast<std::size_t>(pb.id[i])] = i;
-  }
-  double worst_u = 0, worst_x = 0, worst_rho = 0, u_max = 0;
-  for (std::size_t k = 0; k < ia.size(); ++k) {
-    const std::uint32_t i = ia[k], j = ib[k];
-    worst_x = std::max({worst_x, std::abs(pa.x[i] - pb.x[j]), std::abs(pa.y[i] - pb.y[j])});
-    worst_u = std::max({worst_u, std::abs(pa.vx[i] - pb.vx[j]), std::abs(pa.vy[i] - pb.vy[j])});
-    if (pa.phase[i] == Phase::fluid) worst_rho = std::max(worst_rho, std::abs(pa.rho[i] - pb.rho[j]));
-    u_max = std::max(u_max, std::hypot(pb.vx[j], pb.vy[j]));
-  }
+  const RunDifference d = run_difference(a.particles(), b.particles());
   std::printf("valve through windows vs rows after %lld builds: positions %.2e m, velocities %.2e m/s (of %.3g), "
-              "densities %.2e kg/m^3\n", a.neighbors().builds(), worst_x, worst_u, u_max, worst_rho);
-  EXPECT_GT(u_max, 1e-3);  // the flow has started
-  EXPECT_LE(worst_x, 1e-9 * with.derived.dx);
-  EXPECT_LE(worst_u, 1e-9 * u_max);
-  EXPECT_LE(worst_rho, 1e-12 * 1056.0);
+              "densities %.2e kg/m^3\n", a.neighbors().builds(), d.x, d.u, d.u_max, d.rho);
+  EXPECT_GT(d.u_max, 1e-3);  // the flow has started
+  EXPECT_LE(d.x, 1e-9 * with.derived.dx);
+  EXPECT_LE(d.u, 1e-9 * d.u_max);
+  EXPECT_LE(d.rho, 1e-12 * 1056.0);
 }
