@@ -22,6 +22,7 @@
 #include <numbers>
 #include <random>
 
+#include "geometry/valve_geometry.hpp"
 #include "integrator/leaflet_crossings.hpp"
 #include "integrator/simulation.hpp"
 #include "membrane/leaflet_coupling.hpp"
@@ -303,6 +304,46 @@ TEST(LeafletCoupling, ContactStopsTwoLeafletsShortOfTouchingAndTheyPartWithoutSt
   // chains' own vibrations (the end beads carry half masses and are hit first).
   EXPECT_NEAR(vy, v, 0.05 * v) << "upper leaflet must leave at about its arrival speed, upwards";
   EXPECT_GT(cp.minimum_gap(), rc) << "the leaflets must have parted";
+}
+
+TEST(LeafletCoupling, WallContactPrefilterMissesNoBeadInRange) {
+  // The bead-wall contact skips a bead whose last evaluated wall distance, less the way
+  // it has moved since, clears its range (leaflet_coupling.cpp, chain_forces). A free
+  // chain above the valve's flat lower wall is driven down into contact and bounces:
+  // after every step the contacts counted (forces at the final positions) must be the
+  // beads whose wall distance, evaluated here, is below their range.
+  ValveSpec spec;
+  spec.length = 0.086;
+  const ValveGeometry walls{spec};
+  const double l = 5e-4, mu = 0.2, v = 0.5, Z = spec.half_width;
+  const int beads = 12;
+  MassSpringChain c = free_chain(0.002, -Z + 0.002, beads, l, mu, {10.0, 1e-6});
+  for (std::size_t i = 0; i < c.size(); ++i) c.vy[i] = -v * (1.0 + 0.05 * static_cast<double>(i));  // (each its own onset)
+  LeafletCouplingParams p;
+  p.period = spec.length;
+  p.contact_distance = 1.5e-3;
+  p.contact_stiffness = 2.0 * mu * l * (2 * v) * (2 * v) / (1.5e-3 * 1.5e-3);
+  p.wall_clearance = 7.5e-4;
+  p.walls = &walls;
+  ParticleSet none;
+  std::vector<double> range(c.size());
+  for (std::size_t i = 0; i < c.size(); ++i) range[i] = std::min(p.wall_clearance, 0.9 * walls.wall_distance(c.x[i], c.y[i]));
+  LeafletCoupling cp({c}, {straight_leaflet_frame(0.002, c.y[0], 1, 0, (beads - 1) * l)}, none, p);
+  int steps_in_contact = 0, onsets = 0;
+  long long before = 0;
+  for (int s = 0; s < 1500; ++s) {
+    cp.advance(1e-5);
+    const auto& b = cp.chains()[0];
+    long long expected = 0;
+    for (std::size_t i = 0; i < b.size(); ++i) expected += walls.wall_distance(b.x[i], b.y[i]) < range[i] ? 1 : 0;
+    ASSERT_EQ(cp.contact_events(), expected) << "step " << s;
+    if (expected > before) ++onsets;
+    before = expected;
+    steps_in_contact += expected > 0 ? 1 : 0;
+  }
+  EXPECT_GT(steps_in_contact, 10) << "the chain must have reached the wall";
+  EXPECT_GE(onsets, 5) << "beads must have come into range one after another";
+  EXPECT_GT(cp.chains()[0].vy[0], 0.0) << "and bounced off";
 }
 
 TEST(LeafletCoupling, SubCyclingKeepsAStiffChainStableWhereOneStepPerFluidStepIsNot) {

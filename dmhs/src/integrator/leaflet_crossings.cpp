@@ -67,7 +67,9 @@ long long LeafletCrossings::update(const ParticleSet& ps, const std::vector<Leaf
     const double reach = std::sqrt(reach2_);
     long long found_k = 0;
     std::size_t first_at = n;
-#pragma omp parallel for schedule(static) reduction(+ : found_k) reduction(min : first_at)
+    // (Chunks dealt round the threads: the particles near a leaflet, whose place costs
+    // a scan of its centre line, lie in one index range of the cell-sorted set.)
+#pragma omp parallel for schedule(static, 256) reduction(+ : found_k) reduction(min : first_at)
     for (std::size_t i = 0; i < n; ++i) {
       if (ps.phase[i] != Phase::fluid) continue;
       auto& s = side[static_cast<std::size_t>(ps.id[i])];

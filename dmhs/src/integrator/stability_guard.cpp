@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <utility>
 
 namespace dmhs {
@@ -122,7 +125,29 @@ std::optional<Diagnosis> StabilityGuard::check(const ParticleSet& ps, double t, 
   // The SPH wall surface lies half a spacing in front of the first wall layer; a
   // fluid particle may graze it at a sharp corner. It has gone through once it is
   // more than a quarter spacing behind the surface (halfway to the first layer).
-  auto behind_wall = [&](std::size_t i) { return geom_.signed_distance(ps.x[i], ps.y[i]) < -penetration_tolerance_; };
+  // The valve's distance costs two nearest-point searches per particle. It is
+  // 1-Lipschitz, d(r) >= d(r_seen) - |r - r_seen|: a particle whose last evaluated
+  // distance, less the way it has moved since, still lies in front of the tolerance by
+  // a margin is not behind the wall, and is not evaluated again (most of the fluid: it
+  // moves ~1e-4 m between checks); every particle the full test would find behind is
+  // still evaluated. (The plane channel's distance costs less than the test.)
+  const bool prefilter = geom_.valve() != nullptr;
+  if (prefilter) {
+    std::int32_t max_id = -1;
+    for (auto id : ps.id) max_id = std::max(max_id, id);
+    if (seen_.size() < static_cast<std::size_t>(max_id) + 1)
+      seen_.resize(static_cast<std::size_t>(max_id) + 1, SeenDistance{0.0, 0.0, -std::numeric_limits<double>::infinity()});
+  }
+  auto behind_wall = [&](std::size_t i) {
+    if (!prefilter) return geom_.signed_distance(ps.x[i], ps.y[i]) < -penetration_tolerance_;
+    SeenDistance& seen = seen_[static_cast<std::size_t>(ps.id[i])];  // (ids are distinct: no two threads share one)
+    const double room = seen.d + penetration_tolerance_ - 1e-9 * (1.0 + std::abs(seen.d));  // [m] (margin: rounding)
+    const double mx = ps.x[i] - seen.x, my = ps.y[i] - seen.y;
+    if (room > 0 && mx * mx + my * my < room * room) return false;
+    const double d = geom_.signed_distance(ps.x[i], ps.y[i]);
+    seen = {ps.x[i], ps.y[i], d};
+    return d < -penetration_tolerance_;
+  };
   std::size_t first_bad = n;
 #pragma omp parallel for schedule(static, 512) reduction(min : first_bad)
   for (std::size_t i = 0; i < n; ++i)

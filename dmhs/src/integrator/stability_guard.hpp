@@ -8,6 +8,7 @@
 // sound speed.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "geometry/domain_shape.hpp"
 #include "particles/particle_set.hpp"
@@ -50,6 +51,14 @@ class StabilityGuard {
   double dt_over_limit_;          // dt / its stability limit (> 1 only with numerics.beyond_limits)
   std::string dt_limited_by_;     // the criterion that sets that limit
   DomainShape geom_;
+  // The wall test's prefilter (valve geometry only; check): per particle id, where its
+  // signed wall distance was last evaluated and that distance (x, y, d) [m], d = -inf
+  // before the first evaluation. Not state: a guard that starts without it finds the
+  // same particles behind a wall.
+  struct SeenDistance {
+    double x, y, d;
+  };
+  mutable std::vector<SeenDistance> seen_;
 };
 
 }  // namespace dmhs

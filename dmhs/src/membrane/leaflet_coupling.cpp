@@ -68,6 +68,7 @@ LeafletCoupling::LeafletCoupling(std::vector<MassSpringChain> chains, const std:
       for (std::size_t i = 0; i < c.size(); ++i)
         clr[i] = std::min(clr[i], 0.9 * std::max(0.0, p_.walls->wall_distance(c.x[i], c.y[i])));
     clearance_.push_back(std::move(clr));
+    wall_seen_.emplace_back(c.size(), std::array<double, 3>{0.0, 0.0, -std::numeric_limits<double>::infinity()});
   }
   // Anchor every copy: its rest (a, s) and the bead pair that brackets a.
   int max_id = -1;
@@ -141,13 +142,25 @@ void LeafletCoupling::chain_forces() {
         }
     }
   // Leaflet-wall: the same law against the wall distance d, along its gradient.
+  // The distance to the walls is 1-Lipschitz, d(X) >= d(X_seen) - |X - X_seen|: a bead
+  // whose last evaluated distance, less the way it has moved since, still clears its
+  // range by a margin cannot touch, and is skipped without evaluating d (a bead of an
+  // open leaflet moves ~1e-5 of the range per chain step; d costs two nearest-point
+  // searches, serial, 5 chain steps per fluid step). Every bead that the full
+  // evaluation would find in range is still evaluated as before.
   if (!p_.walls) return;
   const double e = 1e-3 * rc;
   for (std::size_t k = 0; k < chains_.size(); ++k) {
     auto& c = chains_[k];
     for (std::size_t i = 0; i < c.size(); ++i) {
       if (c.fixed[i]) continue;
-      const double d = p_.walls->wall_distance(c.x[i], c.y[i]), clr = clearance_[k][i];
+      const double clr = clearance_[k][i];
+      auto& seen = wall_seen_[k][i];
+      const double room = seen[2] - clr - 1e-9 * (1.0 + std::abs(seen[2]));  // [m] (margin: the rounding of d)
+      const double mx = c.x[i] - seen[0], my = c.y[i] - seen[1];
+      if (room > 0 && mx * mx + my * my < room * room) continue;
+      const double d = p_.walls->wall_distance(c.x[i], c.y[i]);
+      seen = {c.x[i], c.y[i], d};
       if (d >= clr) continue;
       const double gx = (p_.walls->wall_distance(c.x[i] + e, c.y[i]) - p_.walls->wall_distance(c.x[i] - e, c.y[i])) / (2 * e);
       const double gy = (p_.walls->wall_distance(c.x[i], c.y[i] + e) - p_.walls->wall_distance(c.x[i], c.y[i] - e)) / (2 * e);

@@ -180,6 +180,10 @@ class LeafletCoupling {
   LeafletCouplingParams p_;
   long long contacts_ = 0;
   std::vector<std::array<double, 4>> box_;  // each chain's bounding box (contact prefilter; chain_forces)
+  // Wall-contact prefilter, per bead: where its wall distance was last evaluated and
+  // that distance (x, y, d) [m]; d = -inf before the first evaluation. Not state: a
+  // resumed run that starts without it takes the same forces (chain_forces).
+  std::vector<std::vector<std::array<double, 3>>> wall_seen_;
 };
 
 }  // namespace dmhs::membrane

@@ -272,7 +272,9 @@ class Continuity final : public PhysicsTerm {
           }
           const D8 wr = F * ((wx_i - wx_j) * dx + (wy_i - wy_j) * dy);
           drho8 = drho8 + simd::load(in, mp + j) * wr;
-          simd::add_to(in, drhop + j, m_i * wr);
+          // (Without Split the diffusion's j side goes to drho_j too: both terms in one
+          // write below, in the same order as the rows' sweep.)
+          if constexpr (!Diffuse || Split) simd::add_to(in, drhop + j, m_i * wr);
           if constexpr (Normalize || Diffuse) {
             const D8 V_j = simd::load(in, Vp + j);
             if constexpr (Diffuse) {  // density diffusion, D = delta h c0
@@ -282,7 +284,7 @@ class Continuity final : public PhysicsTerm {
                 simd::add_to(in, Lrhop + j, -(V_i * dr));
               } else {
                 drho8 = drho8 + V_j * dr;
-                simd::add_to(in, drhop + j, -(V_i * dr));
+                simd::add_to(in, drhop + j, m_i * wr, -(V_i * dr));
               }
             }
             if constexpr (Normalize) {
