@@ -67,8 +67,25 @@ void run_steps(benchmark::State& state, const std::string& kernel, bool normaliz
         pairs += dx * dx + dy * dy < rc2 ? 1 : 0;
       }
     }
+  // The fluid windows' octets per fluid particle (neighbors/window_sweep.hpp): all of
+  // them, and those that hold a pair (the others are skipped after their distances).
+  double octets = 0, octets_with_pairs = 0;
+  if (nl.has_windows())
+    for (std::uint32_t i = 0; i < ps.size(); ++i) {
+      if (ps.phase[i] != Phase::fluid) continue;
+      const WindowOctets win(ps, nl, i, rc2);
+      for (int w = 0; w < 2; ++w)
+        for (std::uint32_t j = win.first(w); j < win.last(w); j += 8) {
+          simd::Mask8 in;
+          simd::D8 dx, dy, r2;
+          octets += 1;
+          octets_with_pairs += win.octet(j, win.last(w), in, dx, dy, r2) ? 1 : 0;
+        }
+    }
   for (auto _ : state) sim.step(rs.derived.dt);
   const double steps = static_cast<double>(state.iterations());
+  state.counters["window_octets_per_fluid_particle"] = octets / static_cast<double>(rs.derived.n_fluid);
+  state.counters["octets_with_pairs_per_fluid_particle"] = octets_with_pairs / static_cast<double>(rs.derived.n_fluid);
   state.counters["particles"] = static_cast<double>(rs.n_particles());
   state.counters["threads"] = static_cast<double>(state.range(0));
   state.counters["neighbors_per_fluid_particle"] = pairs / static_cast<double>(rs.derived.n_fluid);
