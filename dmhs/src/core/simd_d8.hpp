@@ -71,14 +71,21 @@ inline void add_to(Mask8 m, double* p, D8 a) {
   _mm512_mask_storeu_pd(p, m, _mm512_add_pd(_mm512_maskz_loadu_pd(m, p), a.v));
 #pragma GCC diagnostic pop
 }
-/// p[l] = (p[l] + a_l) + b_l for the lanes l in m: add_to(m, p, a) then add_to(m, p, b)
-/// bit for bit, with one load and one store. (Two masked stores and loads of the same
-/// lanes back to back stall: a masked store does not forward to the load after it, which
-/// then waits until the store has left the store buffer -- 15 % of a sweep measured.)
-inline void add_to(Mask8 m, double* p, D8 a, D8 b) {
+/// p[l] -= a_l for the lanes l in m (add_to(m, p, -a) without forming -a).
+inline void sub_from(Mask8 m, double* p, D8 a) {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-  _mm512_mask_storeu_pd(p, m, _mm512_add_pd(_mm512_add_pd(_mm512_maskz_loadu_pd(m, p), a.v), b.v));
+  _mm512_mask_storeu_pd(p, m, _mm512_sub_pd(_mm512_maskz_loadu_pd(m, p), a.v));
+#pragma GCC diagnostic pop
+}
+/// p[l] = (p[l] + a_l) - b_l for the lanes l in m: add_to(m, p, a) then sub_from(m, p, b),
+/// with one load and one store. (Two masked stores and loads of the same lanes back to
+/// back stall: a masked store does not forward to the load after it, which then waits
+/// until the store has left the store buffer -- 15 % of a sweep measured.)
+inline void add_sub_to(Mask8 m, double* p, D8 a, D8 b) {
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+  _mm512_mask_storeu_pd(p, m, _mm512_sub_pd(_mm512_add_pd(_mm512_maskz_loadu_pd(m, p), a.v), b.v));
 #pragma GCC diagnostic pop
 }
 /// Lanes l in m whose byte p[l] equals b (bytes outside m are not read).
@@ -151,9 +158,13 @@ inline void add_to(Mask8 m, double* p, D8 a) {
   for (int l = 0; l < 8; ++l)
     if ((m >> l) & 1u) p[l] = p[l] + a.v[l];
 }
-inline void add_to(Mask8 m, double* p, D8 a, D8 b) {
+inline void sub_from(Mask8 m, double* p, D8 a) {
   for (int l = 0; l < 8; ++l)
-    if ((m >> l) & 1u) p[l] = (p[l] + a.v[l]) + b.v[l];
+    if ((m >> l) & 1u) p[l] = p[l] - a.v[l];
+}
+inline void add_sub_to(Mask8 m, double* p, D8 a, D8 b) {
+  for (int l = 0; l < 8; ++l)
+    if ((m >> l) & 1u) p[l] = (p[l] + a.v[l]) - b.v[l];
 }
 inline Mask8 bytes_equal(Mask8 m, const std::uint8_t* p, std::uint8_t b) {
   Mask8 r = 0;

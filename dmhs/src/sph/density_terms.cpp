@@ -212,8 +212,9 @@ class Continuity final : public PhysicsTerm {
           }
           if constexpr (Normalize) {
             const double F_r2 = -F0 / r2;
-            T_i.add_scaled(V[j] * F_r2, dx, dy);
-            T.add_scaled(j, Vi * F_r2, dx, dy);
+            const Monomials<double> p(dx, dy);
+            T_i.add_monomials(V[j] * F_r2, p);
+            T.add_monomials(j, Vi * F_r2, p);
           }
         },
         [&](std::uint32_t k) {
@@ -281,22 +282,23 @@ class Continuity final : public PhysicsTerm {
               const D8 dr = two_Dc * (rho_i - simd::load(in, rhop + j)) * F;
               if constexpr (Split) {
                 Lrho8 = Lrho8 + V_j * dr;
-                simd::add_to(in, Lrhop + j, -(V_i * dr));
+                simd::sub_from(in, Lrhop + j, V_i * dr);
               } else {
                 drho8 = drho8 + V_j * dr;
-                simd::add_to(in, drhop + j, m_i * wr, -(V_i * dr));
+                simd::add_sub_to(in, drhop + j, m_i * wr, V_i * dr);
               }
             }
             if constexpr (Normalize) {
               // (r2 of the lanes outside the pairs can be anything, zero included)
               const D8 F_r2 = -F0 / simd::select(in, r2, D8(1.0));
-              T8.add_scaled(V_j * F_r2, dx, dy);
-              const D8 q = V_i * F_r2, x2 = dx * dx, y2 = dy * dy, xy = dx * dy;  // FourthMomentColumns::add_scaled
-              simd::add_to(in, Tc.xxxx + j, q * x2 * x2);
-              simd::add_to(in, Tc.xxxy + j, q * x2 * xy);
-              simd::add_to(in, Tc.xxyy + j, q * x2 * y2);
-              simd::add_to(in, Tc.xyyy + j, q * xy * y2);
-              simd::add_to(in, Tc.yyyy + j, q * y2 * y2);
+              const Monomials<D8> p(dx, dy);
+              T8.add_monomials(V_j * F_r2, p);
+              const D8 q = V_i * F_r2;  // FourthMomentColumns::add_monomials
+              simd::add_to(in, Tc.xxxx + j, q * p.xxxx);
+              simd::add_to(in, Tc.xxxy + j, q * p.xxxy);
+              simd::add_to(in, Tc.xxyy + j, q * p.xxyy);
+              simd::add_to(in, Tc.xyyy + j, q * p.xyyy);
+              simd::add_to(in, Tc.yyyy + j, q * p.yyyy);
             }
           }
         }
@@ -306,7 +308,7 @@ class Continuity final : public PhysicsTerm {
         T_i = {simd::sum(T8.xxxx), simd::sum(T8.xxxy), simd::sum(T8.xxyy), simd::sum(T8.xyyy), simd::sum(T8.yyyy)};
       if (nl.window_row_end(i) != nl.begin(i))  // (a leaflet cuts i's pairs: they are in its row)
         add_row_pairs_apart(ps, nl, i, nl.window_row_end(i), dt, V, T, Lrho, nullptr, drho_i, Lrho_i, T_i);
-      add_wall_pairs(ps, nl, i, dt, V, drho_i, T_i);
+      if (nl.wall_end(i) != nl.ahead_end(i)) add_wall_pairs(ps, nl, i, dt, V, drho_i, T_i);  // (most have none)
       drhop[i] += drho_i;
       if constexpr (Split) Lrhop[i] += Lrho_i;
       if constexpr (Normalize) T.add(i, T_i);
@@ -365,7 +367,7 @@ class Continuity final : public PhysicsTerm {
           F = F * pair_scalar_normalisation(Axx_i + simd::load(in, Axxp + j), Ayy_i + simd::load(in, Ayyp + j));
         const D8 dr = two_Dc * (Y_i - simd::load(in, Yp + j)) * F;
         L8 = L8 + simd::load(in, Vp + j) * dr;
-        simd::add_to(in, Lp + j, -(V_i * dr));
+        simd::sub_from(in, Lp + j, V_i * dr);
       }
     double L_i = simd::sum(L8);
     const double two_D = 2.0 * diffusivity_;

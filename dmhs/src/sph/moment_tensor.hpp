@@ -39,6 +39,21 @@ namespace dmhs {
 /// Fourth moment of the kernel gradient over one particle's support (see above); T is
 /// double, or eight doubles (core/simd_d8.hpp) in the window sweeps: the same
 /// operations in the same order either way.
+/// The fourth-order monomials of a pair offset (dx, dy): dx^4, dx^3 dy, dx^2 dy^2, dx dy^3,
+/// dy^4, each formed once per pair (T as below).
+template <class T>
+struct Monomials {
+  T xxxx, xxxy, xxyy, xyyy, yyyy;
+  Monomials(T dx, T dy) {
+    const T x2 = dx * dx, y2 = dy * dy, xy = dx * dy;
+    xxxx = x2 * x2;
+    xxxy = x2 * xy;
+    xxyy = x2 * y2;
+    xyyy = xy * y2;
+    yyyy = y2 * y2;
+  }
+};
+
 template <class T>
 struct FourthMomentOf {
   T xxxx = T(0.0), xxxy = T(0.0), xxyy = T(0.0), xyyy = T(0.0), yyyy = T(0.0);
@@ -46,13 +61,14 @@ struct FourthMomentOf {
   void add(T VF, T dx, T dy, T r2) { add_scaled(-VF / r2, dx, dy); }
   /// The same with the pair's weight q = -V_j F_ij / r^2 given (one division per pair
   /// for the two particles of a half sweep).
-  void add_scaled(T q, T dx, T dy) {
-    const T x2 = dx * dx, y2 = dy * dy, xy = dx * dy;
-    xxxx += q * x2 * x2;
-    xxxy += q * x2 * xy;
-    xxyy += q * x2 * y2;
-    xyyy += q * xy * y2;
-    yyyy += q * y2 * y2;
+  void add_scaled(T q, T dx, T dy) { add_monomials(q, Monomials<T>(dx, dy)); }
+  /// The same with the pair's monomials given (shared by the two particles of a pair).
+  void add_monomials(T q, const Monomials<T>& p) {
+    xxxx += q * p.xxxx;
+    xxxy += q * p.xxxy;
+    xxyy += q * p.xxyy;
+    xyyy += q * p.xyyy;
+    yyyy += q * p.yyyy;
   }
   FourthMomentOf& operator+=(const FourthMomentOf& o) {
     xxxx += o.xxxx;
@@ -72,13 +88,13 @@ using FourthMoment = FourthMomentOf<double>;
 /// that are dead during the density stage). The same arithmetic as FourthMoment.
 struct FourthMomentColumns {
   double *xxxx, *xxxy, *xxyy, *xyyy, *yyyy;
-  void add_scaled(std::size_t j, double q, double dx, double dy) const {
-    const double x2 = dx * dx, y2 = dy * dy, xy = dx * dy;
-    xxxx[j] += q * x2 * x2;
-    xxxy[j] += q * x2 * xy;
-    xxyy[j] += q * x2 * y2;
-    xyyy[j] += q * xy * y2;
-    yyyy[j] += q * y2 * y2;
+  void add_scaled(std::size_t j, double q, double dx, double dy) const { add_monomials(j, q, Monomials<double>(dx, dy)); }
+  void add_monomials(std::size_t j, double q, const Monomials<double>& p) const {
+    xxxx[j] += q * p.xxxx;
+    xxxy[j] += q * p.xxxy;
+    xxyy[j] += q * p.xxyy;
+    xyyy[j] += q * p.xyyy;
+    yyyy[j] += q * p.yyyy;
   }
   void add(std::size_t j, const FourthMoment& t) const {
     xxxx[j] += t.xxxx;

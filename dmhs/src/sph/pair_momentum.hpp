@@ -21,12 +21,30 @@ using PairMomentum = PairMomentumOf<double>;
 /// (sph/moment_tensor.hpp; both F without normalisation). T is double, or eight
 /// doubles (core/simd_d8.hpp) in the window sweeps: the same operations in the same
 /// order either way.
+/// Written as a_i = c_i (Fv u_ij) - m_j G r_ij with G = (p_i/rho_i^2 + p_j/rho_j^2) Fp and
+/// c_i = (2 mu / rho_i) V_j, so that pair_momenta below gives this a_i bit for bit.
 template <class T>
 inline PairMomentumOf<T> pair_momentum(T Fp, T Fv, T dx, T dy, T p_rho2_i, T p_rho2_j, T mj, T two_mu_over_rho_i, T Vj,
                                        T dux, T duy) {
-  const T fp = -mj * (p_rho2_i + p_rho2_j) * Fp;
-  const T fv = two_mu_over_rho_i * Vj * Fv;
-  return {fp * dx + fv * dux, fp * dy + fv * duy};
+  const T G = (p_rho2_i + p_rho2_j) * Fp;
+  const T c = two_mu_over_rho_i * Vj;
+  return {c * (Fv * dux) - mj * (G * dx), c * (Fv * duy) - mj * (G * dy)};
+}
+
+/// Both sides of a fluid pair at once (the half sweeps): a_i as pair_momentum(i <- j)
+/// and a_j = m_i G r_ij - c_j (Fv u_ij), pair_momentum(j <- i) with r_ji = -r_ij, u_ji =
+/// -u_ij, sharing G r_ij and Fv u_ij (the pair sweeps are bound by their operation count).
+template <class T>
+struct PairMomentaOf {
+  PairMomentumOf<T> i, j;
+};
+template <class T>
+inline PairMomentaOf<T> pair_momenta(T Fp, T Fv, T dx, T dy, T p_rho2_i, T p_rho2_j, T mi, T mj, T two_mu_over_rho_i,
+                                     T two_mu_over_rho_j, T Vi, T Vj, T dux, T duy) {
+  const T G = (p_rho2_i + p_rho2_j) * Fp;
+  const T Gx = G * dx, Gy = G * dy, Ux = Fv * dux, Uy = Fv * duy;
+  const T ci = two_mu_over_rho_i * Vj, cj = two_mu_over_rho_j * Vi;
+  return {{ci * Ux - mj * Gx, ci * Uy - mj * Gy}, {mi * Gx - cj * Ux, mi * Gy - cj * Uy}};
 }
 
 }  // namespace dmhs

@@ -77,9 +77,9 @@ class SphFluid final : public PhysicsTerm {
 
  private:
   // One half sweep of the rows (neighbors/strip_sweep.hpp): each fluid-fluid pair
-  // once, its pair term from both sides, pair_momentum(i <- j) onto i and
-  // pair_momentum(j <- i) (the same operator with r_ji = -r_ij, u_ji = -u_ij and the
-  // other particle's factors) onto j; the transport sum's pair term is antisymmetric.
+  // once, its pair term from both sides (pair_momenta: pair_momentum(i <- j) onto i and
+  // pair_momentum(j <- i), the same operator with r_ji = -r_ij, u_ji = -u_ij and the
+  // other particle's factors, onto j); the transport sum's pair term is antisymmetric.
   // Walls from the fluid side only.
   void rows_sweep(ParticleSet& ps, const NeighborList& nl, const double* P, const double* V, const double* visc) const {
     if (!nl.fluid_pairs_in_rows()) fluid_rows_misuse("sph_fluid");
@@ -134,12 +134,11 @@ class SphFluid final : public PhysicsTerm {
       NormalisedPair F{F0, F0};
       if constexpr (Normalize) F = normalised_pair(F0, Axx, Axy, Ayy, i, j, dx, dy, r2);
       const double dux = uxi - ux[j], duy = uyi - uy[j];
-      const auto a = pair_momentum(F.Fp, F.Fv, dx, dy, p_rho2_i, P[j], m[j], visc_i, V[j], dux, duy);
-      const auto b = pair_momentum(F.Fp, F.Fv, -dx, -dy, P[j], p_rho2_i, mi, visc[j], Vi, -dux, -duy);
-      axi += a.ax;
-      ayi += a.ay;
-      ax[j] += b.ax;
-      ay[j] += b.ay;
+      const auto f = pair_momenta(F.Fp, F.Fv, dx, dy, p_rho2_i, P[j], mi, m[j], visc_i, visc[j], Vi, V[j], dux, duy);
+      axi += f.i.ax;
+      ayi += f.i.ay;
+      ax[j] += f.j.ax;
+      ay[j] += f.j.ay;
     });
   }
 
@@ -198,17 +197,16 @@ class SphFluid final : public PhysicsTerm {
           }
           const D8 dux = ux_i - simd::load(in, uxp + j), duy = uy_i - simd::load(in, uyp + j);
           const D8 P_j = simd::load(in, Pp + j), m_j = simd::load(in, mp + j), visc_j = simd::load(in, viscp + j);
-          const auto a = pair_momentum(Fp, Fv, dx, dy, P_i, P_j, m_j, visc_i, V_j, dux, duy);
-          const auto b = pair_momentum(Fp, Fv, -dx, -dy, P_j, P_i, m_i, visc_j, V_i, -dux, -duy);
-          axi = axi + a.ax;
-          ayi = ayi + a.ay;
-          simd::add_to(in, axp + j, b.ax);
-          simd::add_to(in, ayp + j, b.ay);
+          const auto f = pair_momenta(Fp, Fv, dx, dy, P_i, P_j, m_i, m_j, visc_i, visc_j, V_i, V_j, dux, duy);
+          axi = axi + f.i.ax;
+          ayi = ayi + f.i.ay;
+          simd::add_to(in, axp + j, f.j.ax);
+          simd::add_to(in, ayp + j, f.j.ay);
         }
       double ax_i = simd::sum(axi), ay_i = simd::sum(ayi), bx_i = simd::sum(bxi), by_i = simd::sum(byi);
       if (nl.window_row_end(i) != nl.begin(i))  // (a leaflet cuts i's pairs: they are in its row)
         add_row_pairs_apart(ps, nl, i, nl.window_row_end(i), P, V, visc, ax_i, ay_i, bx_i, by_i);
-      add_wall_pairs(ps, nl, i, P, V, visc, ax_i, ay_i, bx_i, by_i);
+      if (nl.wall_end(i) != nl.ahead_end(i)) add_wall_pairs(ps, nl, i, P, V, visc, ax_i, ay_i, bx_i, by_i);  // (most have none)
       axp[i] += ax_i;
       ayp[i] += ay_i;
       if constexpr (Transport) {
