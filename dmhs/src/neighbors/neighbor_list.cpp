@@ -421,8 +421,9 @@ bool NeighborList::build_windows(const ParticleSet& ps) {
   // Each window is then trimmed at its ends to the first and last particle within r_s
   // of i in the plane: a window's ends hold the particles near +-r_s in y, which are
   // within r_s only straight above or below i, and a particle far from the next column
-  // reaches only its middle. (The candidates of the sweeps' octets fall from ~4.2 to
-  // ~2.7 per particle on a disordered lattice; the pairs are the same.)
+  // reaches only its middle. The pairs are the same; the octets per fluid particle fall
+  // from 3.0 to 2.33 on the benchmark channel (bench counters), from 4.2 to 2.7 on a
+  // jittered lattice, most of those that go holding no pair.
 #pragma omp parallel for schedule(static)
   for (int cx = 0; cx < ncx; ++cx) {
     const std::uint32_t first = column_begin(cx), last = column_begin(cx + 1);

@@ -37,7 +37,8 @@
 //   [i + 1, same_end)          its own column, y_j <= y_i + r_s (j > i: below i's own
 //                              position in the order are the ones that handle i),
 //   [next_begin, next_end)     column c + 1 (periodic), |y_j - y_i| <= r_s,
-// r_s = r_c + skin, at the build's positions. A pair that comes within r_c before the
+// r_s = r_c + skin, at the build's positions, each trimmed at its ends to the first and
+// last particle within r_s of i in the plane. A pair that comes within r_c before the
 // next build was within r_s at the build (the skin test), so its two particles were in
 // neighbouring columns (the columns are at least r_s wide) and |dy| <= r_s: every
 // handled pair is in a window, and the windows' particles are contiguous, so a pair term
