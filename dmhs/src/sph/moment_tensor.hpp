@@ -36,11 +36,8 @@
 
 namespace dmhs {
 
-/// Fourth moment of the kernel gradient over one particle's support (see above); T is
-/// double, or eight doubles (core/simd_d8.hpp) in the window sweeps: the same
-/// operations in the same order either way.
 /// The fourth-order monomials of a pair offset (dx, dy): dx^4, dx^3 dy, dx^2 dy^2, dx dy^3,
-/// dy^4, each formed once per pair (T as below).
+/// dy^4, each formed once per pair (T as for FourthMomentOf below).
 template <class T>
 struct Monomials {
   T xxxx, xxxy, xxyy, xyyy, yyyy;
@@ -54,6 +51,9 @@ struct Monomials {
   }
 };
 
+/// Fourth moment of the kernel gradient over one particle's support (see above); T is
+/// double, or eight doubles (core/simd_d8.hpp) in the window sweeps: the same
+/// operations in the same order either way.
 template <class T>
 struct FourthMomentOf {
   T xxxx = T(0.0), xxxy = T(0.0), xxyy = T(0.0), xyyy = T(0.0), yyyy = T(0.0);
