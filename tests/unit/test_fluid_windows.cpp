@@ -15,6 +15,7 @@
 
 #include "integrator/simulation.hpp"
 #include "neighbors/window_sweep.hpp"
+#include "neighbors/window_weights.hpp"
 #include "physics/physics_term.hpp"
 #include "scene/scene_reader.hpp"
 
@@ -160,8 +161,8 @@ TEST(FluidWindows, HoldTheRowsPairsAndGiveTheirSums) {
 
 TEST(FluidWindows, CarryTheDiffusionStages) {
   // The density diffusion in Runge-Kutta-Legendre stages (the Womersley scene's numerics,
-  // 2 stages): the sweep's pair weights computed again in the stages' sweeps through the
-  // windows instead of kept per row entry. The stages return drho = (Y_s - rho) / tau,
+  // 2 stages): the sweep's pair weights kept per window octet (neighbors/window_weights.hpp)
+  // for the stages' sweeps through the windows, per row entry for the rows'. The stages return drho = (Y_s - rho) / tau,
   // Y_s rounded to the ulps of rho in each stage: beside the sums' relative round-off,
   // an absolute floor of 4 stages' worth of rho's half-ulp over the step.
   const ResolvedScene rs = resolve(read_scene_file(std::string(DMHS_SCENES) + "/womersley.toml"));
@@ -371,8 +372,12 @@ TEST(FluidWindows, ValveRunThroughTheWindowsFollowsTheRowsRun) {
   // The coarse flexible valve from rest, 300 steps (the flux-controlled inflow starting,
   // the leaflets moving, their frames and the cut particles changing at every build):
   // through the windows (the cut particles' pairs in the rows) and through the rows
-  // alone the run must stay the same up to round-off, as the channel's above.
+  // alone the run must stay the same up to round-off, as the channel's above. Its density
+  // diffusion runs in two Runge-Kutta-Legendre stages (derived at 25 across): through the
+  // windows the stages and the momentum sweep read the continuity sweep's kept octet
+  // weights (neighbors/window_weights.hpp), the rows their per-entry weights.
   const ResolvedScene with = coarse_valve(true), without = coarse_valve(false);
+  ASSERT_EQ(with.derived.diffusion_stages, 2);
   auto rest = [](double) { return 0.0; };
   Simulation a(with, rest), b(without, rest);
   ASSERT_TRUE(a.neighbors().has_windows());
@@ -390,4 +395,48 @@ TEST(FluidWindows, ValveRunThroughTheWindowsFollowsTheRowsRun) {
   EXPECT_LE(d.x, 1e-9 * with.derived.dx);
   EXPECT_LE(d.u, 1e-9 * d.u_max);
   EXPECT_LE(d.rho, 1e-12 * 1056.0);
+}
+
+TEST(FluidWindows, KeptWeightsGiveTheMomentumSweepItsOwnNumbers) {
+  // With the diffusion in Runge-Kutta-Legendre stages the continuity sweep keeps every
+  // window octet's kernel weight and lane mask (neighbors/window_weights.hpp) for the
+  // stages and the momentum sweep over the same positions. The momentum sums through
+  // the kept weights must be the sums it forms itself, bit for bit (the same values in
+  // the same order), and the masks must hold exactly the handled pairs.
+  const ResolvedScene rs = resolve(read_scene_file(std::string(DMHS_SCENES) + "/womersley.toml"));
+  ASSERT_GT(rs.derived.diffusion_stages, 1);
+  const std::string momentum = rs.derived.transport_factor > 0 ? "sph_fluid_transport" : "sph_fluid";
+  ParticleSet ps = disordered(rs);
+  NeighborList nl = list_for(rs, ps);
+  nl.set_fluid_windows(true, true);
+  ps.permute(nl.cell_order(ps));
+  nl.build(ps);
+  ASSERT_TRUE(nl.has_windows());
+  WindowWeights kept;
+  const StepContext keeping{0, rs.derived.dt, 0, 0, nl, nullptr, 1.0, &kept};
+  builtin_terms().create("continuity", rs)->apply(ps, keeping);
+  ASSERT_TRUE(kept.fresh(nl));
+  // Every handled pair in one mask bit, nothing else.
+  long long pairs = 0, bits = 0;
+  for (std::uint32_t i = 0; i < ps.size(); ++i)
+    if (ps.phase[i] == Phase::fluid)
+      for_each_handled_fluid(ps, nl, i, rs.derived.support * rs.derived.support, [&](std::uint32_t, double, double, double) { ++pairs; });
+  for (std::uint32_t k = 0; k < kept.octets(); ++k) bits += __builtin_popcount(kept.mask(k));
+  EXPECT_GT(pairs, 5 * static_cast<long long>(ps.size()));
+  EXPECT_EQ(bits, pairs);
+  ParticleSet a = ps, b = ps;
+  builtin_terms().create(momentum, rs)->apply(a, keeping);
+  builtin_terms().create(momentum, rs)->apply(b, StepContext{0, rs.derived.dt, 0, 0, nl});
+  std::size_t differing = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (a.ax[i] != b.ax[i] || a.ay[i] != b.ay[i] || a.bx[i] != b.bx[i] || a.by[i] != b.by[i]) ++differing;
+  EXPECT_EQ(differing, 0u) << "particles whose momentum sums differ through the kept weights";
+  // Kept weights belong to one build and one set of positions.
+  nl.build(ps);
+  EXPECT_FALSE(kept.fresh(nl)) << "a rebuilt list";
+  kept.lay_out(ps, nl);
+  kept.written();
+  EXPECT_TRUE(kept.fresh(nl));
+  kept.expire();
+  EXPECT_FALSE(kept.fresh(nl)) << "expired (the particles moved)";
 }

@@ -64,6 +64,9 @@ inline D8 load(Mask8 m, const double* p) {
   return D8(_mm512_maskz_loadu_pd(m, p));
 #pragma GCC diagnostic pop
 }
+/// All eight lanes of p[0..8) / into p[0..8).
+inline D8 load(const double* p) { return D8(_mm512_loadu_pd(p)); }
+inline void store(double* p, D8 a) { _mm512_storeu_pd(p, a.v); }
 /// p[l] += a_l for the lanes l in m (the others are not touched).
 inline void add_to(Mask8 m, double* p, D8 a) {
 #pragma GCC diagnostic push
@@ -153,6 +156,14 @@ inline D8 load(Mask8 m, const double* p) {
   D8 r;
   for (int l = 0; l < 8; ++l) r.v[l] = (m >> l) & 1u ? p[l] : 0.0;
   return r;
+}
+inline D8 load(const double* p) {
+  D8 r;
+  for (int l = 0; l < 8; ++l) r.v[l] = p[l];
+  return r;
+}
+inline void store(double* p, D8 a) {
+  for (int l = 0; l < 8; ++l) p[l] = a.v[l];
 }
 inline void add_to(Mask8 m, double* p, D8 a) {
   for (int l = 0; l < 8; ++l)

@@ -159,6 +159,7 @@ void Simulation::density_stage(double dt, bool integrate) {
   const std::size_t n = ps_.size();
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) ps_.drho[i] = 0.0;
+  window_weights_.expire();  // (the particles have moved since they were kept)
   const StepContext ctx = context(dt, forcing_.gx(t_));
   for (auto& term : terms_)
     if (term->stage() == Stage::density) term->apply(ps_, ctx);
@@ -177,6 +178,7 @@ void Simulation::force_stage(double dt) {
   const StepContext ctx = context(dt, gx_);
   for (auto& term : terms_)
     if (term->stage() == Stage::force) term->apply(ps_, ctx);
+  window_weights_.expire();
   if (leaflets_) leaflets_->gather_fluid_forces(ps_);
 }
 

@@ -109,7 +109,9 @@ class Simulation {
   void watch_crossings();
   void start();  // the terms, the first neighbour list and the forces at t = 0
   void choose_regime();  // regime_dt_ and transport_scale_ from the bead positions
-  StepContext context(double dt, double gx) { return {t_, dt, gx, 0.0, nl_, &scratch_, transport_scale_}; }
+  StepContext context(double dt, double gx) {
+    return {t_, dt, gx, 0.0, nl_, &scratch_, transport_scale_, &window_weights_};
+  }
 
   ResolvedScene rs_;
   DomainShape shape_;
@@ -118,6 +120,9 @@ class Simulation {
   NeighborList nl_;
   std::vector<std::unique_ptr<PhysicsTerm>> terms_;
   StepScratch scratch_;  // shared by the terms within a step (physics/step_scratch.hpp)
+  // Kept by the density stage for the sweeps after it (neighbors/window_weights.hpp):
+  // expired before each density stage and after each force stage.
+  WindowWeights window_weights_;
   BodyForceSchedule forcing_;
   std::optional<membrane::LeafletCoupling> leaflets_;
   LeafletCrossings crossings_;

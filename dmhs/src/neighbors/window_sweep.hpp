@@ -50,14 +50,21 @@ class WindowOctets {
   /// fluid particles inside the support (lanes past `last` never are); false if none.
   [[gnu::always_inline]] bool octet(std::uint32_t j, std::uint32_t last, simd::Mask8& in, simd::D8& dx, simd::D8& dy, simd::D8& r2) const {
     using namespace simd;
+    const Mask8 lanes = offsets(j, last, dx, dy, r2);
+    in = static_cast<Mask8>(bytes_equal(lanes, phase_ + j, static_cast<std::uint8_t>(Phase::fluid)) & less(r2, support2_));
+    return in != 0;
+  }
+  /// The same (dx, dy) and r2 without the pair test (a sweep that knows the octet's
+  /// pairs: neighbors/window_weights.hpp); returns the lanes inside the window.
+  [[gnu::always_inline]] simd::Mask8 offsets(std::uint32_t j, std::uint32_t last, simd::D8& dx, simd::D8& dy, simd::D8& r2) const {
+    using namespace simd;
     const Mask8 lanes = first_lanes(last - j);
     dx = xi_ - load(lanes, x_ + j);
     dx = sub_where(greater(dx, half_L_), dx, L_);
     dx = add_where(less(dx, minus_half_L_), dx, L_);
     dy = yi_ - load(lanes, y_ + j);
     r2 = dx * dx + dy * dy;
-    in = static_cast<Mask8>(bytes_equal(lanes, phase_ + j, static_cast<std::uint8_t>(Phase::fluid)) & less(r2, support2_));
-    return in != 0;
+    return lanes;
   }
 
  private:

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "neighbors/neighbor_list.hpp"
+#include "neighbors/window_weights.hpp"
 #include "particles/particle_set.hpp"
 #include "physics/step_scratch.hpp"
 #include "scene/resolved_scene.hpp"
@@ -26,6 +27,10 @@ struct StepContext {
   // (p_b dt held, scene/resolve.cpp); a step regime of another length dt' (flexible
   // leaflets apart, integrator/simulation.hpp) scales it by dt / dt'.
   double transport_scale = 1.0;
+  // The window octets' kernel weights (neighbors/window_weights.hpp), for a term that
+  // keeps them for the sweeps after it or reads what an earlier sweep kept over the
+  // same positions; null: every sweep forms its own.
+  WindowWeights* window_weights = nullptr;
   /// `count` doubles of scratch: the shared buffer, else the term's own `fallback`.
   double* scratch_doubles(StepScratch& fallback, std::size_t count) const {
     return (scratch ? *scratch : fallback).doubles(count);

@@ -24,6 +24,7 @@
 #include "neighbors/pair_visitor.hpp"
 #include "neighbors/strip_sweep.hpp"
 #include "neighbors/window_sweep.hpp"
+#include "neighbors/window_weights.hpp"
 #include "sph/moment_tensor.hpp"
 #include "sph/rkl_stages.hpp"
 #include "sph/tait_eos.hpp"
@@ -119,9 +120,17 @@ class Continuity final : public PhysicsTerm {
         if (ps.phase[i] == Phase::fluid) T.zero(i);  // walls keep their A (norm_xy included)
     }
     const Phase* phase = ps.phase.data();
+    // The windows' weights kept for the stages (and the momentum sweep after them):
+    // the step's, else this term's own.
+    WindowWeights* kept = split && windows ? (ctx.window_weights ? ctx.window_weights : &own_weights_) : nullptr;
     if (windows) {
-      if (split) window_sweep<true>(ps, nl, ctx.dt, V, T, Lrho);
-      else window_sweep<false>(ps, nl, ctx.dt, V, T, nullptr);
+      if (split) {
+        kept->lay_out(ps, nl);
+        window_sweep<true>(ps, nl, ctx.dt, V, T, Lrho, kept);
+        kept->written();
+      } else {
+        window_sweep<false>(ps, nl, ctx.dt, V, T, nullptr, nullptr);
+      }
     } else {
       if (!nl.fluid_pairs_in_rows()) fluid_rows_misuse("continuity");
       sweep_strips(nl, [&](std::uint32_t i) {
@@ -136,7 +145,7 @@ class Continuity final : public PhysicsTerm {
       });
     }
     if constexpr (Diffuse)
-      if (split) diffusion_stages(ps, nl, ctx.dt, V, pair_F_of_entry, Lrho, Lrho + n, Lrho + 2 * n);
+      if (split) diffusion_stages(ps, nl, ctx.dt, V, pair_F_of_entry, kept, Lrho, Lrho + n, Lrho + 2 * n);
     if constexpr (Normalize) {
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
@@ -228,9 +237,12 @@ class Continuity final : public PhysicsTerm {
   // written back lane by lane; the pairs a particle next to a cutting leaflet keeps in
   // its row and the walls from the rows, as there.
   // With Split the diffusion goes into Lrho (its Runge-Kutta-Legendre stages follow).
+  // With Split it also keeps every octet's weight F0 and lane mask in `kept` (neighbors/
+  // window_weights.hpp, laid out for this list), where the stages' sweeps and the force
+  // stage's momentum read them again.
   template <bool Split>
   void window_sweep(ParticleSet& ps, const NeighborList& nl, double dt, const double* V,
-                    const FourthMomentColumns& T, double* Lrho) const {
+                    const FourthMomentColumns& T, double* Lrho, WindowWeights* kept) const {
     using simd::D8;
     using simd::Mask8;
     const double rc2 = k_.rc * k_.rc, half = 0.5 * dt;
@@ -257,12 +269,20 @@ class Continuity final : public PhysicsTerm {
       D8 drho8, Lrho8;
       FourthMomentOf<D8> T8;
       const WindowOctets win(ps, nl, i, rc2);
+      std::uint32_t o = Split ? kept->first_octet(i) : 0;  // (the octet's place in `kept`)
       for (int w = 0; w < 2; ++w)
-        for (std::uint32_t j = win.first(w); j < win.last(w); j += 8) {
+        for (std::uint32_t j = win.first(w); j < win.last(w); j += 8, ++o) {
           Mask8 in;
           D8 dx, dy, r2;
-          if (!win.octet(j, win.last(w), in, dx, dy, r2)) continue;
+          if (!win.octet(j, win.last(w), in, dx, dy, r2)) {
+            if constexpr (Split) kept->mask(o) = 0;
+            continue;
+          }
           const D8 F0 = simd::keep(in, k.F_of(simd::sqrt(r2)));
+          if constexpr (Split) {
+            kept->mask(o) = in;
+            simd::store(kept->weights(o), F0);
+          }
           D8 F = F0;
           if constexpr (Normalize)
             F = F0 * pair_scalar_normalisation(Axx_i + simd::load(in, Axxp + j), Ayy_i + simd::load(in, Ayyp + j));
@@ -339,16 +359,14 @@ class Continuity final : public PhysicsTerm {
 
   // The pairs of (L Y)_i = 2 D sum_j V_j (Y_i - Y_j) F_ij that fluid particle i handles,
   // through its windows (and its row, next to a cutting leaflet), eight candidates at a
-  // time; the j sides written back into L. The pair weight F_ij is computed again
-  // exactly as the sweep computed it (same positions, volumes and normalisation: the
-  // same value, bit for bit); storing it per window lane would cost more memory than
-  // the whole rest of the list. Returns i's sum.
+  // time; the j sides written back into L. The octets' weights F0 and lane masks are the
+  // sweep's, kept (neighbors/window_weights.hpp: same positions, so the same values bit
+  // for bit; an octet without a pair is skipped before anything is loaded), normalised
+  // here as the sweep normalised them. Returns i's sum.
   double window_stage_pairs(const ParticleSet& ps, const NeighborList& nl, std::uint32_t i, const double* Y,
-                            const double* V, double* L) const {
+                            const double* V, double* L, const WindowWeights& kept) const {
     using simd::D8;
     using simd::Mask8;
-    const double rc2 = k_.rc * k_.rc;
-    const Kernel k = k_;
     const double* const Axxp = ps.norm_xx.data();
     const double* const Ayyp = ps.norm_yy.data();
     const double* const Vp = V;
@@ -356,13 +374,13 @@ class Continuity final : public PhysicsTerm {
     double* const Lp = L;
     const D8 two_Dc(2.0 * diffusivity_), Y_i(Y[i]), V_i(V[i]), Axx_i(Axxp[i]), Ayy_i(Ayyp[i]);
     D8 L8;
-    const WindowOctets win(ps, nl, i, rc2);
+    const std::uint32_t first[2] = {i + 1, nl.window_next_begin(i)}, last[2] = {nl.window_same_end(i), nl.window_next_end(i)};
+    std::uint32_t o = kept.first_octet(i);
     for (int w = 0; w < 2; ++w)
-      for (std::uint32_t j = win.first(w); j < win.last(w); j += 8) {
-        Mask8 in;
-        D8 dx, dy, r2;
-        if (!win.octet(j, win.last(w), in, dx, dy, r2)) continue;
-        D8 F = simd::keep(in, k.F_of(simd::sqrt(r2)));
+      for (std::uint32_t j = first[w]; j < last[w]; j += 8, ++o) {
+        const Mask8 in = kept.mask(o);
+        if (!in) continue;
+        D8 F = simd::load(kept.weights(o));
         if constexpr (Normalize)
           F = F * pair_scalar_normalisation(Axx_i + simd::load(in, Axxp + j), Ayy_i + simd::load(in, Ayyp + j));
         const D8 dr = two_Dc * (Y_i - simd::load(in, Yp + j)) * F;
@@ -370,7 +388,7 @@ class Continuity final : public PhysicsTerm {
         simd::sub_from(in, Lp + j, V_i * dr);
       }
     double L_i = simd::sum(L8);
-    const double two_D = 2.0 * diffusivity_;
+    const double rc2 = k_.rc * k_.rc, two_D = 2.0 * diffusivity_;
     for_each_in_segment(ps, nl, i, nl.begin(i), nl.window_row_end(i), rc2, [&](std::uint32_t j, double, double, double r2) {
       double F = k_.F(std::sqrt(r2));
       if constexpr (Normalize) F = F * pair_scalar_normalisation(Axxp[i] + Axxp[j], Ayyp[i] + Ayyp[j]);
@@ -384,12 +402,13 @@ class Continuity final : public PhysicsTerm {
   // The density diffusion over the step tau in s = stages_ Runge-Kutta-Legendre stages
   // (sph/rkl_stages.hpp), L the same operator as in the sweep (positions, volumes V and
   // normalisation of this step's sweep: its pair weights F, per list entry on the rows
-  // (pair_F_of_entry), computed again on the windows (pair_F_of_entry null)), from
+  // (pair_F_of_entry), its octets' weights on the windows (kept; pair_F_of_entry null)), from
   // Y_0 = rho and L Y_0 = Lrho (the sweep's); adds (Y_s - rho) / tau to drho, so that
   // the integrator's rho + tau drho carries the continuity term and the diffused
   // density. A, B: stage values.
   void diffusion_stages(ParticleSet& ps, const NeighborList& nl, double tau, const double* V,
-                        const double* pair_F_of_entry, double* L, double* A, double* B) const {
+                        const double* pair_F_of_entry, const WindowWeights* kept, double* L, double* A,
+                        double* B) const {
     const std::size_t n = ps.size();
     const double two_D = 2.0 * diffusivity_;
     const Phase* phase = ps.phase.data();
@@ -404,7 +423,7 @@ class Continuity final : public PhysicsTerm {
       sweep_strips(nl, [&](std::uint32_t i) {
         if (phase[i] != Phase::fluid) return;
         if (!pair_F_of_entry) {  // the windows
-          L[i] += window_stage_pairs(ps, nl, i, Y, V, L);
+          L[i] += window_stage_pairs(ps, nl, i, Y, V, L, *kept);
           return;
         }
         const double Yi = Y[i], Vi = V[i];
@@ -445,6 +464,7 @@ class Continuity final : public PhysicsTerm {
   // Used when the step has no shared scratch: two columns of the moments T_i, summed
   // by the sweep (A_i follows once it is complete), then the RKL stage values.
   StepScratch own_scratch_;
+  WindowWeights own_weights_;  // the windows' weights when the step keeps none
 };
 
 template <class Kernel>

@@ -67,7 +67,11 @@ class SphFluid final : public PhysicsTerm {
       for (std::size_t i = 0; i < n; ++i) bx[i] = by[i] = 0.0;
     }
     const NeighborList& nl = ctx.neighbors;
-    if (nl.has_windows()) window_sweep(ps, nl, P, V, visc);
+    if (nl.has_windows()) {
+      // The octets' weights the density stage kept over these positions, if it did.
+      if (ctx.window_weights && ctx.window_weights->fresh(nl)) window_sweep<true>(ps, nl, P, V, visc, ctx.window_weights);
+      else window_sweep<false>(ps, nl, P, V, visc, nullptr);
+    }
     else rows_sweep(ps, nl, P, V, visc);
     if constexpr (Transport) scale_transport_sums(ps, pb_ * ctx.transport_scale);
     if (moving_leaflets_) leaflet_copy_forces(ps, nl, P, V, visc);
@@ -145,9 +149,13 @@ class SphFluid final : public PhysicsTerm {
   // The same pair terms through the fluid windows (neighbors/window_sweep.hpp), eight
   // candidates at a time: the lanes' sums for particle i, the j sides written back
   // lane by lane; the pairs a particle next to a cutting leaflet keeps in its row and
-  // the walls from the rows, as there.
-  void window_sweep(ParticleSet& ps, const NeighborList& nl, const double* P, const double* V,
-                    const double* visc) const {
+  // the walls from the rows, as there. With Kept the octets' weights F0 and lane masks
+  // are the density stage's (neighbors/window_weights.hpp: the same values bit for bit):
+  // an octet without a pair is skipped before its positions are loaded, the others
+  // need no square root and no kernel.
+  template <bool Kept>
+  void window_sweep(ParticleSet& ps, const NeighborList& nl, const double* P, const double* V, const double* visc,
+                    const WindowWeights* kept) const {
     using simd::D8;
     using simd::Mask8;
     const double rc2 = k_.rc * k_.rc;
@@ -174,12 +182,20 @@ class SphFluid final : public PhysicsTerm {
       const D8 Axx_i(Axxp[i]), Axy_i(Axyp[i]), Ayy_i(Ayyp[i]);
       D8 axi, ayi, bxi, byi;
       const WindowOctets win(ps, nl, i, rc2);
+      std::uint32_t o = Kept ? kept->first_octet(i) : 0;  // (the octet's place in `kept`)
       for (int w = 0; w < 2; ++w)
-        for (std::uint32_t j = win.first(w); j < win.last(w); j += 8) {
+        for (std::uint32_t j = win.first(w); j < win.last(w); j += 8, ++o) {
           Mask8 in;
-          D8 dx, dy, r2;
-          if (!win.octet(j, win.last(w), in, dx, dy, r2)) continue;
-          const D8 F0 = simd::keep(in, k.F_of(simd::sqrt(r2)));
+          D8 dx, dy, r2, F0;
+          if constexpr (Kept) {
+            in = kept->mask(o);
+            if (!in) continue;
+            win.offsets(j, win.last(w), dx, dy, r2);
+            F0 = simd::load(kept->weights(o));
+          } else {
+            if (!win.octet(j, win.last(w), in, dx, dy, r2)) continue;
+            F0 = simd::keep(in, k.F_of(simd::sqrt(r2)));
+          }
           const D8 V_j = simd::load(in, Vp + j);
           if constexpr (Transport) {
             const D8 wF = (V2_i + V_j * V_j) * F0;
