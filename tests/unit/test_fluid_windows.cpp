@@ -440,3 +440,62 @@ TEST(FluidWindows, KeptWeightsGiveTheMomentumSweepItsOwnNumbers) {
   kept.expire();
   EXPECT_FALSE(kept.fresh(nl)) << "expired (the particles moved)";
 }
+
+TEST(FluidWindows, LeafletCopiesListExactlyTheFluidNearestToTheirFace) {
+  // A leaflet copy and a fluid particle within the search radius are neighbours only if
+  // the copy's face is the leaflet's face nearest to the fluid particle (neighbors/
+  // leaflet_faces.hpp); the build finds each fluid particle's nearest face once per
+  // leaflet and reuses it for all its copy neighbours, from both rows. Both rows must
+  // hold exactly the pairs the face test gives, evaluated pair by pair: the copies'
+  // rows their fluid, the fluid rows' wall segments their copies (the intermediate valve
+  // at 25 across: two leaflets in a nearly closed V, so that the fluid near the tips is
+  // within reach of different faces of both; after 60 steps of motion, listed again at
+  // those positions).
+  const ResolvedScene rs = resolve(read_scene_file(std::string(DMHS_SCENES) + "/valve_intermediate.toml",
+                                                   {"resolution.particles_across=25", "valve.leaflet_thickness=0.002"}));
+  Simulation sim(rs, [](double) { return 0.0; });
+  for (int s = 0; s < 60; ++s) sim.step(rs.derived.dt);
+  const ParticleSet& ps = sim.particles();
+  double ymax = 0;
+  for (double y : ps.y) ymax = std::max(ymax, std::abs(y));
+  ymax += rs.derived.dx + rs.derived.support;
+  NeighborList nl(sim.neighbors().length(), -ymax, ymax, rs.derived.support, rs.derived.skin, sim.neighbors().leaflets());
+  nl.build(ps);
+  ASSERT_EQ(nl.leaflets().size(), 2u);
+  const double rs2 = (rs.derived.support + rs.derived.skin) * (rs.derived.support + rs.derived.skin);
+  const double L = nl.length(), half_L = 0.5 * L;
+  auto r2 = [&](std::uint32_t i, std::uint32_t j) {
+    double dx = ps.x[i] - ps.x[j];
+    if (dx > half_L) dx -= L;
+    else if (dx < -half_L) dx += L;
+    const double dy = ps.y[i] - ps.y[j];
+    return dx * dx + dy * dy;
+  };
+  long long pairs = 0, hidden = 0, mismatched = 0, two_faces = 0;
+  // fluid particles that see a face of each leaflet, faces of different kinds
+  std::vector<int> face_seen(ps.size(), -1);
+  for (std::uint32_t w = 0; w < ps.size(); ++w) {
+    if (ps.phase[w] != Phase::wall || ps.face(w) == 0.0) continue;
+    std::set<std::uint32_t> listed;  // the copy's row
+    nl.for_each_entry(w, nl.begin(w), nl.end(w), [&](std::uint32_t, std::uint32_t j) { listed.insert(j); });
+    for (std::uint32_t j = 0; j < ps.size(); ++j) {
+      if (ps.phase[j] != Phase::fluid || r2(w, j) >= rs2) continue;
+      const bool sees = sees_leaflet_copy(nl.leaflets(), ps.face(w), ps.x[j], ps.y[j], L);
+      // ... and the fluid particle's wall segment
+      bool in_fluid_row = false;
+      nl.for_each_entry(j, nl.ahead_end(j), nl.wall_end(j), [&](std::uint32_t, std::uint32_t k) { in_fluid_row |= k == w; });
+      mismatched += (listed.count(j) > 0) != sees || in_fluid_row != sees;
+      pairs += sees;
+      hidden += !sees;
+      if (sees) {
+        const int code = static_cast<int>(ps.face(w)) - 1;  // 4 leaflet + face
+        if (face_seen[j] >= 0 && face_seen[j] / 4 != code / 4 && face_seen[j] % 4 != code % 4) ++two_faces;
+        face_seen[j] = code;
+      }
+    }
+  }
+  EXPECT_EQ(mismatched, 0);
+  EXPECT_GT(pairs, 1000);
+  EXPECT_GT(hidden, 1000) << "copies of other faces within reach (the test would not see a wrong face)";
+  EXPECT_GT(two_faces, 0) << "fluid within reach of both leaflets through different faces";
+}

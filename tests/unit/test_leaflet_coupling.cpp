@@ -482,3 +482,46 @@ TEST(LeafletFrame, ChordBandBoundsTheDistanceToTheCentreLineFromBelow) {
   }
   EXPECT_GT(near_band, 0) << "the bound is never close: the test does not probe it";
 }
+
+// The neighbour build's cut test skips the scan of a curved line's segments for a pair
+// whose midpoint is farther than band + half its length from the chord: the answer must
+// be the scan's for every pair, on a line bent both ways, with many pairs close to that
+// bound and many crossing.
+TEST(LeafletFrame, CutTestPrefilterKeepsEveryCrossing) {
+  LeafletFrame f;
+  std::vector<double> x, y;
+  for (int k = 0; k <= 40; ++k) {
+    const double a = 0.015 * k / 40.0;
+    x.push_back(0.02 + 0.8 * a);
+    y.push_back(0.012 - 0.6 * a + 0.0015 * std::sin(2.0 * std::numbers::pi * a / 0.015));
+  }
+  f.set_centre_line(x, y);
+  // The scan alone: does segment a-b meet any segment of the line (both parameters in [0, 1])?
+  auto scan = [&](double xa, double ya, double xb, double yb) {
+    for (std::size_t k = 0; k + 1 < f.px.size(); ++k) {
+      const double ex = f.px[k + 1] - f.px[k], ey = f.py[k + 1] - f.py[k], dx = xb - xa, dy = yb - ya;
+      const double den = dx * ey - dy * ex;
+      if (den == 0) continue;
+      const double qx = f.px[k] - xa, qy = f.py[k] - ya;
+      const double u = (qx * ey - qy * ex) / den, v = (qx * dy - qy * dx) / den;
+      if (u >= 0 && u <= 1 && v >= 0 && v <= 1) return true;
+    }
+    return false;
+  };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(0.015, 0.037), uy(0.0, 0.018), angle(0.0, 2.0 * std::numbers::pi),
+      length(0.0, 0.0008);
+  int crossing = 0, near_bound = 0;
+  for (int t = 0; t < 40000; ++t) {
+    const double xa = ux(rng), ya = uy(rng), phi = angle(rng), l = length(rng);
+    const double xb = xa + l * std::cos(phi), yb = ya + l * std::sin(phi);
+    const bool expected = scan(xa, ya, xb, yb);
+    ASSERT_EQ(crosses_centre_line(f, xa, ya, xb, yb, 1.0), expected) << "pair (" << xa << ", " << ya << ") - (" << xb
+                                                                      << ", " << yb << ")";
+    crossing += expected;
+    const double m = f.distance_to_chord(0.5 * (xa + xb), 0.5 * (ya + yb)) - f.band - 0.5 * l;
+    near_bound += std::abs(m) < 0.0002;
+  }
+  EXPECT_GT(crossing, 200);
+  EXPECT_GT(near_bound, 500);
+}

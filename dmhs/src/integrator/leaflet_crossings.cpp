@@ -55,7 +55,9 @@ double arc_position(const LeafletFrame& f, const LeafletPlace& p, double x, doub
 
 long long LeafletCrossings::update(const ParticleSet& ps, const std::vector<LeafletFrame>& frames, double t) {
   std::int32_t max_id = 0;
-  for (auto id : ps.id) max_id = std::max(max_id, id);
+  const std::size_t count = ps.size();
+#pragma omp parallel for schedule(static) reduction(max : max_id)
+  for (std::size_t i = 0; i < count; ++i) max_id = std::max(max_id, ps.id[i]);
   side_.resize(frames.size());
   for (auto& s : side_)
     if (s.size() < static_cast<std::size_t>(max_id) + 1) s.resize(static_cast<std::size_t>(max_id) + 1, -1);

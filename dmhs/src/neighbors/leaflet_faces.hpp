@@ -170,6 +170,17 @@ inline bool crosses_centre_line(const LeafletFrame& f, double xa, double ya, dou
   const double lox = std::min(xa, xb), hix = std::max(xa, xb), loy = std::min(ya, yb), hiy = std::max(ya, yb);
   if (hix < bx0 || lox > bx1 || hiy < by0 || loy > by1) return false;
   const double dx = xb - xa, dy = yb - ya;
+  if (curved) {
+    // The line lies within `band` of its chord segment (LeafletFrame), the segment from a
+    // to b within |ab|/2 of its midpoint m: it cannot cross the line if m is farther than
+    // band + |ab|/2 from the chord -- most pairs in the bounding box of an inclined
+    // leaflet, which then skip the scan of its segments (the neighbour build's cut test).
+    const double qx = 0.5 * (xa + xb) - f.px[0], qy = 0.5 * (ya + yb) - f.py[0];
+    const double a = std::clamp(qx * f.cx + qy * f.cy, 0.0, f.chord);
+    const double mx = qx - a * f.cx, my = qy - a * f.cy;
+    const double reach = (f.band + 0.5 * std::sqrt(dx * dx + dy * dy)) * (1.0 + 1e-9) + 1e-12;
+    if (mx * mx + my * my > reach * reach) return false;
+  }
   // Solve a + u d = p + v e for u, v in [0, 1] (segment p -> p + e of the centre line);
   // a centre-line segment whose bounding box is apart from the pair's cannot cross it
   // (most of a polyline's segments: no division for them).

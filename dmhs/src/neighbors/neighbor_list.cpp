@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -150,6 +151,24 @@ void NeighborList::build(const ParticleSet& ps) {
     return false;
   };
 
+  // The face of leaflet k nearest to fluid particle j (a scan of the leaflet's centre
+  // line), for the fluid-copy pairs: found once per build for each fluid particle next
+  // to a leaflet instead of once for each of its ~20 copy neighbours, from both rows.
+  // (Threads that meet the same particle store the same value: relaxed atomics.)
+  const std::size_t frames = leaflets_.size();
+  face_memo_.assign(frames > 0 ? n * frames : 0, std::int8_t{-1});
+  auto sees_copy = [&](double code, std::uint32_t j) {
+    const int c = static_cast<int>(code) - 1;
+    const std::size_t k = static_cast<std::size_t>(c / 4);
+    std::atomic_ref<std::int8_t> memo(face_memo_[j * frames + k]);
+    std::int8_t face = memo.load(std::memory_order_relaxed);
+    if (face < 0) {
+      face = static_cast<std::int8_t>(nearest_leaflet_face(leaflets_[k], ps.x[j], ps.y[j], grid_.length));
+      memo.store(face, std::memory_order_relaxed);
+    }
+    return face == c % 4;
+  };
+
   // Handler of a fluid-fluid pair (strip_sweep.hpp): the lower index within a strip,
   // else the particle whose strip is the other's left neighbour. i in strip si, j in
   // strip sj (the strip of j's cell, found once per cell by visit below).
@@ -197,10 +216,10 @@ void NeighborList::build(const ParticleSet& ps) {
           const double dy = ps.y[i] - ps.y[j];
           if (dx * dx + dy * dy >= r2max) continue;
           // A leaflet copy sees only the fluid nearest to its face.
-          if (wall_i && face_i != 0.0 && !sees_leaflet_copy(leaflets_, face_i, ps.x[j], ps.y[j], L)) continue;
+          if (wall_i && face_i != 0.0 && !sees_copy(face_i, j)) continue;
           if (!wall_i && ps.wall_slot[j] >= 0) {
             const double face_j = ps.face(j);
-            if (face_j != 0.0 && !sees_leaflet_copy(leaflets_, face_j, ps.x[i], ps.y[i], L)) continue;
+            if (face_j != 0.0 && !sees_copy(face_j, static_cast<std::uint32_t>(i))) continue;
           }
           // Fluid on the two sides of a thin flexible leaflet do not see each other.
           if (cut_through_ && !wall_i && ps.phase[j] == Phase::fluid && cut_by_leaflet(ps.x[i], ps.y[i], dx, dy)) {
@@ -491,10 +510,16 @@ bool NeighborList::needs_rebuild(const ParticleSet& ps) const {
   const double lim2 = reach * reach;
   const double L = grid_.length, halfL = 0.5 * L;
   double wall_dev2 = 0;  // max_w |d_w - s|^2
-  bool walls_moved = false;
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
+  bool walls_moved = false, walls_lost = false;
+  const std::size_t n = ps.size(), walls = walls_.size();
+#pragma omp parallel for schedule(static) reduction(max : wall_dev2) reduction(|| : walls_moved, walls_lost) \
+    reduction(&& : whole_ok)
+  for (std::size_t w = 0; w < walls; ++w) {
     const std::uint32_t i = walls_[w];
-    if (i >= ps.size()) return true;
+    if (i >= n) {
+      walls_lost = true;
+      continue;
+    }
     double dx = ps.x[i] - wall_x0_[w];
     if (dx > halfL) dx -= L;
     else if (dx < -halfL) dx += L;
@@ -506,6 +531,7 @@ bool NeighborList::needs_rebuild(const ParticleSet& ps) const {
     if (dev2 > lim2) whole_ok = false;
     wall_dev2 = std::max(wall_dev2, dev2);
   }
+  if (walls_lost) return true;
   if (whole_ok) return false;
   // The whole fluid's bound has run out. With every drift also reported cell by cell
   // (a sorted set, walls at rest, at least five cell columns so that no two offsets

@@ -240,6 +240,7 @@ class NeighborList {
   bool built_ = false;
   std::vector<std::size_t> block_size_, region_begin_;  // per thread block of rows: entries last build, region in nbr_ (see build)
   std::vector<LeafletFrame> leaflets_;
+  std::vector<std::int8_t> face_memo_;  // build's scratch: per particle and leaflet, the nearest face (-1: not yet)
   bool cut_through_ = false;  // some frame cuts fluid-fluid pairs
   bool full_rows_ = true;     // fluid rows keep their third segment (see above)
   bool windows_wanted_ = false, windows_only_ = false, windows_ = false;
