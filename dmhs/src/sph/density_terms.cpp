@@ -62,8 +62,12 @@ void commit_norm(ParticleSet& ps, const std::vector<NormTensor>& next) {
 //
 // The velocity w a fluid particle has in the continuity equation is the one it drifts
 // with, w = v^{n+1/2} + dt/2 b^n (Drift: the transport-velocity shift b is on; else
-// w = v), formed here from v and b, which hold exactly those values in the density
-// stage; a wall's w is in the wall table (ParticleSet::WallTable).
+// w = v), formed from v and b, which hold exactly those values in the density stage:
+// once per particle at the start of apply, into b itself (the same expression as the
+// integrator's drift, so the same value), which is dead from there until the force
+// stage's transport-velocity term sets it again (b is read only by the drift, before
+// this stage; walls keep theirs). A wall's w is in the wall table
+// (ParticleSet::WallTable).
 template <class Kernel, bool Normalize, bool Diffuse, bool Drift>
 class Continuity final : public PhysicsTerm {
  public:
@@ -120,6 +124,17 @@ class Continuity final : public PhysicsTerm {
         if (ps.phase[i] == Phase::fluid) T.zero(i);  // walls keep their A (norm_xy included)
     }
     const Phase* phase = ps.phase.data();
+    if constexpr (Drift) {  // w = v + dt/2 b into b (see above)
+      const double half = 0.5 * ctx.dt;
+      double* bx = ps.bx.data();
+      double* by = ps.by.data();
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i)
+        if (phase[i] == Phase::fluid) {
+          bx[i] = ps.vx[i] + half * bx[i];
+          by[i] = ps.vy[i] + half * by[i];
+        }
+    }
     // The windows' weights kept for the stages (and the momentum sweep after them):
     // the step's, else this term's own.
     WindowWeights* kept = split && windows ? (ctx.window_weights ? ctx.window_weights : &own_weights_) : nullptr;
@@ -159,10 +174,10 @@ class Continuity final : public PhysicsTerm {
   }
 
  private:
-  // The w of fluid particle j (see above): the same expression as the integrator's drift.
+  // The w of fluid particle j (see above) from its v and b: with Drift b holds w.
   template <class T>
-  static T drift_velocity(T v, T b, double half) {
-    if constexpr (Drift) return v + T(half) * b;
+  static T drift_velocity(T v, T b, double) {
+    if constexpr (Drift) return b;
     return v;
   }
 
@@ -286,11 +301,8 @@ class Continuity final : public PhysicsTerm {
           D8 F = F0;
           if constexpr (Normalize)
             F = F0 * pair_scalar_normalisation(Axx_i + simd::load(in, Axxp + j), Ayy_i + simd::load(in, Ayyp + j));
-          D8 wx_j = simd::load(in, vxp + j), wy_j = simd::load(in, vyp + j);
-          if constexpr (Drift) {
-            wx_j = drift_velocity(wx_j, simd::load(in, bxp + j), half);
-            wy_j = drift_velocity(wy_j, simd::load(in, byp + j), half);
-          }
+          // (w: with Drift in b, else v)
+          const D8 wx_j = simd::load(in, (Drift ? bxp : vxp) + j), wy_j = simd::load(in, (Drift ? byp : vyp) + j);
           const D8 wr = F * ((wx_i - wx_j) * dx + (wy_i - wy_j) * dy);
           drho8 = drho8 + simd::load(in, mp + j) * wr;
           // (Without Split the diffusion's j side goes to drho_j too: both terms in one
