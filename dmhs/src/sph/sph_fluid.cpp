@@ -71,8 +71,9 @@ class SphFluid final : public PhysicsTerm {
       // The octets' weights the density stage kept over these positions, if it did.
       if (ctx.window_weights && ctx.window_weights->fresh(nl)) window_sweep<true>(ps, nl, P, V, visc, ctx.window_weights);
       else window_sweep<false>(ps, nl, P, V, visc, nullptr);
+    } else {
+      rows_sweep(ps, nl, P, V, visc);
     }
-    else rows_sweep(ps, nl, P, V, visc);
     if constexpr (Transport) scale_transport_sums(ps, pb_ * ctx.transport_scale);
     if (moving_leaflets_) leaflet_copy_forces(ps, nl, P, V, visc);
   }
