@@ -454,19 +454,28 @@ TEST(LeafletCrossings, ThroughTheLeafletCountsRoundTheTipDoesNot) {
   EXPECT_FALSE(crosses_centre_line(f, 0.0105, 0.0005, 0.0105, -0.0005, 1.0));  // beyond the tip
 }
 
-// The crossing monitor rejects a particle without scanning the line when its distance
-// from the chord, less the band, exceeds the reach (LeafletFrame::band): that must be
-// a lower bound of the distance to the line itself, for any point, on a line bent
-// both ways.
-TEST(LeafletFrame, ChordBandBoundsTheDistanceToTheCentreLineFromBelow) {
+namespace {
+// A curved centre line bent both ways: 15 mm along a chord of slope -0.6 / 0.8, with
+// one period of a 1.5 mm sine across it (an S-bend), in 40 segments.
+LeafletFrame s_bent_frame() {
   LeafletFrame f;
   std::vector<double> x, y;
   for (int k = 0; k <= 40; ++k) {
     const double a = 0.015 * k / 40.0;
     x.push_back(0.02 + 0.8 * a);
-    y.push_back(0.012 - 0.6 * a + 0.0015 * std::sin(2.0 * std::numbers::pi * a / 0.015));  // an S-bend
+    y.push_back(0.012 - 0.6 * a + 0.0015 * std::sin(2.0 * std::numbers::pi * a / 0.015));
   }
   f.set_centre_line(x, y);
+  return f;
+}
+}  // namespace
+
+// The crossing monitor rejects a particle without scanning the line when its distance
+// from the chord, less the band, exceeds the reach (LeafletFrame::band): that must be
+// a lower bound of the distance to the line itself, for any point, on a line bent
+// both ways.
+TEST(LeafletFrame, ChordBandBoundsTheDistanceToTheCentreLineFromBelow) {
+  const LeafletFrame f = s_bent_frame();
   // band = the largest vertex distance from the chord: 1.5 mm of sine times cos of the
   // chord's slope, within the sampling of the sine.
   EXPECT_NEAR(f.band, 0.0015 * 0.8, 0.0015 * 0.01);
@@ -488,14 +497,7 @@ TEST(LeafletFrame, ChordBandBoundsTheDistanceToTheCentreLineFromBelow) {
 // be the scan's for every pair, on a line bent both ways, with many pairs close to that
 // bound and many crossing.
 TEST(LeafletFrame, CutTestPrefilterKeepsEveryCrossing) {
-  LeafletFrame f;
-  std::vector<double> x, y;
-  for (int k = 0; k <= 40; ++k) {
-    const double a = 0.015 * k / 40.0;
-    x.push_back(0.02 + 0.8 * a);
-    y.push_back(0.012 - 0.6 * a + 0.0015 * std::sin(2.0 * std::numbers::pi * a / 0.015));
-  }
-  f.set_centre_line(x, y);
+  const LeafletFrame f = s_bent_frame();
   // The scan alone: does segment a-b meet any segment of the line (both parameters in [0, 1])?
   auto scan = [&](double xa, double ya, double xb, double yb) {
     for (std::size_t k = 0; k + 1 < f.px.size(); ++k) {

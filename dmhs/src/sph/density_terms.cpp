@@ -175,6 +175,9 @@ class Continuity final : public PhysicsTerm {
 
  private:
   // The w of fluid particle j (see above) from its v and b: with Drift b holds w.
+  // (The third argument, dt/2, is no longer used; dropping it and the dt parameters it
+  // comes through made the benchmark channel's Default/1 2 % slower, 5 alternated pairs:
+  // GCC 12 inlines the sweeps differently. Left as it is.)
   template <class T>
   static T drift_velocity(T v, T b, double) {
     if constexpr (Drift) return b;
