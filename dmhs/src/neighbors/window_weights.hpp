@@ -20,6 +20,7 @@
 //
 // (No SIMD types here: this header is included by code built with and without the
 // SIMD flags; a mask is the byte simd::Mask8 is.)
+//
 // Validity is the owner's business (integrator/simulation.cpp): it calls expire()
 // before a density stage and after a force stage, so that a reader sees fresh() only
 // between a writer's sweep and the next move of the particles.
