@@ -448,6 +448,17 @@ TEST(LeafletCrossings, ThroughTheLeafletCountsRoundTheTipDoesNot) {
   q.x[0] = 0.002;
   q.y[0] = 0.0004 + 0.00002;  // 0.02 mm off the centre line, 0.18 mm behind the face
   EXPECT_EQ(graze.update(q, {f}, 5), 1);
+  // A particle that leaves the reach above the leaflet, goes round far beyond the tip
+  // and comes back below it has not crossed: out of reach it forgets its side.
+  LeafletCrossings far(1.0, 0.003, 0.0002, 0.0001);
+  const double path3[][2] = {{0.004, 0.0025}, {0.004, 0.006}, {0.02, 0.0}, {0.004, -0.006}, {0.004, -0.0015}};
+  long long went_through = 0;
+  for (int s = 0; s < 5; ++s) {
+    q.x[0] = path3[s][0];
+    q.y[0] = path3[s][1];
+    went_through += far.update(q, {f}, s);
+  }
+  EXPECT_EQ(went_through, 0);
   // The neighbour search's cut: a pair across the line crosses it, a pair beside it does not.
   EXPECT_TRUE(crosses_centre_line(f, 0.004, 0.002, 0.004, -0.001, 1.0));
   EXPECT_FALSE(crosses_centre_line(f, 0.004, 0.002, 0.006, 0.0025, 1.0));
@@ -526,4 +537,76 @@ TEST(LeafletFrame, CutTestPrefilterKeepsEveryCrossing) {
   }
   EXPECT_GT(crossing, 200);
   EXPECT_GT(near_bound, 500);
+}
+
+// The crossing monitor looks only at the particles the neighbour list's cells show
+// may be within reach of a leaflet (LeafletCrossings::update with cells): it must
+// classify exactly as the scan of the whole set does, step by step, while the fluid
+// drifts as the integrator moves it -- a bulk flow that carries every particle many
+// cells from where the last build binned it, a common up-and-down motion that takes
+// particles through both leaflets (a frame only: nothing stops them), and a little
+// noise -- for a bent leaflet across the periodic end and a straight inclined one.
+TEST(LeafletCrossings, TheListsCellsFindExactlyWhatTheWholeSetFinds) {
+  const double L = 0.02, ylo = -0.006, yhi = 0.006, reach = 0.0008, skin = 0.0002;
+  LeafletFrame bent;
+  bent.set_centre_line({L - 0.003, L - 0.001, L + 0.001, L + 0.004}, {-0.001, -0.0002, 0.0005, 0.001});
+  bent.cut_through = true;
+  const std::vector<LeafletFrame> frames{bent, straight_leaflet_frame(0.008, -0.0015, 0.8, 0.6, 0.004)};
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ux(0.0, L), uy(ylo + 0.001, yhi - 0.001), unit(-1.0, 1.0);
+  ParticleSet ps;
+  ps.resize(4000);
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    ps.x[i] = ux(rng);
+    ps.y[i] = uy(rng);
+    ps.phase[i] = Phase::fluid;  // (walls at rest would end the list once the bulk moved half a skin)
+    ps.id[i] = static_cast<int>(i);
+  }
+  NeighborList nl(L, ylo, yhi, reach, skin);
+  ps.permute(nl.cell_order(ps));
+  nl.build(ps);
+  LeafletCrossings by_cells(L, reach, 0.0001, 0.00005), whole(L, reach, 0.0001, 0.00005);
+  const std::size_t n = ps.size();
+  long long found = 0;
+  double farthest = 0, carried = 0;  // the largest bulk displacement without a build [m]
+  for (int step = 0; step < 240; ++step) {
+    std::vector<double> tx(n), ty(n);
+    double x_lo = 1e9, x_hi = -1e9, y_lo = 1e9, y_hi = -1e9;
+    const double up = 2e-4 * std::sin(2.0 * std::numbers::pi * step / 40.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (ps.phase[i] != Phase::fluid) continue;
+      tx[i] = 3e-4 + 2e-7 * unit(rng);
+      ty[i] = up + 2e-7 * unit(rng);
+      x_lo = std::min(x_lo, tx[i]);
+      x_hi = std::max(x_hi, tx[i]);
+      y_lo = std::min(y_lo, ty[i]);
+      y_hi = std::max(y_hi, ty[i]);
+    }
+    const double cx = 0.5 * (x_lo + x_hi), cy = 0.5 * (y_lo + y_hi);
+    double r = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (ps.phase[i] == Phase::fluid) {
+        r = std::max(r, std::hypot(tx[i] - cx, ty[i] - cy));
+        double x = ps.x[i] + tx[i];
+        if (x >= L) x -= L;
+        ps.x[i] = x;
+        ps.y[i] += ty[i];
+      }
+    nl.add_fluid_drift(1.0, cx, cy, r);
+    carried += cx;
+    farthest = std::max(farthest, carried);
+    if (nl.needs_rebuild(ps)) {
+      ps.permute(nl.cell_order(ps));
+      nl.build(ps);
+      carried = 0;
+    }
+    const long long a = by_cells.update(ps, frames, step, &nl), b = whole.update(ps, frames, step);
+    ASSERT_EQ(a, b) << "step " << step;
+    found += a;
+  }
+  EXPECT_GT(found, 100) << "particles must go through the leaflets for the test to have teeth";
+  EXPECT_GT(farthest, 4 * nl.grid().length / nl.grid().ncx) << "the bulk flow must carry particles cells away from their build's cells";
+  ASSERT_TRUE(by_cells.first().has_value());
+  EXPECT_EQ(by_cells.first()->id, whole.first()->id);
+  EXPECT_EQ(by_cells.total(), whole.total());
 }

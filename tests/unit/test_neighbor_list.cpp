@@ -546,3 +546,54 @@ TEST(NeighborList, CompactEntriesDecodeToTheSameRowsAsIndicesAcrossThePeriodicSe
   }
   EXPECT_GT(seam, 100u) << "the test should list pairs across the periodic seam";
 }
+
+// NeighborList::fluid_ranges_in_box (the crossing monitor's candidates): after drifts
+// reported as the integrator reports them -- a common velocity that carries the fluid
+// across the periodic end and out below the grid, with a scatter of more than a cell
+// about it -- every fluid particle inside a box (x modulo the period, boxes across the
+// seam and beyond the grid included) lies in one of the ranges, and the ranges do not
+// overlap.
+TEST(NeighborList, FluidRangesInABoxHoldEveryFluidParticleNowInIt) {
+  const double L = 1.0, ylo = -0.5, yhi = 0.5, rc = 0.07, skin = 0.01;
+  std::mt19937_64 rng(9);
+  ParticleSet ps = random_particles(2000, rng, L, -0.45, 0.45, 1);
+  for (auto& p : ps.phase) p = Phase::fluid;
+  NeighborList nl(L, ylo, yhi, rc, skin);
+  ps.permute(nl.cell_order(ps));
+  nl.build(ps);
+  ASSERT_TRUE(nl.sorted_for(ps));
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), u01(0.0, 1.0);
+  for (int drift = 0; drift < 10; ++drift) {
+    const double cx = 0.37, cy = -0.06, spread = 0.012;  // per drift [m]
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      double ex, ey;
+      do {
+        ex = unit(rng);
+        ey = unit(rng);
+      } while (ex * ex + ey * ey > 1.0);
+      ps.x[i] = std::fmod(ps.x[i] + cx + spread * ex + 2 * L, L);
+      ps.y[i] += cy + spread * ey;
+    }
+    nl.add_fluid_drift(1.0, cx, cy, spread);
+  }
+  std::size_t found = 0, beyond_grid = 0;
+  for (int b = 0; b < 400; ++b) {
+    const double x0 = -0.5 + 2.0 * u01(rng), x1 = x0 + 0.3 * u01(rng);
+    const double y0 = -1.3 + 2.0 * u01(rng), y1 = y0 + 0.3 * u01(rng);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;
+    ASSERT_TRUE(nl.fluid_ranges_in_box(x0, x1, y0, y1, ranges));
+    std::vector<int> in(ps.size(), 0);
+    for (const auto& r : ranges)
+      for (std::uint32_t i = r.first; i < r.second; ++i) ASSERT_EQ(in[i]++, 0) << "ranges overlap at " << i;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      const double ux = ps.x[i] + L * std::ceil((x0 - ps.x[i]) / L);  // the first image at or after x0
+      if (ux > x1 || ps.y[i] < y0 || ps.y[i] > y1) continue;
+      ASSERT_EQ(in[i], 1) << "particle " << i << " at (" << ps.x[i] << ", " << ps.y[i] << ") in box [" << x0 << ", "
+                          << x1 << "] x [" << y0 << ", " << y1 << "] is in no range";
+      ++found;
+      beyond_grid += ps.y[i] < ylo;
+    }
+  }
+  EXPECT_GT(found, 1000u);
+  EXPECT_GT(beyond_grid, 50u) << "the drift should carry particles below the grid";
+}

@@ -1,6 +1,9 @@
 #include "integrator/leaflet_crossings.hpp"
 
+#include "core/thread_share.hpp"
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -51,49 +54,84 @@ double arc_position(const LeafletFrame& f, const LeafletPlace& p, double x, doub
   return a + std::clamp(c.t, 0.0, 1.0) * len;
 }
 
+/// The box that holds every point within `reach` of the frame's centre line (x as the
+/// frame has it: unwrapped along the line).
+std::array<double, 4> reach_box(const LeafletFrame& f, double reach) {
+  if (!f.px.empty()) return {f.xmin - reach, f.xmax + reach, f.ymin - reach, f.ymax + reach};
+  const double tx = f.x0 + f.length * f.ex, ty = f.y0 + f.length * f.ey;
+  return {std::min(f.x0, tx) - reach, std::max(f.x0, tx) + reach, std::min(f.y0, ty) - reach,
+          std::max(f.y0, ty) + reach};
+}
+
 }  // namespace
 
-long long LeafletCrossings::update(const ParticleSet& ps, const std::vector<LeafletFrame>& frames, double t) {
-  std::int32_t max_id = 0;
-  const std::size_t count = ps.size();
-#pragma omp parallel for schedule(static) reduction(max : max_id)
-  for (std::size_t i = 0; i < count; ++i) max_id = std::max(max_id, ps.id[i]);
-  side_.resize(frames.size());
-  for (auto& s : side_)
-    if (s.size() < static_cast<std::size_t>(max_id) + 1) s.resize(static_cast<std::size_t>(max_id) + 1, -1);
-  long long found = 0;
+long long LeafletCrossings::update(const ParticleSet& ps, const std::vector<LeafletFrame>& frames, double t,
+                                   const NeighborList* cells) {
   const std::size_t n = ps.size();
+  const std::uint32_t now = ++updates_, previous = now - 1;
+  side_.resize(frames.size());
+  const double reach = std::sqrt(reach2_);
+  long long found = 0;
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const LeafletFrame& f = frames[k];
+    // The particles to look at: those the cells show may be within reach of the
+    // frame's box, else all.
+    ranges_.clear();
+    const auto box = reach_box(f, reach);
+    if (!cells || !cells->sorted_for(ps) || !cells->fluid_ranges_in_box(box[0], box[1], box[2], box[3], ranges_)) {
+      ranges_.clear();
+      ranges_.emplace_back(0, static_cast<std::uint32_t>(n));
+    }
+    std::size_t count = 0;
+    for (const auto& r : ranges_) count += r.second - r.first;
     auto& side = side_[k];
-    const double reach = std::sqrt(reach2_);
     long long found_k = 0;
     std::size_t first_at = n;
-    // (Chunks dealt round the threads: the particles near a leaflet, whose place costs
-    // a scan of its centre line, lie in one index range of the cell-sorted set.)
-#pragma omp parallel for schedule(static, 256) reduction(+ : found_k) reduction(min : first_at)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (ps.phase[i] != Phase::fluid) continue;
-      auto& s = side[static_cast<std::size_t>(ps.id[i])];
-      const LeafletPlace place = place_of(f, ps.x[i], ps.y[i], period_, reach);
-      const double d2 = place.distance2;
-      if (d2 > reach2_) {
-        if (s != -1) s = -1;  // (stored only on a change: the table is shared by the threads)
-        continue;
-      }
-      const auto face = static_cast<std::int8_t>(place.face);
-      constexpr auto upper = static_cast<std::int8_t>(LeafletFace::upper), lower = static_cast<std::int8_t>(LeafletFace::lower);
-      const bool plate = face == upper || face == lower;
-      const double d = std::sqrt(d2);
-      const bool inside = plate && d < h_;
-      // Depth behind the nearest surface: a face (h - d) or the root face (a).
-      const bool deep = inside && std::min(h_ - d, arc_position(f, place, ps.x[i], ps.y[i], period_)) > tolerance_;
-      const bool through = deep || (!inside && ((s == upper && face == lower) || (s == lower && face == upper)));
-      if (through) {
-        ++found_k;
-        first_at = std::min(first_at, i);
-      }
-      if (!inside) s = face;
+#pragma omp parallel reduction(+ : found_k) reduction(min : first_at)
+    {
+      // Each thread takes an equal contiguous share of the listed particles (positions
+      // [begin, end) of the ranges laid end to end); the table grows to the largest id
+      // any thread meets before any thread uses it.
+      const ThreadShare share = thread_share(count);
+      std::int32_t max_id = -1;
+      auto for_share = [&](auto&& visit) {
+        std::size_t at = 0;
+        for (const auto& r : ranges_) {
+          const std::size_t size = r.second - r.first;
+          const std::size_t lo = std::max(share.begin, at), hi = std::min(share.end, at + size);
+          for (std::size_t q = lo; q < hi; ++q) visit(r.first + (q - at));
+          at += size;
+          if (at >= share.end) break;
+        }
+      };
+      for_share([&](std::size_t i) {
+        if (ps.phase[i] == Phase::fluid) max_id = std::max(max_id, ps.id[i]);
+      });
+#pragma omp critical(dmhs_leaflet_crossings)
+      if (side.size() < static_cast<std::size_t>(max_id) + 1) side.resize(static_cast<std::size_t>(max_id) + 1);
+#pragma omp barrier
+      for_share([&](std::size_t i) {
+        if (ps.phase[i] != Phase::fluid) return;
+        const LeafletPlace place = place_of(f, ps.x[i], ps.y[i], period_, reach);
+        const double d2 = place.distance2;
+        if (d2 > reach2_) return;  // far: its entry ages (see the header)
+        Side& entry = side[static_cast<std::size_t>(ps.id[i])];
+        const std::int8_t s = entry.update == previous && previous > 0 ? entry.face : std::int8_t{-1};
+        const auto face = static_cast<std::int8_t>(place.face);
+        constexpr auto upper = static_cast<std::int8_t>(LeafletFace::upper), lower = static_cast<std::int8_t>(LeafletFace::lower);
+        const bool plate = face == upper || face == lower;
+        const double d = std::sqrt(d2);
+        const bool inside = plate && d < h_;
+        // Depth behind the nearest surface: a face (h - d) or the root face (a).
+        const bool deep = inside && std::min(h_ - d, arc_position(f, place, ps.x[i], ps.y[i], period_)) > tolerance_;
+        const bool through = deep || (!inside && ((s == upper && face == lower) || (s == lower && face == upper)));
+        if (through) {
+          ++found_k;
+          first_at = std::min(first_at, i);
+        }
+        entry.face = inside ? s : face;  // inside the plate it keeps the side it came from
+        entry.update = now;
+      });
     }
     if (found_k && !first_) first_ = LeafletCrossing{ps.id[first_at], static_cast<int>(k), ps.x[first_at], ps.y[first_at], t};
     found += found_k;

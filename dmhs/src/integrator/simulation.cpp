@@ -1,11 +1,13 @@
 #include "integrator/simulation.hpp"
 
 #include "core/deterministic_reduce.hpp"
+#include "core/thread_share.hpp"
 #include "membrane/leaflet_chain.hpp"
 #include "particles/valve_particles.hpp"
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <ranges>
 
 namespace dmhs {
 
@@ -121,7 +123,7 @@ double Simulation::next_step_size() {
 
 void Simulation::watch_crossings() {
   if (!shape_.valve() && !leaflets_) return;
-  crossings_.update(ps_, leaflets_ ? leaflets_->frames() : nl_.leaflets(), t_);
+  crossings_.update(ps_, leaflets_ ? leaflets_->frames() : nl_.leaflets(), t_, &nl_);
 }
 
 std::array<double, 2> Simulation::momentum() const {
@@ -163,17 +165,22 @@ void Simulation::density_stage(double dt, bool integrate) {
   const StepContext ctx = context(dt, forcing_.gx(t_));
   for (auto& term : terms_)
     if (term->stage() == Stage::density) term->apply(ps_, ctx);
-  if (integrate && continuity_) {
+  if (integrate) {
+    const bool continuity = continuity_;
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-      if (ps_.phase[i] == Phase::fluid) ps_.rho[i] += dt * ps_.drho[i];
+    for (std::size_t i = 0; i < n; ++i) {
+      if (continuity && ps_.phase[i] == Phase::fluid) ps_.rho[i] += dt * ps_.drho[i];
+      ps_.ax[i] = ps_.ay[i] = 0.0;  // (dead since the kick: the density terms' scratch)
+    }
   }
 }
 
-void Simulation::force_stage(double dt) {
+void Simulation::force_stage(double dt, bool cleared) {
   const std::size_t n = ps_.size();
+  if (!cleared) {
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) ps_.ax[i] = ps_.ay[i] = 0.0;
+    for (std::size_t i = 0; i < n; ++i) ps_.ax[i] = ps_.ay[i] = 0.0;
+  }
   gx_ = forcing_.gx(t_);
   const StepContext ctx = context(dt, gx_);
   for (auto& term : terms_)
@@ -198,8 +205,22 @@ void Simulation::step(double dt) {
   const bool by_cells = nl_.sorted_for(ps_);
   constexpr std::size_t kChunk = 1024;  // (a set not sorted by cell: chunks of particles)
   const std::size_t groups = by_cells ? nl_.cells() : (n + kChunk - 1) / kChunk;
-#pragma omp parallel for schedule(static) reduction(min : tx_min, ty_min) reduction(max : tx_max, ty_max, r2)
-  for (std::size_t g = 0; g < groups; ++g) {
+  // Each thread drifts the cells whose first particle lies in its equal share of the
+  // particles (the cells' counts differ -- the valve's chamber and leaflets -- and
+  // halves of the cells gave one thread 15 % more).
+  auto first_group_from = [&](std::size_t particle) -> std::size_t {
+    if (!by_cells) return (particle + kChunk - 1) / kChunk;
+    std::size_t lo = 0, hi = groups;  // the first cell c with cell_begin(c) >= particle
+    while (lo < hi) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      if (nl_.cell_begin(static_cast<std::uint32_t>(mid)) < particle) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo;
+  };
+#pragma omp parallel reduction(min : tx_min, ty_min) reduction(max : tx_max, ty_max, r2)
+  for (const ThreadShare share = thread_share(n);
+       std::size_t g : std::views::iota(first_group_from(share.begin), share.end == n ? groups : first_group_from(share.end))) {
     const std::uint32_t c = static_cast<std::uint32_t>(g);
     const std::size_t first = by_cells ? nl_.cell_begin(c) : g * kChunk;
     const std::size_t last = by_cells ? nl_.cell_end(c) : std::min(n, first + kChunk);
@@ -254,34 +275,45 @@ void Simulation::step(double dt) {
   if (regime_dt_ == rs_.derived.dt && rs_.derived.dt_apart > rs_.derived.dt) ++film_steps_;
   update_neighbors(false);
   density_stage(dt, true);
-  force_stage(dt);
+  force_stage(dt, true);
   // The impedance term's impulse on the beads during this step's advance, back to the
   // fluid next to them before the fluid's closing kick (membrane/leaflet_coupling.hpp).
   if (leaflets_) leaflets_->return_reaction(ps_, nl_, rs_.derived.support);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (ps_.phase[i] != Phase::fluid) continue;
-    ps_.vx[i] += half * ps_.ax[i];
-    ps_.vy[i] += half * ps_.ay[i];
-  }
+  const double momentum_x = closing_kick(half);
   if (leaflets_) leaflets_->kick(half);
-  forcing_.observe(dt, flux_velocity());
+  forcing_.observe(dt, flux_from(momentum_x));
   watch_crossings();
 }
 
-double Simulation::bulk_velocity() const {
-  const std::size_t n = ps_.size();
-  const double mv = deterministic_sum(n, [&](std::size_t i) { return ps_.phase[i] == Phase::fluid ? ps_.m[i] * ps_.vx[i] : 0.0; });
-  const double m = deterministic_sum(n, [&](std::size_t i) { return ps_.phase[i] == Phase::fluid ? ps_.m[i] : 0.0; });
-  return mv / m;
+double Simulation::closing_kick(double half) {
+  return deterministic_sum(ps_.size(), [&](std::size_t i) {
+    if (ps_.phase[i] != Phase::fluid) return 0.0;
+    ps_.vx[i] += half * ps_.ax[i];
+    ps_.vy[i] += half * ps_.ay[i];
+    return ps_.m[i] * ps_.vx[i];
+  });
 }
 
-double Simulation::flux_velocity() const {
-  if (!shape_.valve()) return bulk_velocity();
-  const std::size_t n = ps_.size();
-  const double mv = deterministic_sum(n, [&](std::size_t i) { return ps_.phase[i] == Phase::fluid ? ps_.m[i] * ps_.vx[i] : 0.0; });
-  return mv / (rs_.scene.fluid.density * rs_.derived.channel_area);
+namespace {
+double fluid_momentum_x(const ParticleSet& ps) {
+  return deterministic_sum(ps.size(), [&](std::size_t i) { return ps.phase[i] == Phase::fluid ? ps.m[i] * ps.vx[i] : 0.0; });
 }
+}  // namespace
+
+double Simulation::bulk_velocity() const {
+  const double m = deterministic_sum(ps_.size(), [&](std::size_t i) { return ps_.phase[i] == Phase::fluid ? ps_.m[i] : 0.0; });
+  return fluid_momentum_x(ps_) / m;
+}
+
+double Simulation::flux_from(double momentum_x) const {
+  if (!shape_.valve()) {
+    const double m = deterministic_sum(ps_.size(), [&](std::size_t i) { return ps_.phase[i] == Phase::fluid ? ps_.m[i] : 0.0; });
+    return momentum_x / m;
+  }
+  return momentum_x / (rs_.scene.fluid.density * rs_.derived.channel_area);
+}
+
+double Simulation::flux_velocity() const { return flux_from(fluid_momentum_x(ps_)); }
 
 void Simulation::set_fluid_velocity(const std::vector<double>& u, const std::vector<double>& v) {
   for (std::size_t i = 0; i < ps_.size(); ++i) {

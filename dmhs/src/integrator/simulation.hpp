@@ -104,8 +104,16 @@ class Simulation {
 
  private:
   void update_neighbors(bool force);
+  /// The density terms at the drifted positions; with `integrate` then rho += dt drho
+  /// (continuity) in a pass that also clears the accelerations for the force stage that
+  /// follows (force_stage(dt, true)).
   void density_stage(double dt, bool integrate);
-  void force_stage(double dt);
+  void force_stage(double dt, bool cleared = false);
+  /// The fluid's closing half kick v += dt/2 a, fused with the sum of m v_x it returns
+  /// (flux_velocity's, accumulated as deterministic_sum accumulates it).
+  double closing_kick(double half);
+  /// flux_velocity() from the fluid's x-momentum sum_i m_i v_i.
+  double flux_from(double momentum_x) const;
   void watch_crossings();
   void start();  // the terms, the first neighbour list and the forces at t = 0
   void choose_regime();  // regime_dt_ and transport_scale_ from the bead positions

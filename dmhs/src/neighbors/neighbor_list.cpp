@@ -479,6 +479,34 @@ void NeighborList::add_fluid_drift(double dt, double cx, double cy, double radiu
   drift_r_ += std::abs(dt) * radius + 2.0 * std::sqrt(2.0) * rounding_;
 }
 
+bool NeighborList::fluid_ranges_in_box(double x0, double x1, double y0, double y1,
+                                       std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) const {
+  // A particle now at x = X + d with |d - s| <= R was at X in [x0 - s_x - R, x1 - s_x + R]
+  // (and the same in y) at the build; a margin of a millionth of a cell covers the
+  // rounding of these bounds.
+  const double wx = 1.0 / grid_.inv_wx, wy = 1.0 / grid_.inv_wy;
+  const double grow = drift_r_ + 1e-6 * std::max(wx, wy);
+  const double bx0 = x0 - drift_sx_ - grow, bx1 = x1 - drift_sx_ + grow;
+  const double by0 = y0 - drift_sy_ - grow, by1 = y1 - drift_sy_ + grow;
+  if (!std::isfinite(bx0) || !std::isfinite(bx1) || !std::isfinite(by0) || !std::isfinite(by1)) return false;
+  const int ncx = grid_.ncx, ncy = grid_.ncy;
+  // Columns: the cells' x ranges [c wx, (c + 1) wx) modulo ncx; all of them once the box
+  // spans the period.
+  const double first_col = std::floor(bx0 * grid_.inv_wx), last_col = std::floor(bx1 * grid_.inv_wx);
+  const int columns = last_col - first_col + 1 >= ncx ? ncx : static_cast<int>(last_col - first_col) + 1;
+  const int c0 = columns == ncx ? 0 : static_cast<int>(first_col - ncx * std::floor(first_col / ncx));
+  // Rows: clamped as the build clamped the particles beyond the grid into its edge cells.
+  const int r0 = grid_.cy(by0), r1 = grid_.cy(by1);
+  for (int k = 0; k < columns; ++k) {
+    const int c = (c0 + k) % ncx;
+    const std::size_t base = static_cast<std::size_t>(c) * static_cast<std::size_t>(ncy);
+    const std::uint32_t first = cell_start_[base + static_cast<std::size_t>(r0)];
+    const std::uint32_t last = cell_start_[base + static_cast<std::size_t>(r1) + 1];
+    if (first < last) out.emplace_back(first, last);
+  }
+  return true;
+}
+
 void fluid_rows_misuse(const char* who) {
   std::fprintf(stderr, "dmhs: internal error: %s sweeps the fluid pairs of neighbour rows built without them "
                        "(NeighborList::set_fluid_windows)\n", who);

@@ -72,6 +72,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "neighbors/cell_grid.hpp"
@@ -142,6 +143,17 @@ class NeighborList {
   }
   void end_cell_drifts() { ++cell_drifts_; }
   std::uint32_t cells() const { return grid_.cells(); }
+  /// Index ranges [first, second) of the build's cell order that hold every fluid
+  /// particle now in the box [x0, x1] x [y0, y1] (x modulo the period; the box may
+  /// reach beyond [0, L)), appended to `out`, one per cell column, not overlapping. The
+  /// particles are found by their cells at the build: every fluid displacement d since
+  /// then has |d - s| <= R (add_fluid_drift), so the box is widened by R and moved by
+  /// -s. Only for a set sorted by cell at that build with every fluid motion since
+  /// reported (Simulation); false (out unchanged) where the bound is not finite.
+  bool fluid_ranges_in_box(double x0, double x1, double y0, double y1,
+                           std::vector<std::pair<std::uint32_t, std::uint32_t>>& out) const;
+  /// The wall particles (phase wall) of the last build, in index order.
+  const std::vector<std::uint32_t>& wall_particles() const { return walls_; }
   const CellGrid& grid() const { return grid_; }
   std::uint32_t cell_begin(std::uint32_t c) const { return cell_start_[c]; }
   std::uint32_t cell_end(std::uint32_t c) const { return cell_start_[c + 1]; }

@@ -106,34 +106,34 @@ class Continuity final : public PhysicsTerm {
     if (per_particle > 0) scratch = ctx.scratch_doubles(own_scratch_, per_particle * n + entries + entries / 16);
     double* Lrho = split ? scratch + columns * n : nullptr;
     double* pair_F_of_entry = split && !windows ? scratch + per_particle * n : nullptr;
-    if (split) {
-#pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) Lrho[i] = 0.0;
-    }
     double* V = nullptr;
-    if constexpr (Normalize || Diffuse) {
-      V = ps.p.data();  // (see above)
-#pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) V[i] = m[i] / rho[i];
-    }
+    if constexpr (Normalize || Diffuse) V = ps.p.data();  // (see above)
     FourthMomentColumns T{};
-    if constexpr (Normalize) {
-      T = {ps.ax.data(), ps.ay.data(), ps.norm_xy.data(), scratch, scratch + n};
-#pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i)
-        if (ps.phase[i] == Phase::fluid) T.zero(i);  // walls keep their A (norm_xy included)
-    }
+    if constexpr (Normalize) T = {ps.ax.data(), ps.ay.data(), ps.norm_xy.data(), scratch, scratch + n};
     const Phase* phase = ps.phase.data();
-    if constexpr (Drift) {  // w = v + dt/2 b into b (see above)
+    // Every particle's start in two passes: L rho = 0 (split) and V = m / rho (no branch:
+    // vectorised), then the fluid's moments T = 0 (walls keep their A, norm_xy included)
+    // and, with Drift, w = v + dt/2 b into b (see above).
+    if (split || Normalize || Diffuse) {
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        if (split) Lrho[i] = 0.0;
+        if constexpr (Normalize || Diffuse) V[i] = m[i] / rho[i];
+      }
+    }
+    if (Normalize || Drift) {
       const double half = 0.5 * ctx.dt;
       double* bx = ps.bx.data();
       double* by = ps.by.data();
 #pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i)
-        if (phase[i] == Phase::fluid) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (phase[i] != Phase::fluid) continue;
+        if constexpr (Normalize) T.zero(i);
+        if constexpr (Drift) {
           bx[i] = ps.vx[i] + half * bx[i];
           by[i] = ps.vy[i] + half * by[i];
         }
+      }
     }
     // The windows' weights kept for the stages (and the momentum sweep after them):
     // the step's, else this term's own.
@@ -159,16 +159,24 @@ class Continuity final : public PhysicsTerm {
         if constexpr (Normalize) T.add(i, T_i);
       });
     }
+    const double* Y = nullptr;  // the diffused density Y_s (split)
     if constexpr (Diffuse)
-      if (split) diffusion_stages(ps, nl, ctx.dt, V, pair_F_of_entry, kept, Lrho, Lrho + n, Lrho + 2 * n);
-    if constexpr (Normalize) {
+      if (split) Y = diffusion_stages(ps, nl, ctx.dt, V, pair_F_of_entry, kept, Lrho, Lrho + n, Lrho + 2 * n);
+    // One pass ends the stage for every fluid particle: (Y_s - rho) / tau into drho (see
+    // diffusion_stages), and A_i from its finished moments.
+    if (Y || Normalize) {
+      const double tau = ctx.dt;
+      double* drho = ps.drho.data();
 #pragma omp parallel for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
         if (phase[i] != Phase::fluid) continue;
-        const NormTensor A = normalisation_tensor(T.at(i));
-        ps.norm_xx[i] = A.xx;
-        ps.norm_xy[i] = A.xy;
-        ps.norm_yy[i] = A.yy;
+        if (Y) drho[i] += (Y[i] - rho[i]) / tau;
+        if constexpr (Normalize) {
+          const NormTensor A = normalisation_tensor(T.at(i));
+          ps.norm_xx[i] = A.xx;
+          ps.norm_xy[i] = A.xy;
+          ps.norm_yy[i] = A.yy;
+        }
       }
     }
   }
@@ -418,10 +426,10 @@ class Continuity final : public PhysicsTerm {
   // (sph/rkl_stages.hpp), L the same operator as in the sweep (positions, volumes V and
   // normalisation of this step's sweep: its pair weights F, per list entry on the rows
   // (pair_F_of_entry), its octets' weights on the windows (kept; pair_F_of_entry null)), from
-  // Y_0 = rho and L Y_0 = Lrho (the sweep's); adds (Y_s - rho) / tau to drho, so that
-  // the integrator's rho + tau drho carries the continuity term and the diffused
-  // density. A, B: stage values.
-  void diffusion_stages(ParticleSet& ps, const NeighborList& nl, double tau, const double* V,
+  // Y_0 = rho and L Y_0 = Lrho (the sweep's); returns Y_s (in A or B), of which the
+  // caller adds (Y_s - rho) / tau to drho, so that the integrator's rho + tau drho
+  // carries the continuity term and the diffused density. A, B: stage values.
+  const double* diffusion_stages(ParticleSet& ps, const NeighborList& nl, double tau, const double* V,
                         const double* pair_F_of_entry, const WindowWeights* kept, double* L, double* A,
                         double* B) const {
     const std::size_t n = ps.size();
@@ -467,10 +475,7 @@ class Continuity final : public PhysicsTerm {
       older = last;
       last = next;
     }
-    double* drho = ps.drho.data();
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-      if (phase[i] == Phase::fluid) drho[i] += (last[i] - rho[i]) / tau;
+    return last;
   }
 
   Kernel k_;

@@ -27,6 +27,9 @@
 // velocity v_w in vx, vy and their acceleration a_w in bx, by (both zero for fixed
 // walls). The extension is then made in the wall's frame: u(n) = v_w + A n + B n^2,
 // with the fit on u_f - v_w and B = -(g - a_w)_t / (2 nu), and u_w = v_w + u(-d_w).
+#include <ranges>
+
+#include "core/thread_share.hpp"
 #include "neighbors/pair_visitor.hpp"
 #include "sph/tait_eos.hpp"
 #include "sph/terms.hpp"
@@ -46,10 +49,13 @@ class GeneralizedWall final : public PhysicsTerm {
 
   void apply(ParticleSet& ps, const StepContext& ctx) override {
     const double rc2 = k_.rc * k_.rc;
-    const std::size_t n = ps.size();
-#pragma omp parallel for schedule(static)
-    for (std::size_t w = 0; w < n; ++w) {
-      if (ps.phase[w] != Phase::wall) continue;
+    // The wall particles in equal contiguous shares of the threads (they are not spread
+    // evenly over the index range: the valve's walls and leaflets crowd some columns,
+    // and halves of the range gave the first thread 1.7 times the second's work).
+    const std::vector<std::uint32_t>& walls = ctx.neighbors.wall_particles();
+#pragma omp parallel
+    for (const ThreadShare share = thread_share(walls.size()); std::size_t k : std::views::iota(share.begin, share.end)) {
+      const std::size_t w = walls[k];
       double sw = 0, sp = 0, svx = 0, svy = 0, srx = 0, sry = 0;
       // Quadratic extension: wall normal, depth, B = -g_t / (2 nu), and the A sums.
       const double nx = ps.wall_nx(w), ny = ps.wall_ny(w), depth = ps.wall_depth(w);

@@ -54,17 +54,15 @@ class SphFluid final : public PhysicsTerm {
     double* P = ps.drho.data();
     double* V = ctx.scratch_doubles(own_scratch_, 2 * n);
     double* visc = V + n;
+    // (In the same pass the transport sums b start from zero.)
+    double* bx = ps.bx.data();
+    double* by = ps.by.data();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       P[i] = p[i] / (rho[i] * rho[i]);
       V[i] = m[i] / rho[i];
       visc[i] = 2.0 * mu_ / rho[i];
-    }
-    double* bx = ps.bx.data();
-    double* by = ps.by.data();
-    if constexpr (Transport) {
-#pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) bx[i] = by[i] = 0.0;
+      if constexpr (Transport) bx[i] = by[i] = 0.0;
     }
     const NeighborList& nl = ctx.neighbors;
     if (nl.has_windows()) {

@@ -26,9 +26,9 @@ class VolumeHold final : public PhysicsTerm {
   void apply(ParticleSet& ps, const StepContext&) override {
     const std::size_t n = ps.size();
     const Phase* phase = ps.phase.data();
-    const double volume =
-        deterministic_sum(n, [&](std::size_t i) { return phase[i] == Phase::fluid ? ps.m[i] / ps.rho[i] : 0.0; });
-    const double mass = deterministic_sum(n, [&](std::size_t i) { return phase[i] == Phase::fluid ? ps.m[i] : 0.0; });
+    const auto [volume, mass] = deterministic_sums<2>(n, [&](std::size_t i) {
+      return phase[i] == Phase::fluid ? std::array<double, 2>{ps.m[i] / ps.rho[i], ps.m[i]} : std::array<double, 2>{};
+    });
     if (!(volume > 0.0) || !(mass > 0.0)) return;  // no fluid; non-finite densities are the guard's to report
     const double s = volume / (mass / rho0_);
 #pragma omp parallel for schedule(static)
