@@ -186,7 +186,7 @@ void Simulation::force_stage(double dt, bool cleared) {
   for (auto& term : terms_)
     if (term->stage() == Stage::force) term->apply(ps_, ctx);
   window_weights_.expire();
-  if (leaflets_) leaflets_->gather_fluid_forces(ps_);
+  if (leaflets_) leaflets_->gather_fluid_forces(ps_, &nl_.wall_particles());
 }
 
 void Simulation::step(double dt) {
@@ -268,7 +268,7 @@ void Simulation::step(double dt) {
   if (leaflets_) {
     leaflets_->kick(half);
     leaflets_->advance(dt);
-    leaflets_->place_copies(ps_);
+    leaflets_->place_copies(ps_, &nl_.wall_particles());  // (the set is as the last build sorted it)
   }
   t_ += dt;
   ++step_;

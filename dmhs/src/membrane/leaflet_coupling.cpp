@@ -243,13 +243,14 @@ void LeafletCoupling::advance(double dt) {
   }
 }
 
-void LeafletCoupling::place_copies(ParticleSet& ps) const {
+void LeafletCoupling::place_copies(ParticleSet& ps, const std::vector<std::uint32_t>* walls) const {
   std::vector<BeadNormals> normals;
   for (const auto& c : chains_) normals.push_back(bead_normals(c));
-  const std::size_t n = ps.size();
+  const std::size_t n = walls ? walls->size() : ps.size();
   const double L = p_.period;
 #pragma omp parallel for schedule(static, 256)
-  for (std::size_t q = 0; q < n; ++q) {
+  for (std::size_t r = 0; r < n; ++r) {
+    const std::size_t q = walls ? (*walls)[r] : r;
     if (ps.phase[q] != Phase::wall || ps.face(q) == 0.0) continue;
     const Anchor& an = anchor_[static_cast<std::size_t>(ps.id[q])];
     if (an.leaflet < 0) continue;
@@ -285,14 +286,16 @@ void LeafletCoupling::place_copies(ParticleSet& ps) const {
   }
 }
 
-void LeafletCoupling::gather_fluid_forces(const ParticleSet& ps) {
+void LeafletCoupling::gather_fluid_forces(const ParticleSet& ps, const std::vector<std::uint32_t>* walls) {
   for (std::size_t k = 0; k < chains_.size(); ++k) {
     std::fill(ffx_[k].begin(), ffx_[k].end(), 0.0);
     std::fill(ffy_[k].begin(), ffy_[k].end(), 0.0);
     seen_vx_[k] = chains_[k].vx;  // the copies moved with these (place_copies)
     seen_vy_[k] = chains_[k].vy;
   }
-  for (std::size_t q = 0; q < ps.size(); ++q) {
+  const std::size_t n = walls ? walls->size() : ps.size();
+  for (std::size_t r = 0; r < n; ++r) {
+    const std::size_t q = walls ? (*walls)[r] : r;
     if (ps.phase[q] != Phase::wall || ps.face(q) == 0.0) continue;
     const Anchor& an = anchor_[static_cast<std::size_t>(ps.id[q])];
     if (an.leaflet < 0) continue;
@@ -317,7 +320,9 @@ void LeafletCoupling::return_reaction(ParticleSet& ps, const NeighborList& nl, d
   auto& count = wet_counts_;
   wet.clear();
   count.clear();
-  for (std::size_t q = 0; q < ps.size(); ++q) {
+  // (The list's wall particles in index order: the copies are among them.)
+  const std::vector<std::uint32_t>& walls = nl.wall_particles();
+  for (const std::uint32_t q : walls) {
     if (ps.phase[q] != Phase::wall || ps.face(q) == 0.0) continue;
     const Anchor& an = anchor_[static_cast<std::size_t>(ps.id[q])];
     if (an.leaflet < 0) continue;

@@ -120,9 +120,12 @@ class LeafletCoupling {
   /// Positions and velocities (vx, vy: the beads' velocities after advance(), before
   /// the closing half kick) of every copy from its beads (bx, by, the wall
   /// acceleration, zero); the density stage that follows sees the copies move with vx, vy.
-  void place_copies(ParticleSet& ps) const;
+  /// `walls`, here and below: the set's wall particles in index order (the copies are
+  /// among them: NeighborList::wall_particles of a list built for ps as it is now), so
+  /// that only they are visited; null: every particle is looked at.
+  void place_copies(ParticleSet& ps, const std::vector<std::uint32_t>* walls = nullptr) const;
   /// Sum the fluid's force on the copies (ax, ay times the copy's mass) onto the beads.
-  void gather_fluid_forces(const ParticleSet& ps);
+  void gather_fluid_forces(const ParticleSet& ps, const std::vector<std::uint32_t>* walls = nullptr);
 
   /// Curved frames following the chains (cut_through set), for the neighbour search.
   std::vector<LeafletFrame> frames() const;

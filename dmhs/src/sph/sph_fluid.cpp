@@ -258,7 +258,8 @@ class SphFluid final : public PhysicsTerm {
   void leaflet_copy_forces(ParticleSet& ps, const NeighborList& nl, const double* P, const double* V,
                            const double* visc) const {
     const double rc2 = k_.rc * k_.rc;
-    const std::size_t n = ps.size();
+    const std::vector<std::uint32_t>& walls = nl.wall_particles();  // (the copies are among them)
+    const std::size_t n = walls.size();
     const double* ux = ps.ux.data();
     const double* uy = ps.uy.data();
     const double* m = ps.m.data();
@@ -266,8 +267,9 @@ class SphFluid final : public PhysicsTerm {
     const double* Axy = ps.norm_xy.data();
     const double* Ayy = ps.norm_yy.data();
 #pragma omp parallel for schedule(static, 256)
-    for (std::size_t w = 0; w < n; ++w) {
-      if (ps.phase[w] != Phase::wall || ps.face(w) == 0.0) continue;
+    for (std::size_t r = 0; r < n; ++r) {
+      const std::size_t w = walls[r];
+      if (ps.face(w) == 0.0) continue;
       const double p_rho2_w = P[w];
       double fx = 0, fy = 0;
       for_each_in_support(ps, nl, w, rc2, [&](std::uint32_t f, double dx, double dy, double r2) {
