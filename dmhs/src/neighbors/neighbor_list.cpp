@@ -169,6 +169,37 @@ void NeighborList::build(const ParticleSet& ps) {
     return face == c % 4;
   };
 
+  // The cells whose fluid can have a cut pair: a pair closer than the search radius r_s
+  // that crosses a centre line has both ends within r_s (in x and in y) of the line's
+  // bounding box, so a cell whose box, widened by r_s, misses every cutting frame's box
+  // (x periodic; the edge rows reach out, as the grid clamps particles beyond it into
+  // them) has none. Its fluid visits only cells with walls: the cells without would be
+  // read for the cut test alone (its handled fluid goes into the row only with a cut
+  // pair), most of a valve's build.
+  if (cut_rows) {
+    const double wx = 1.0 / grid_.inv_wx, wy = 1.0 / grid_.inv_wy;
+    const double grow = search_radius_ * (1.0 + 1e-9) + 1e-6 * std::max(wx, wy);
+    near_cut_.assign(grid_.cells(), 0);
+    for (const LeafletFrame& f : leaflets_) {
+      if (!f.cut_through) continue;
+      const bool curved = !f.px.empty();
+      const double bx0 = curved ? f.xmin : std::min(f.x0, f.x0 + f.length * f.ex);
+      const double bx1 = curved ? f.xmax : std::max(f.x0, f.x0 + f.length * f.ex);
+      const double by0 = curved ? f.ymin : std::min(f.y0, f.y0 + f.length * f.ey);
+      const double by1 = curved ? f.ymax : std::max(f.y0, f.y0 + f.length * f.ey);
+      for (int cx = 0; cx < ncx; ++cx)
+        for (int cy = 0; cy < ncy; ++cy) {
+          const double y0 = cy == 0 ? -std::numeric_limits<double>::infinity() : grid_.y_min + cy * wy;
+          const double y1 = cy == ncy - 1 ? std::numeric_limits<double>::infinity() : grid_.y_min + (cy + 1) * wy;
+          if (y1 + grow < by0 || y0 - grow > by1) continue;
+          for (int k = -1; k <= 1; ++k) {
+            const double x0 = cx * wx + k * L, x1 = (cx + 1) * wx + k * L;
+            if (x1 + grow >= bx0 && x0 - grow <= bx1) near_cut_[static_cast<std::size_t>(cx * ncy + cy)] = 1;
+          }
+        }
+    }
+  }
+
   // Handler of a fluid-fluid pair (strip_sweep.hpp): the lower index within a strip,
   // else the particle whose strip is the other's left neighbour. i in strip si, j in
   // strip sj (the strip of j's cell, found once per cell by visit below).
@@ -194,6 +225,7 @@ void NeighborList::build(const ParticleSet& ps) {
     const int si = half_row ? strip(i) : 0;
     const double face_i = ps.face(i);
     const int nx = ncx >= 3 ? 3 : ncx;
+    const bool cut_possible = cut_rows && near_cut_[static_cast<std::size_t>(cxi * ncy + cyi)];
     for (int oy = -1; oy <= 1; ++oy) {
       const int cyj = cyi + oy;
       if (cyj < 0 || cyj >= ncy) continue;
@@ -203,7 +235,7 @@ void NeighborList::build(const ParticleSet& ps) {
         const std::uint32_t c = static_cast<std::uint32_t>(cxj * ncy + cyj);
         const int sj = std::min(cxj, S - 1);
         if (half_row && !cell_has_wall_[c]) {
-          if (!fluid_in_rows && !cut_rows) continue;
+          if (!fluid_in_rows && !cut_possible) continue;
           if (sj == si ? sorted_ && cell_start_[c + 1] <= i + 1 : sj != (si + 1) % S) continue;
         }
         for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {

@@ -219,6 +219,7 @@ class NeighborList {
   CellGrid grid_;
   double search_radius_, skin_;
   std::vector<std::uint32_t> offsets_, cell_start_, cell_items_;
+  std::vector<std::uint8_t> near_cut_;       // 1 for a cell whose fluid can have a cut pair (build)
   std::vector<std::uint8_t> cell_has_wall_;  // 1 for a cell holding a wall particle (build, skin test)
   // The rows: allocated without initialisation, so the unused margin is never touched
   // (not resident); nbr_size_ entries, in nbr16_ (compact) or nbr_, the other empty.
