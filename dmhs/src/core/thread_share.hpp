@@ -10,17 +10,24 @@
 
 namespace dmhs {
 
+/// The calling thread t of the team of T (0 of 1 outside a parallel region).
+struct ThreadRank {
+  std::size_t t, T;
+};
+inline ThreadRank thread_rank() {
+#ifdef _OPENMP
+  return {static_cast<std::size_t>(omp_get_thread_num()), static_cast<std::size_t>(omp_get_num_threads())};
+#else
+  return {0, 1};
+#endif
+}
+
 struct ThreadShare {
   std::size_t begin, end;
 };
 
 inline ThreadShare thread_share(std::size_t n) {
-#ifdef _OPENMP
-  const std::size_t T = static_cast<std::size_t>(omp_get_num_threads());
-  const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-#else
-  const std::size_t T = 1, t = 0;
-#endif
+  const auto [t, T] = thread_rank();
   return {n * t / T, n * (t + 1) / T};
 }
 

@@ -116,7 +116,7 @@ long long LeafletCrossings::update(const ParticleSet& ps, const std::vector<Leaf
         const double d2 = place.distance2;
         if (d2 > reach2_) return;  // far: its entry ages (see the header)
         Side& entry = side[static_cast<std::size_t>(ps.id[i])];
-        const std::int8_t s = entry.update == previous && previous > 0 ? entry.face : std::int8_t{-1};
+        const std::int8_t s = entry.update == previous ? entry.face : std::int8_t{-1};  // (new entries: -1)
         const auto face = static_cast<std::int8_t>(place.face);
         constexpr auto upper = static_cast<std::int8_t>(LeafletFace::upper), lower = static_cast<std::int8_t>(LeafletFace::lower);
         const bool plate = face == upper || face == lower;

@@ -7,10 +7,8 @@
 // one thread in its fixed order, so every particle's sums are accumulated in the
 // same order for any thread count (results do not depend on it).
 #include <cstdint>
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
+#include "core/thread_share.hpp"
 #include "neighbors/neighbor_list.hpp"
 #include "neighbors/pair_visitor.hpp"
 
@@ -22,12 +20,8 @@ struct StripShare {
   std::uint64_t first2, last2;
 };
 inline StripShare strip_share(const NeighborList& nl, int colour) {
-#ifdef _OPENMP
-  const std::uint64_t T = static_cast<std::uint64_t>(omp_get_num_threads());
-  const std::uint64_t t = static_cast<std::uint64_t>(omp_get_thread_num());
-#else
-  const std::uint64_t T = 1, t = 0;
-#endif
+  const ThreadRank rank = thread_rank();
+  const std::uint64_t t = rank.t, T = rank.T;
   std::uint64_t total = 0;
   for (int s = colour; s < nl.strips(); s += 2) total += nl.strip_last(s) - nl.strip_first(s);
   // The last thread's share ends past every middle (2 total + 1 > any 2 before + size).
