@@ -3,7 +3,6 @@
 #include "core/thread_share.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 
@@ -54,15 +53,6 @@ double arc_position(const LeafletFrame& f, const LeafletPlace& p, double x, doub
   return a + std::clamp(c.t, 0.0, 1.0) * len;
 }
 
-/// The box that holds every point within `reach` of the frame's centre line (x as the
-/// frame has it: unwrapped along the line).
-std::array<double, 4> reach_box(const LeafletFrame& f, double reach) {
-  if (!f.px.empty()) return {f.xmin - reach, f.xmax + reach, f.ymin - reach, f.ymax + reach};
-  const double tx = f.x0 + f.length * f.ex, ty = f.y0 + f.length * f.ey;
-  return {std::min(f.x0, tx) - reach, std::max(f.x0, tx) + reach, std::min(f.y0, ty) - reach,
-          std::max(f.y0, ty) + reach};
-}
-
 }  // namespace
 
 long long LeafletCrossings::update(const ParticleSet& ps, const std::vector<LeafletFrame>& frames, double t,
@@ -77,8 +67,9 @@ long long LeafletCrossings::update(const ParticleSet& ps, const std::vector<Leaf
     // The particles to look at: those the cells show may be within reach of the
     // frame's box, else all.
     ranges_.clear();
-    const auto box = reach_box(f, reach);
-    if (!cells || !cells->sorted_for(ps) || !cells->fluid_ranges_in_box(box[0], box[1], box[2], box[3], ranges_)) {
+    const CentreLineBox box = centre_line_box(f);  // widened by the reach below
+    if (!cells || !cells->sorted_for(ps) ||
+        !cells->fluid_ranges_in_box(box.x0 - reach, box.x1 + reach, box.y0 - reach, box.y1 + reach, ranges_)) {
       ranges_.clear();
       ranges_.emplace_back(0, static_cast<std::uint32_t>(n));
     }

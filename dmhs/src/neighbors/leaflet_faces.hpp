@@ -155,6 +155,17 @@ inline bool sees_leaflet_copy(const std::vector<LeafletFrame>& frames, double co
   return static_cast<int>(nearest_leaflet_face(frames[static_cast<std::size_t>(c / 4)], x, y, period)) == c % 4;
 }
 
+/// Bounding box [x0, x1] x [y0, y1] of a frame's centre line (the polyline's, x as the
+/// frame has it: unwrapped along the line; or the straight centre segment's) [m].
+struct CentreLineBox {
+  double x0, x1, y0, y1;
+};
+inline CentreLineBox centre_line_box(const LeafletFrame& f) {
+  if (!f.px.empty()) return {f.xmin, f.xmax, f.ymin, f.ymax};
+  const double tx = f.x0 + f.length * f.ex, ty = f.y0 + f.length * f.ey;
+  return {std::min(f.x0, tx), std::max(f.x0, tx), std::min(f.y0, ty), std::max(f.y0, ty)};
+}
+
 /// True if the segment from (xa, ya) to (xb, yb) (xb unwrapped next to xa) crosses
 /// the centre line of `frame` (the polyline, or the straight centre segment).
 inline bool crosses_centre_line(const LeafletFrame& f, double xa, double ya, double xb, double yb, double period) {
@@ -163,10 +174,7 @@ inline bool crosses_centre_line(const LeafletFrame& f, double xa, double ya, dou
   const double ux = rx + periodic_dx(xa, rx, period);
   xb += ux - xa;
   xa = ux;
-  const double bx0 = curved ? f.xmin : std::min(f.x0, f.x0 + f.length * f.ex);
-  const double bx1 = curved ? f.xmax : std::max(f.x0, f.x0 + f.length * f.ex);
-  const double by0 = curved ? f.ymin : std::min(f.y0, f.y0 + f.length * f.ey);
-  const double by1 = curved ? f.ymax : std::max(f.y0, f.y0 + f.length * f.ey);
+  const auto [bx0, bx1, by0, by1] = centre_line_box(f);
   const double lox = std::min(xa, xb), hix = std::max(xa, xb), loy = std::min(ya, yb), hiy = std::max(ya, yb);
   if (hix < bx0 || lox > bx1 || hiy < by0 || loy > by1) return false;
   const double dx = xb - xa, dy = yb - ya;

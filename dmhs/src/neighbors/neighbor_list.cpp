@@ -182,11 +182,7 @@ void NeighborList::build(const ParticleSet& ps) {
     near_cut_.assign(grid_.cells(), 0);
     for (const LeafletFrame& f : leaflets_) {
       if (!f.cut_through) continue;
-      const bool curved = !f.px.empty();
-      const double bx0 = curved ? f.xmin : std::min(f.x0, f.x0 + f.length * f.ex);
-      const double bx1 = curved ? f.xmax : std::max(f.x0, f.x0 + f.length * f.ex);
-      const double by0 = curved ? f.ymin : std::min(f.y0, f.y0 + f.length * f.ey);
-      const double by1 = curved ? f.ymax : std::max(f.y0, f.y0 + f.length * f.ey);
+      const auto [bx0, bx1, by0, by1] = centre_line_box(f);
       for (int cx = 0; cx < ncx; ++cx)
         for (int cy = 0; cy < ncy; ++cy) {
           const double y0 = cy == 0 ? -std::numeric_limits<double>::infinity() : grid_.y_min + cy * wy;
