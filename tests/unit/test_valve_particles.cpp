@@ -2,6 +2,7 @@
 // curves say the walls are, and the fluid next to the curved chamber wall has the
 // summation density of the complete lattice.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -265,6 +266,32 @@ TEST(ValveParticles, RelaxedFluidNextToEveryBoundaryHasLatticeDensity) {
   }
 }
 
+
+// The set-up's shifting steps run over the particles in parallel; each particle's
+// shift is its own sum, in its row's order, so the relaxed set is the same bit for bit
+// on one thread and on two (a shared accumulator, or a shift applied while another
+// thread still reads the positions, would differ at round-off or worse).
+TEST(ValveParticles, SetUpRelaxationIsTheSameForAnyThreadCount) {
+  auto relax_on = [&](int threads) {
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    ParticleSet ps = make_valve_particles(g, dx, layers, support, 1056.0);
+    relax_fluid_lattice(ps, g, dx, support, 20);
+    equalise_fluid_density(ps, g, dx, support, 10);
+    omp_set_num_threads(before);
+    return ps;
+  };
+  const ParticleSet one = relax_on(1), two = relax_on(2);
+  const ParticleSet start = make_valve_particles(g, dx, layers, support, 1056.0);
+  ASSERT_EQ(one.size(), two.size());
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    ASSERT_EQ(one.x[i], two.x[i]) << i;
+    ASSERT_EQ(one.y[i], two.y[i]) << i;
+    if (one.x[i] != start.x[i] || one.y[i] != start.y[i]) ++moved;
+  }
+  EXPECT_GT(moved, one.size() / 10);  // the steps did move the fluid
+}
 
 // The rest shape of the flexible-valve scenes: leaflets inclined 36 degrees, no
 // fillet, the solid continued behind each root into the wedge under its inner face

@@ -17,10 +17,15 @@ double equalise_fluid_density(ParticleSet& ps, const ValveGeometry& g, double dx
   const double lattice = lattice_summation_density(rho0, dx, support), cap = 0.05 * dx;
   NeighborList nl = valve_neighbor_list(ps, g, support);
   std::vector<double> sx(ps.size()), sy(ps.size());
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(ps.size());
   for (int it = 0; it < iterations; ++it) {
-    const std::vector<double> rho = summation_density(ps, g, support);
+    // One build per iteration serves both the densities and their gradient.
     nl.build(ps);
-    for (std::size_t i = 0; i < ps.size(); ++i) {
+    const std::vector<double> rho = summation_density(ps, nl, support);
+    // (each particle's shift from its own sum: the same for any thread count)
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
       sx[i] = sy[i] = 0;
       if (ps.phase[i] != Phase::fluid) continue;
       // grad P_i = sum_{j fluid} V_j (P_j - P_i) F(r_ij) r_ij   (grad_i W_ij = F r_ij)

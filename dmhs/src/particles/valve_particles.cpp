@@ -420,9 +420,17 @@ NeighborList valve_neighbor_list(const ParticleSet& ps, const ValveGeometry& g, 
 std::vector<double> summation_density(const ParticleSet& ps, const ValveGeometry& g, double support) {
   NeighborList nl = valve_neighbor_list(ps, g, support);
   nl.build(ps);
+  return summation_density(ps, nl, support);
+}
+
+std::vector<double> summation_density(const ParticleSet& ps, const NeighborList& nl, double support) {
   const WendlandC2 k(support);
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(ps.size());
   std::vector<double> rho(ps.size(), 0.0);
-  for (std::size_t i = 0; i < ps.size(); ++i) {
+  // (each particle's own sum: the same for any thread count)
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
     double s = ps.m[i] * k.W(0.0);
     for_each_in_support(ps, nl, i, support * support,
                         [&](std::uint32_t j, double, double, double r2) { s += ps.m[j] * k.W(std::sqrt(r2)); });
@@ -449,9 +457,13 @@ double relax_fluid_lattice(ParticleSet& ps, const ValveGeometry& g, double dx, d
   const double cap = 0.1 * dx;
   NeighborList nl = valve_neighbor_list(ps, g, support);
   std::vector<double> sx(ps.size()), sy(ps.size());
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(ps.size());
   for (int it = 0; it < iterations; ++it) {
     nl.build(ps);
-    for (std::size_t i = 0; i < ps.size(); ++i) {
+    // (each particle's shift from its own sum: the same for any thread count)
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
       sx[i] = sy[i] = 0;
       if (ps.phase[i] != Phase::fluid) continue;
       double gx = 0, gy = 0;
@@ -469,7 +481,11 @@ double relax_fluid_lattice(ParticleSet& ps, const ValveGeometry& g, double dx, d
 
 void apply_fluid_shifts(ParticleSet& ps, const ValveGeometry& g, double dx, const std::vector<double>& sx,
                         const std::vector<double>& sy) {
-  for (std::size_t i = 0; i < ps.size(); ++i) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(ps.size());
+  // (each particle moves on its own: the geometry's queries only read)
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+    const auto i = static_cast<std::size_t>(ii);
     if (ps.phase[i] != Phase::fluid) continue;
     const double x = g.wrap_x(ps.x[i] + sx[i]), y = ps.y[i] + sy[i];
     const auto q = g.query(x, y);

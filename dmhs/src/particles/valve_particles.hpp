@@ -78,5 +78,7 @@ double worst_density_near_boundaries(const ParticleSet& ps, const ValveGeometry&
 /// Summation density rho_i = sum_j m_j W_ij (the particle itself included) of
 /// every particle, Wendland C2 with the given support.
 std::vector<double> summation_density(const ParticleSet& ps, const ValveGeometry& g, double support);
+/// The same over a list already built for the current positions (valve_neighbor_list).
+std::vector<double> summation_density(const ParticleSet& ps, const NeighborList& nl, double support);
 
 }  // namespace dmhs
