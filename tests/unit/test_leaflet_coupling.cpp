@@ -539,6 +539,34 @@ TEST(LeafletFrame, CutTestPrefilterKeepsEveryCrossing) {
   EXPECT_GT(near_bound, 500);
 }
 
+// The neighbour build skips the cut test for a particle that may_reach_centre_line
+// says is out of reach: every pair shorter than the reach that crosses the line must
+// start at a point it keeps -- on the bent line and on a straight one, across the
+// periodic end too (the line near x = 0 of a 0.04 m period, points near x = 0.04), with
+// many points just beyond band + reach (where the test must say false for the skip to
+// pay).
+TEST(LeafletFrame, ReachTestKeepsEveryPointWithACrossingPair) {
+  const LeafletFrame bent = s_bent_frame();
+  const LeafletFrame straight = straight_leaflet_frame(0.001, -0.002, 0.6, 0.8, 0.01, true);
+  const double period = 0.04, reach = 0.0008;
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> ux(0.0, period), uy(-0.01, 0.03), angle(0.0, 2.0 * std::numbers::pi),
+      length(0.0, reach);
+  for (const LeafletFrame* f : {&bent, &straight}) {
+    int crossing = 0, out_of_reach = 0;
+    for (int t = 0; t < 400000; ++t) {
+      const double xa = ux(rng), ya = uy(rng), phi = angle(rng), l = length(rng);
+      const bool kept = may_reach_centre_line(*f, xa, ya, reach, period);
+      out_of_reach += !kept;
+      if (!crosses_centre_line(*f, xa, ya, xa + l * std::cos(phi), ya + l * std::sin(phi), period)) continue;
+      ++crossing;
+      ASSERT_TRUE(kept) << "a pair from (" << xa << ", " << ya << ") crosses the line";
+    }
+    EXPECT_GT(crossing, 300);
+    EXPECT_GT(out_of_reach, 200000);  // most of the box is beyond reach: the test skips
+  }
+}
+
 // The crossing monitor looks only at the particles the neighbour list's cells show
 // may be within reach of a leaflet (LeafletCrossings::update with cells): it must
 // classify exactly as the scan of the whole set does, step by step, while the fluid

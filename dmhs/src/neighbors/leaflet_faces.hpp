@@ -166,6 +166,23 @@ inline CentreLineBox centre_line_box(const LeafletFrame& f) {
   return {std::min(f.x0, tx), std::max(f.x0, tx), std::min(f.y0, ty), std::max(f.y0, ty)};
 }
 
+/// False only if the point (x, y) is farther than `reach` from every point of the
+/// centre line of `frame` (x under the periodic minimum image): then no segment from
+/// it shorter than `reach` crosses the line (a crossing point lies on the segment and
+/// on the line). Curved lines: the line lies within `band` of its chord segment, so a
+/// point farther than band + reach from the chord is out of reach. The test is
+/// conservative (it may say true for a point just out of reach).
+inline bool may_reach_centre_line(const LeafletFrame& f, double x, double y, double reach, double period) {
+  const bool curved = !f.px.empty();
+  const double rx = curved ? f.px[0] : f.x0, ry = curved ? f.py[0] : f.y0;
+  const double ux = curved ? f.cx : f.ex, uy = curved ? f.cy : f.ey, len = curved ? f.chord : f.length;
+  const double qx = periodic_dx(x, rx, period), qy = y - ry;
+  const double a = std::clamp(qx * ux + qy * uy, 0.0, len);
+  const double mx = qx - a * ux, my = qy - a * uy;
+  const double r = ((curved ? f.band : 0.0) + reach) * (1.0 + 1e-9) + 1e-12;
+  return mx * mx + my * my <= r * r;
+}
+
 /// True if the segment from (xa, ya) to (xb, yb) (xb unwrapped next to xa) crosses
 /// the centre line of `frame` (the polyline, or the straight centre segment).
 inline bool crosses_centre_line(const LeafletFrame& f, double xa, double ya, double xb, double yb, double period) {

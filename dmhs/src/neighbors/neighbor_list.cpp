@@ -145,6 +145,12 @@ void NeighborList::build(const ParticleSet& ps) {
   const int ncx = grid_.ncx, ncy = grid_.ncy;
   // True if the segment from particle i at (xi, yi) to the neighbour at r_i - (dx, dy)
   // crosses a cutting leaflet's centre line.
+  const double cut_reach = search_radius_ * (1.0 + 1e-9);
+  auto may_reach_cut_line = [&](double xi, double yi) {
+    for (const LeafletFrame& f : leaflets_)
+      if (f.cut_through && may_reach_centre_line(f, xi, yi, cut_reach, L)) return true;
+    return false;
+  };
   auto cut_by_leaflet = [&](double xi, double yi, double dx, double dy) {
     for (const LeafletFrame& f : leaflets_)
       if (f.cut_through && crosses_centre_line(f, xi, yi, xi - dx, yi - dy, L)) return true;
@@ -221,7 +227,11 @@ void NeighborList::build(const ParticleSet& ps) {
     const int si = half_row ? strip(i) : 0;
     const double face_i = ps.face(i);
     const int nx = ncx >= 3 ? 3 : ncx;
-    const bool cut_possible = cut_rows && near_cut_[static_cast<std::size_t>(cxi * ncy + cyi)];
+    // A fluid particle farther than r_s from every cutting centre line has no cut pair
+    // (may_reach_centre_line): its candidates skip the cut test, and with windows it
+    // reads no fluid-only cell.
+    const bool may_cut = cut_through_ && !wall_i && may_reach_cut_line(ps.x[i], ps.y[i]);
+    const bool cut_possible = cut_rows && may_cut && near_cut_[static_cast<std::size_t>(cxi * ncy + cyi)];
     for (int oy = -1; oy <= 1; ++oy) {
       const int cyj = cyi + oy;
       if (cyj < 0 || cyj >= ncy) continue;
@@ -250,7 +260,7 @@ void NeighborList::build(const ParticleSet& ps) {
             if (face_j != 0.0 && !sees_copy(face_j, static_cast<std::uint32_t>(i))) continue;
           }
           // Fluid on the two sides of a thin flexible leaflet do not see each other.
-          if (cut_through_ && !wall_i && ps.phase[j] == Phase::fluid && cut_by_leaflet(ps.x[i], ps.y[i], dx, dy)) {
+          if (may_cut && ps.phase[j] == Phase::fluid && cut_by_leaflet(ps.x[i], ps.y[i], dx, dy)) {
             cut = true;
             continue;
           }
