@@ -26,10 +26,10 @@ LeafletPlace place_of(const LeafletFrame& f, double x, double y, double period, 
   if (!f.px.empty()) {
     const double ux = f.px[0] + periodic_dx(x, f.px[0], period);
     if (ux < f.xmin - reach || ux > f.xmax + reach || y < f.ymin - reach || y > f.ymax + reach) return p;
-    // Farther than reach from the line for certain (LeafletFrame::band; the margin
-    // keeps every particle the full scan would find within reach): most of the
-    // particles inside the bounding box of an inclined leaflet.
-    if (f.distance_to_chord(ux, y) - f.band > reach * (1.0 + 1e-9)) return p;
+    // Farther than reach from the line for certain (LeafletFrame::band, squared: no
+    // hypot; the margin keeps every particle the full scan would find within reach):
+    // most of the particles inside the bounding box of an inclined leaflet.
+    if (!may_reach_centre_line(f, ux, y, reach, period)) return p;
     p.nearest = nearest_on_centre_line(f, ux, y);
     p.distance2 = p.nearest.distance2;
     p.face = face_at(f, p.nearest);
