@@ -539,6 +539,65 @@ TEST(LeafletFrame, CutTestPrefilterKeepsEveryCrossing) {
   EXPECT_GT(near_bound, 500);
 }
 
+// nearest_on_centre_line forms the segments' distances in one vectorised pass and picks
+// the first smallest in a second: it must return exactly what the plain scan of every
+// segment in order returns (the first segment of the smallest distance), bit for bit --
+// for random points around a line bent both ways, for points on the line, and for points
+// straight out from its inner vertices (where two segments tie).
+TEST(LeafletFrame, NearestPointIsTheOrderedScansBitForBit) {
+  // The usual line (40 segments) and a long wavy one of 150 (more than one block of the
+  // distance pass).
+  LeafletFrame wavy;
+  {
+    std::vector<double> x, y;
+    for (int k = 0; k <= 150; ++k) {
+      x.push_back(0.02 + 0.012 * k / 150.0);
+      y.push_back(0.006 + 0.002 * std::sin(6.0 * std::numbers::pi * k / 150.0));
+    }
+    wavy.set_centre_line(x, y);
+  }
+  for (const LeafletFrame& f : {s_bent_frame(), wavy}) {
+    auto scan = [&](double x, double y) {
+      CentreLinePoint best;
+      for (std::size_t k = 0; k + 1 < f.px.size(); ++k) {
+        const double sx = f.px[k + 1] - f.px[k], sy = f.py[k + 1] - f.py[k];
+        const double qx = x - f.px[k], qy = y - f.py[k];
+        const double t = (qx * sx + qy * sy) / (sx * sx + sy * sy);
+        const double tc = std::clamp(t, 0.0, 1.0);
+        const double rx = qx - tc * sx, ry = qy - tc * sy, d2 = rx * rx + ry * ry;
+        if (d2 < best.distance2) best = {k, t, d2, sx * qy - sy * qx};
+      }
+      return best;
+    };
+    std::vector<std::pair<double, double>> points;
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> ux(0.015, 0.037), uy(0.0, 0.018), unit(0.0, 1.0), off(-0.002, 0.002);
+    for (int t = 0; t < 20000; ++t) points.emplace_back(ux(rng), uy(rng));
+    for (std::size_t k = 0; k + 1 < f.px.size(); ++k) {
+      const double u = unit(rng);
+      points.emplace_back(f.px[k] + u * (f.px[k + 1] - f.px[k]), f.py[k] + u * (f.py[k + 1] - f.py[k]));  // on the line
+      points.emplace_back(f.px[k], f.py[k]);                                                               // a vertex
+      const double d = off(rng);
+      points.emplace_back(f.px[k] + d * 0.6, f.py[k] + d * 0.8);  // out from a vertex
+    }
+    int ties = 0;
+    for (const auto& [x, y] : points) {
+      const CentreLinePoint a = nearest_on_centre_line(f, x, y), b = scan(x, y);
+      ASSERT_EQ(a.segment, b.segment) << "at (" << x << ", " << y << ")";
+      ASSERT_EQ(a.t, b.t);
+      ASSERT_EQ(a.distance2, b.distance2);  // (the side follows from the segment and the point)
+      // (a tie: the next segment's distance equals the best one's)
+      if (b.segment + 2 < f.px.size()) {
+        const std::size_t k = b.segment + 1;
+        const double sx = f.px[k + 1] - f.px[k], sy = f.py[k + 1] - f.py[k], qx = x - f.px[k], qy = y - f.py[k];
+        const double tc = std::clamp((qx * sx + qy * sy) / (sx * sx + sy * sy), 0.0, 1.0);
+        ties += (qx - tc * sx) * (qx - tc * sx) + (qy - tc * sy) * (qy - tc * sy) == b.distance2;
+      }
+    }
+    EXPECT_GT(ties, 10);  // the vertex points do probe the tie rule
+  }
+}
+
 // The neighbour build skips the cut test for a particle that may_reach_centre_line
 // says is out of reach: every pair shorter than the reach that crosses the line must
 // start at a point it keeps -- on the bent line and on a straight one, across the
