@@ -6,7 +6,8 @@ add_library(dmhs_core STATIC ${DMHS_SOURCES})
 # warns falsely inside Eigen's AVX-512 code).
 set_source_files_properties(src/sph/density_terms.cpp src/sph/sph_fluid.cpp src/sph/generalized_wall.cpp
   src/neighbors/neighbor_list.cpp src/integrator/simulation.cpp src/sph/transport_velocity.cpp
-  src/integrator/leaflet_crossings.cpp
+  src/integrator/leaflet_crossings.cpp src/integrator/stability_guard.cpp src/membrane/leaflet_chain.cpp
+  src/membrane/leaflet_coupling.cpp src/sph/volume_hold.cpp src/particles/particle_set.cpp
   PROPERTIES COMPILE_OPTIONS "${DMHS_SIMD_FLAGS}")
 target_include_directories(dmhs_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 find_package(Eigen3 REQUIRED NO_MODULE)
