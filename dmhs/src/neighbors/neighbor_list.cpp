@@ -143,14 +143,16 @@ void NeighborList::build(const ParticleSet& ps) {
   const double r2max = search_radius_ * search_radius_;
   const double L = grid_.length, halfL = 0.5 * L;
   const int ncx = grid_.ncx, ncy = grid_.ncy;
-  // True if the segment from particle i at (xi, yi) to the neighbour at r_i - (dx, dy)
-  // crosses a cutting leaflet's centre line.
+  // False if no candidate of fluid particle i at (xi, yi) can cross a cutting
+  // leaflet's centre line (i is farther than r_s from every such line).
   const double cut_reach = search_radius_ * (1.0 + 1e-9);
   auto may_reach_cut_line = [&](double xi, double yi) {
     for (const LeafletFrame& f : leaflets_)
       if (f.cut_through && may_reach_centre_line(f, xi, yi, cut_reach, L)) return true;
     return false;
   };
+  // True if the segment from particle i at (xi, yi) to the neighbour at r_i - (dx, dy)
+  // crosses a cutting leaflet's centre line.
   auto cut_by_leaflet = [&](double xi, double yi, double dx, double dy) {
     for (const LeafletFrame& f : leaflets_)
       if (f.cut_through && crosses_centre_line(f, xi, yi, xi - dx, yi - dy, L)) return true;
