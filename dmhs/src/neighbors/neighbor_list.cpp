@@ -231,7 +231,9 @@ void NeighborList::build(const ParticleSet& ps) {
     const int nx = ncx >= 3 ? 3 : ncx;
     // A fluid particle farther than r_s from every cutting centre line has no cut pair
     // (may_reach_centre_line): its candidates skip the cut test, and with windows it
-    // reads no fluid-only cell.
+    // reads no fluid-only cell. The two bounds are both conservative and neither holds
+    // the other (the chord widened by the band against the line's bounding box, cell
+    // by cell), so the fluid-only cells are read only where both allow a cut pair.
     const bool may_cut = cut_through_ && !wall_i && may_reach_cut_line(ps.x[i], ps.y[i]);
     const bool cut_possible = cut_rows && may_cut && near_cut_[static_cast<std::size_t>(cxi * ncy + cyi)];
     for (int oy = -1; oy <= 1; ++oy) {
